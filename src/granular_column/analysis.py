@@ -1,0 +1,86 @@
+"""Measurements on simulated fields: peaks, local decay exponents, their extrapolation."""
+
+import numpy as np
+import pandas as pd
+
+from granular_column import theory
+
+
+def peaks(fields):
+    """Interpolated maximum of each row of ``fields`` (times x grains), as the paper does:
+    the grain with the largest value and a parabola through it and its two neighbours.
+
+    Returns (z, value): the depth of the maximum in grain units (grain 1 is the top) and
+    the maximum itself. A maximum on the first or last grain is taken as it is.
+    """
+    fields = np.atleast_2d(fields)
+    rows = np.arange(fields.shape[0])
+    i = np.argmax(fields, axis=1)
+    inner = np.clip(i, 1, fields.shape[1] - 2)
+    left, mid, right = (fields[rows, inner + s] for s in (-1, 0, 1))
+    curvature = left - 2 * mid + right
+    interior = (i == inner) & (curvature < 0)
+    shift = np.where(interior, 0.5 * (left - right) / np.where(interior, curvature, -1.0), 0.0)
+    value = np.where(interior, mid - 0.25 * (left - right) * shift, fields[rows, i])
+    return i + 1 + shift, value
+
+
+def peak_track(times, w, v):
+    """The peak of the displacement and of the velocity at every time, as a table."""
+    z_w, w_max = peaks(w)
+    z_v, v_max = peaks(v)
+    return pd.DataFrame({"t": times, "z_w": z_w, "w_max": w_max, "z_v": z_v, "v_max": v_max})
+
+
+def local_exponents(track, field, lag):
+    """Local decay exponents ln(A(t)/A(t+lag)) / ln(z(t+lag)/z(t)) of ``field`` ('w' or 'v').
+
+    ``lag`` is a time, a multiple of the track's sampling interval. Each exponent is placed
+    at the geometric mean of its two depths. Returns a table with columns z, exponent
+    (positive for a decay; the paper plots its negative).
+    """
+    t = track["t"].to_numpy()
+    steps = int(round(lag / np.median(np.diff(t))))
+    if steps < 1 or not np.allclose(t[steps:] - t[:-steps], lag):
+        raise ValueError(f"lag={lag!r} is not a multiple of the sampling interval of the track")
+    z = track[f"z_{field}"].to_numpy()
+    amplitude = track[f"{field}_max"].to_numpy()
+    z1, z2 = z[:-steps], z[steps:]
+    a1, a2 = amplitude[:-steps], amplitude[steps:]
+    exponent = np.log(a1 / a2) / np.log(z2 / z1)
+    return pd.DataFrame({"z": np.sqrt(z1 * z2), "exponent": exponent})
+
+
+def extrapolate(local, z_min):
+    """Straight line through the local exponents against z^(-1/3), for z >= z_min.
+
+    Returns (intercept, slope): the intercept at z^(-1/3) = 0 is the asymptotic exponent.
+    """
+    deep = local[local["z"] >= z_min]
+    if len(deep) < 3:
+        raise ValueError(f"only {len(deep)} local exponents lie deeper than z_min={z_min}; need 3")
+    slope, intercept = np.polyfit(deep["z"] ** (-1 / 3), deep["exponent"], 1)
+    return float(intercept), float(slope)
+
+
+def fit_exponent(track, field, lags, z_mins):
+    """Asymptotic exponent of ``field`` with an error bar from the choice of fit.
+
+    The central value uses the first lag and the first z_min. The error is the largest
+    deviation from it over every (lag, z_min) pair. Returns (beta, error, fits), ``fits``
+    a table of every choice.
+    """
+    rows = []
+    for lag in lags:
+        local = local_exponents(track, field, lag)
+        for z_min in z_mins:
+            intercept, slope = extrapolate(local, z_min)
+            rows.append({"lag": lag, "z_min": z_min, "beta": intercept, "slope": slope})
+    fits = pd.DataFrame(rows)
+    beta = fits["beta"].iloc[0]
+    return float(beta), float((fits["beta"] - beta).abs().max()), fits
+
+
+def reflection_time(column):
+    """Time at which the k=0 front reaches the bottom of the column (theory's z0(t) = N)."""
+    return float(theory.front_arrival_time(column.n_grains, column.alpha))

@@ -1,0 +1,89 @@
+"""The linearized heavy column of the paper's Eq. (3)."""
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from scipy.linalg import eigvalsh_tridiagonal
+
+
+@dataclass(frozen=True)
+class Column:
+    """Linearized column of ``n_grains`` grains under gravity, force law ``F = k δ^alpha``.
+
+    In the paper's units the equations are ``w'' = -A w`` with contact n+1/2 (between
+    grains n and n+1, counted from the top) of stiffness ``k_n = n^gamma``,
+    ``gamma = (alpha - 1) / alpha``. The top is free and a fixed wall sits just below
+    the last grain (its contact has stiffness ``N^gamma``).
+    """
+
+    alpha: float
+    n_grains: int
+
+    def __post_init__(self):
+        if not np.isfinite(self.alpha) or self.alpha <= 1:
+            raise ValueError(f"alpha must be a finite number > 1, got alpha={self.alpha!r}")
+        if int(self.n_grains) != self.n_grains or self.n_grains < 2:
+            raise ValueError(f"n_grains must be an integer >= 2, got n_grains={self.n_grains!r}")
+        object.__setattr__(self, "n_grains", int(self.n_grains))
+
+    @property
+    def gamma(self) -> float:
+        return (self.alpha - 1) / self.alpha
+
+    @cached_property
+    def springs(self) -> np.ndarray:
+        """Stiffness k_n = n^gamma of the contact below grain n, n = 1..N (the last is the wall)."""
+        return np.arange(1, self.n_grains + 1, dtype=float) ** self.gamma
+
+    def tridiagonal(self, n: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Diagonal and off-diagonal of A for the top ``n`` grains (all grains by default).
+
+        The leading block of A is the same matrix with the wall moved below grain ``n``.
+        """
+        n = self.n_grains if n is None else n
+        k = self.springs[:n]
+        diag = k.copy()
+        diag[1:] += k[:-1]
+        return diag, -k[:-1]
+
+    @cached_property
+    def omega_max(self) -> float:
+        """Highest mode frequency, exact: sqrt of A's largest eigenvalue (LAPACK stebz)."""
+        diag, off = self.tridiagonal()
+        n = self.n_grains
+        lam = eigvalsh_tridiagonal(diag, off, select="i", select_range=(n - 1, n - 1))
+        return float(np.sqrt(lam[0]))
+
+    def initial_state(self) -> tuple[np.ndarray, np.ndarray]:
+        """The paper's kick: every grain at rest in place, except w_1' = 1."""
+        w = np.zeros(self.n_grains)
+        v = np.zeros(self.n_grains)
+        v[0] = 1.0
+        return w, v
+
+    def energy(self, w: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """Kinetic plus spring energy; ``w`` and ``v`` may carry leading axes (e.g. time)."""
+        w = np.asarray(w)
+        v = np.asarray(v)
+        stretch = w.copy()
+        stretch[..., :-1] -= w[..., 1:]
+        k = self.springs[: w.shape[-1]]
+        return 0.5 * (np.sum(v**2, axis=-1) + np.sum(k * stretch**2, axis=-1))
+
+    def apply(self, w: np.ndarray) -> np.ndarray:
+        """A @ w for the whole column (a convenience for notebooks and tests)."""
+        diag, off = self.tridiagonal(w.shape[-1])
+        out = diag * w
+        out[..., :-1] += off * w[..., 1:]
+        out[..., 1:] += off * w[..., :-1]
+        return out
+
+    def front_reach(self, z, t):
+        """Depth reached after time ``t`` by a long wave starting at depth ``z``.
+
+        Long waves travel at the local sound speed sqrt(k) = z^(gamma/2), the fastest
+        group speed of the lattice, so dz/dt = z^(gamma/2).
+        """
+        p = 1 - self.gamma / 2
+        return (np.maximum(z, 1.0) ** p + p * t) ** (1 / p)

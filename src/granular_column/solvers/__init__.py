@@ -1,0 +1,13 @@
+"""Solvers for the linearized column: one entry point, :func:`simulate`, and a registry."""
+
+from granular_column.solvers import exact, ivp, steppers  # noqa: F401  (registers the methods)
+from granular_column.solvers.base import (
+    METHODS,
+    SimulationResult,
+    Solver,
+    UnstableIntegrationError,
+    simulate,
+    stable_dt,
+)
+
+__all__ = ["METHODS", "SimulationResult", "Solver", "UnstableIntegrationError", "simulate", "stable_dt"]

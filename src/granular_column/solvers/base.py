@@ -1,0 +1,235 @@
+"""The shared machinery of every method: options, the active window, checks and results."""
+
+import time
+from dataclasses import dataclass, field
+from typing import ClassVar
+
+import numpy as np
+
+from granular_column.model import Column
+
+
+class UnstableIntegrationError(RuntimeError):
+    """An explicit method left its stability region: non-finite fields or energy growth."""
+
+
+@dataclass
+class SimulationResult:
+    """Fields at the requested times, with what it took to compute them."""
+
+    times: np.ndarray
+    w: np.ndarray  # (len(times), n_grains) displacements
+    v: np.ndarray  # (len(times), n_grains) velocities
+    method: str
+    options: dict
+    wall_time: float
+    work: dict  # e.g. steps, matvecs, grain_steps
+    active: np.ndarray = field(default=None)  # grains computed for each output
+
+
+class Solver:
+    """Base of every method. Subclasses set ``name`` and ``defaults`` and implement
+    ``advance``; steppers also keep a state of their own (``start``, ``fields``, ``resize``).
+
+    The active window: grains ahead of the wave that are still at rest (below
+    ``window_tol`` times the largest initial value) are not computed. Before each output
+    interval the window is extended to where a long wave can travel in that interval; after
+    it, the last grains of the window must still be at rest, or the interval is redone on a
+    larger window. ``window=False`` computes the whole column.
+    """
+
+    name: ClassVar[str]
+    defaults: ClassVar[dict] = {}
+    common_defaults: ClassVar[dict] = {"window": True, "window_tol": 1e-13}
+    explicit: ClassVar[bool] = False
+    guard: ClassVar[int] = 16  # grains at the window's end that must stay at rest
+
+    def __init__(self, column: Column, **options):
+        allowed = {**self.common_defaults, **self.defaults}
+        unknown = sorted(set(options) - set(allowed))
+        if unknown:
+            raise ValueError(
+                f"method {self.name!r} got unknown option(s) {unknown}; it takes {sorted(allowed)}"
+            )
+        self.column = column
+        self.options = {**allowed, **options}
+        if not self.options["window_tol"] > 0:
+            raise ValueError(f"window_tol must be > 0, got window_tol={self.options['window_tol']!r}")
+        self.work = {"matvecs": 0, "grain_matvecs": 0}
+        self.check_options()
+        full_diag, full_off = column.tridiagonal()
+        self._diag, self._off = full_diag, full_off
+
+    def check_options(self):
+        """Validate method options; subclasses raise ValueError naming the option."""
+
+    # --- state of a method; the default is the plain pair (w, v) -------------------------
+    def start(self, w, v):
+        return w.copy(), v.copy()
+
+    def fields(self, state):
+        return state
+
+    def resize(self, state, m):
+        return tuple(_pad(x, m) for x in state)
+
+    def copy(self, state):
+        return tuple(x.copy() for x in state)
+
+    def advance(self, state, span):
+        """Advance ``state`` (on its current number of grains) by time ``span``."""
+        raise NotImplementedError
+
+    def blocks(self, m):
+        """A restricted to the top ``m`` grains, with the wall just below grain m."""
+        return self._diag[:m], self._off[: m - 1]
+
+    def count(self, m, matvecs):
+        self.work["matvecs"] += matvecs
+        self.work["grain_matvecs"] += m * matvecs
+
+    # --- driver ------------------------------------------------------------------------
+    def run(self, w0, v0, times):
+        n = self.column.n_grains
+        scale = max(np.abs(w0).max(), np.abs(v0).max())
+        self._rest = self.options["window_tol"] * scale
+        self._energy0 = float(self.column.energy(w0, v0))
+        windowed = self.options["window"]
+        m = self._initial_window(w0, v0, times) if windowed else n
+        state = self.start(w0[:m], v0[:m])
+        w_out = np.zeros((len(times), n))
+        v_out = np.zeros((len(times), n))
+        active = np.empty(len(times), dtype=int)
+        t_now = 0.0
+        for i, t in enumerate(times):
+            span = t - t_now
+            if span > 0:
+                state = self._advance_windowed(state, span) if windowed else self.advance(state, span)
+                t_now = t
+            w, v = self.fields(state)
+            self.check(w, v, t)
+            w_out[i, : len(w)] = w
+            v_out[i, : len(v)] = v
+            active[i] = len(w)
+            self.progress(t, times[-1])
+        return w_out, v_out, active
+
+    def progress(self, t, t_end):
+        """Called after every output; replaced by :func:`simulate`'s ``progress`` callback."""
+
+    def _initial_window(self, w0, v0, times):
+        return len(w0)
+
+    def _edge(self, w, v):
+        """Number of leading grains that hold every value above the rest level."""
+        moving = np.flatnonzero(np.maximum(np.abs(w), np.abs(v)) > self._rest)
+        return int(moving[-1]) + 1 if moving.size else 1
+
+    def _quiet(self, w, v):
+        tail = slice(max(0, len(w) - self.guard), len(w))
+        return max(np.abs(w[tail]).max(), np.abs(v[tail]).max()) <= self._rest
+
+    def _advance_windowed(self, state, span):
+        n = self.column.n_grains
+        edge = self._edge(*self.fields(state))
+        m = min(n, int(np.ceil(1.25 * self.column.front_reach(edge, span))) + 2 * self.guard)
+        m = max(m, len(self.fields(state)[0]))
+        while True:
+            new = self.advance(self.resize(self.copy(state), m), span)
+            if m == n or self._quiet(*self.fields(new)):
+                return new
+            m = min(n, 2 * m)
+
+    def check(self, w, v, t):
+        """Explicit methods: fail loudly on non-finite fields or energy growth."""
+        if not self.explicit:
+            return
+        energy = float(self.column.energy(w, v))
+        bound = (1 + self.options["max_energy_growth"]) * self._energy0
+        if not np.isfinite(energy) or energy > bound:
+            dt = self.options["dt"]
+            omega = self.column.omega_max
+            raise UnstableIntegrationError(
+                f"method {self.name!r} is unstable at t={t:g}: energy {energy:.3g} exceeds "
+                f"{bound:.3g} (initial energy times 1 + max_energy_growth="
+                f"{self.options['max_energy_growth']}); dt={dt:g}, omega_max={omega:.6g}, "
+                f"omega_max*dt={omega * dt:.4g}, stability bound omega_max*dt < "
+                f"{self.stability_interval(**self.options):.4g} (dt < {self.stability_interval(**self.options) / omega:.4g})"
+            )
+
+
+def _pad(x, m):
+    """``x`` cut or padded with zeros (grains at rest) along its last axis to length ``m``."""
+    if x.shape[-1] >= m:
+        return x[..., :m].copy()
+    out = np.zeros(x.shape[:-1] + (m,))
+    out[..., : x.shape[-1]] = x
+    return out
+
+
+METHODS: dict[str, type[Solver]] = {}
+
+
+def register(cls):
+    """Class decorator: make a method available to :func:`simulate` under ``cls.name``."""
+    METHODS[cls.name] = cls
+    return cls
+
+
+def _check_times(times):
+    times = np.asarray(times, dtype=float)
+    if times.ndim != 1 or times.size == 0:
+        raise ValueError(f"times must be a non-empty 1-d sequence, got shape {times.shape}")
+    if not np.all(np.isfinite(times)):
+        raise ValueError(f"times must be finite, got {times[~np.isfinite(times)][:3]}")
+    if times[0] < 0:
+        raise ValueError(f"times must be >= 0, got times[0]={times[0]:g}")
+    if np.any(np.diff(times) < 0):
+        raise ValueError("times must be sorted in increasing order")
+    return times
+
+
+def _check_state(column, name, x):
+    x = np.asarray(x, dtype=float)
+    if x.shape != (column.n_grains,):
+        raise ValueError(f"{name} must have shape ({column.n_grains},), got {x.shape}")
+    if not np.all(np.isfinite(x)):
+        raise ValueError(f"{name} must be finite")
+    return x
+
+
+def get_method(method: str) -> type[Solver]:
+    try:
+        return METHODS[method]
+    except KeyError:
+        raise ValueError(f"unknown method={method!r}; known methods: {sorted(METHODS)}") from None
+
+
+def simulate(column: Column, times, method: str = "chebyshev", w0=None, v0=None, progress=None, **options):
+    """Integrate the linearized column from (w0, v0) at t=0 and return the fields at ``times``.
+
+    ``w0`` and ``v0`` default to the paper's kick (w = 0, w_1' = 1). ``method`` is a key of
+    :data:`METHODS`; ``options`` are the method's own (unknown ones are an error).
+    ``progress(t, t_end)``, if given, is called after every output.
+    """
+    cls = get_method(method)
+    times = _check_times(times)
+    kick_w, kick_v = column.initial_state()
+    w0 = kick_w if w0 is None else _check_state(column, "w0", w0)
+    v0 = kick_v if v0 is None else _check_state(column, "v0", v0)
+    solver = cls(column, **options)
+    if progress is not None:
+        solver.progress = progress
+    start = time.perf_counter()
+    w, v, active = solver.run(w0, v0, times)
+    wall = time.perf_counter() - start
+    return SimulationResult(times, w, v, method, dict(solver.options), wall, dict(solver.work), active)
+
+
+def stable_dt(column: Column, method: str, **options) -> float:
+    """Largest stable time step of an explicit method: its stability interval / omega_max."""
+    cls = get_method(method)
+    if not cls.explicit:
+        raise ValueError(f"method={method!r} has no time step; explicit methods: "
+                         f"{sorted(k for k, c in METHODS.items() if c.explicit)}")
+    return cls.stability_interval(**{**cls.defaults, **options}) / column.omega_max

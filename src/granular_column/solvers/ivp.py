@@ -1,0 +1,41 @@
+"""scipy's DOP853, the general-purpose baseline."""
+
+from typing import ClassVar
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from granular_column.solvers import kernels
+from granular_column.solvers.base import Solver, register
+
+
+@register
+class DOP853(Solver):
+    """``scipy.integrate.solve_ivp(method="DOP853")`` on (w, v), restarted each interval."""
+
+    name = "dop853"
+    defaults: ClassVar[dict] = {"rtol": 1e-8, "atol": 1e-12}
+
+    def check_options(self):
+        for key in ("rtol", "atol"):
+            if not (np.isfinite(self.options[key]) and self.options[key] > 0):
+                raise ValueError(f"{key} must be a finite number > 0, got {key}={self.options[key]!r}")
+        self.work.update(rhs_evaluations=0)
+
+    def advance(self, state, span):
+        w, v = state
+        m = len(w)
+        diag, off = self.blocks(m)
+        force = np.empty(m)
+
+        def rhs(_t, y):
+            kernels.accel(y[:m], diag, off, force)
+            return np.concatenate([y[m:], force])
+
+        sol = solve_ivp(rhs, (0.0, span), np.concatenate([w, v]), method="DOP853",
+                        rtol=self.options["rtol"], atol=self.options["atol"], t_eval=[span])
+        if not sol.success:
+            raise RuntimeError(f"dop853 failed: {sol.message}")
+        self.work["rhs_evaluations"] += sol.nfev
+        self.count(m, sol.nfev)
+        return sol.y[:m, -1], sol.y[m:, -1]
