@@ -84,3 +84,53 @@ def fit_exponent(track, field, lags, z_mins):
 def reflection_time(column):
     """Time at which the k=0 front reaches the bottom of the column (theory's z0(t) = N)."""
     return float(theory.front_arrival_time(column.n_grains, column.alpha))
+
+
+def rescaled_pulses(times, w, v, alpha, depths, x_range):
+    """The snapshots taken when the front is at ``depths``, in the variables of Section IV:
+    x = (z - z0)/L(z0), displacement * z0^beta1 and velocity * z0^beta2, for x in x_range.
+    """
+    z = np.arange(1, w.shape[1] + 1)
+    rows = []
+    for t, depth, w_t, v_t in zip(times, depths, w, v, strict=True):
+        z0 = float(theory.front_position(t, alpha))
+        x, displacement = theory.rescale_pulse(z, w_t, z0, alpha, "displacement")
+        _, velocity = theory.rescale_pulse(z, v_t, z0, alpha, "velocity")
+        keep = (x >= x_range[0]) & (x <= x_range[1])
+        rows.append(pd.DataFrame({"alpha": alpha, "depth": depth, "t": t, "z": z[keep], "x": x[keep],
+                                  "displacement": displacement[keep], "velocity": velocity[keep]}))
+    return pd.concat(rows, ignore_index=True)
+
+
+TABLE_COLUMNS = ["alpha", "beta1", "beta1_err", "beta2", "beta2_err",
+                 "beta1_paper", "beta2_paper", "beta1_theory", "beta2_theory"]
+
+
+def table_one(exponents, paper):
+    """Table I: our exponents at the paper's alphas, beside the paper's and the theory's."""
+    paper = paper.rename(columns={"beta1": "beta1_paper", "beta2": "beta2_paper"})
+    table = paper.merge(exponents, on="alpha", how="left", validate="one_to_one")
+    missing = table.loc[table["beta1"].isna(), "alpha"].tolist()
+    if missing:
+        raise ValueError(f"the decay scene has no alpha={missing} of Table I; add them to decay.alpha")
+    return table[TABLE_COLUMNS]
+
+
+def table_one_markdown(table):
+    """Table I rendered, with the deviation from the paper in units of its last digit."""
+    lines = [
+        "| α | β1 | β1 paper | Δβ1 | β1 theory | β2 | β2 paper | Δβ2 | β2 theory |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in table.itertuples():
+        lines.append(
+            f"| {r.alpha:g} | {r.beta1:.4f} ± {r.beta1_err:.4f} | {r.beta1_paper:.3f} | "
+            f"{r.beta1 - r.beta1_paper:+.4f} | {r.beta1_theory:.4f} | "
+            f"{r.beta2:.4f} ± {r.beta2_err:.4f} | {r.beta2_paper:.3f} | "
+            f"{r.beta2 - r.beta2_paper:+.4f} | {r.beta2_theory:.4f} |"
+        )
+    worst1 = (table["beta1"] - table["beta1_paper"]).abs().max()
+    worst2 = (table["beta2"] - table["beta2_paper"]).abs().max()
+    lines += ["", f"Largest deviation from the paper: |Δβ1| = {worst1:.4f}, |Δβ2| = {worst2:.4f}.",
+              "The ± is the spread over the fit choices (lag, lower depth) of config.yaml."]
+    return "\n".join(lines) + "\n"

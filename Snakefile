@@ -1,0 +1,55 @@
+"""Regenerate Figs 1-7 and Table I of Phys. Rev. E 66, 011307 (2002).
+
+    snakemake all --cores 2        # everything
+    snakemake paper --cores 2      # the paper only
+"""
+
+from snakemake.utils import min_version, validate
+
+min_version("9.0")
+
+
+configfile: "config.yaml"
+
+
+validate(config, "workflow/schemas/config.schema.yaml")
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/simulate.smk"
+include: "workflow/rules/peaks.smk"
+include: "workflow/rules/exponents.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/table.smk"
+
+
+report: "workflow/report/workflow.rst"
+
+
+localrules:
+    all,
+    paper,
+
+
+PAPER = [
+    *expand(f"{RESULTS}/figures/fig{{i}}.{{ext}}", i=range(1, 8), ext=["png", "pdf"]),
+    f"{RESULTS}/table1.csv",
+    f"{RESULTS}/table1.md",
+    f"{RESULTS}/table1.html",
+    f"{RESULTS}/exponents.csv",
+]
+# Studies beyond the paper add their targets here.
+STUDIES = []
+
+
+rule all:
+    """The paper and every further study."""
+    input:
+        PAPER,
+        STUDIES,
+
+
+rule paper:
+    """Figs 1-7, Table I and the report's inputs."""
+    input:
+        PAPER,

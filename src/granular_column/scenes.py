@@ -1,0 +1,80 @@
+"""Scenes of the paper: what each one simulates, and checks of a workflow configuration.
+
+A scene (``profiles``, ``decay``, ``collapse``) is a dict with ``alpha``, ``n_grains``,
+``method``, ``options`` and one way to give its output times: ``times`` (explicit),
+``interval`` with ``stop_depth`` (every ``interval`` until the front z0(t) passes
+``stop_depth``), or ``depths`` (when the front z0(t) is at each depth).
+"""
+
+import numpy as np
+
+from granular_column import theory
+from granular_column.model import Column
+from granular_column.solvers import METHODS, stable_dt
+
+SCENES = ("profiles", "decay", "collapse")
+
+
+def scene_times(scene: dict, alpha: float) -> np.ndarray:
+    """Output times of ``scene`` at force-law exponent ``alpha``."""
+    if "times" in scene:
+        return np.asarray(scene["times"], dtype=float)
+    if "depths" in scene:
+        return theory.front_arrival_time(np.asarray(scene["depths"], dtype=float), alpha)
+    interval = float(scene["interval"])
+    t_stop = float(theory.front_arrival_time(scene["stop_depth"], alpha))
+    return interval * np.arange(1, int(np.ceil(t_stop / interval)) + 1)
+
+
+def alphas(scene: dict) -> list[float]:
+    """The alpha values of a scene (one number or a list)."""
+    return [float(a) for a in np.atleast_1d(scene["alpha"])]
+
+
+def alpha_label(alpha: float) -> str:
+    """The label of an alpha in file names: 2.0 -> '2', 1.75 -> '1.75'."""
+    return f"{float(alpha):g}"
+
+
+def check_config(config: dict):
+    """Checks that a JSON schema cannot express; raise ValueError naming the key."""
+    for name in SCENES:
+        scene = config[name]
+        where = f"config[{name!r}]"
+        for key in ("times", "depths"):
+            if key in scene and np.any(np.diff(scene[key]) <= 0):
+                raise ValueError(f"{where}[{key!r}] must be strictly increasing, got {scene[key]}")
+        for key in ("stop_depth",):
+            if key in scene and scene[key] >= scene["n_grains"]:
+                raise ValueError(
+                    f"{where}[{key!r}]={scene[key]} must be < n_grains={scene['n_grains']}"
+                )
+        if "depths" in scene and max(scene["depths"]) >= scene["n_grains"]:
+            raise ValueError(
+                f"{where}['depths'] must all be < n_grains={scene['n_grains']}, got {max(scene['depths'])}"
+            )
+        if name == "decay" and float(scene["figure_alpha"]) not in alphas(scene):
+            raise ValueError(f"{where}['figure_alpha']={scene['figure_alpha']} is not in {where}['alpha']")
+        method = scene["method"]
+        if method not in METHODS:
+            raise ValueError(f"{where}['method']={method!r} is unknown; known methods: {sorted(METHODS)}")
+        options = scene.get("options", {})
+        solver = METHODS[method]
+        allowed = {**solver.common_defaults, **solver.defaults}
+        unknown = sorted(set(options) - set(allowed))
+        if unknown:
+            raise ValueError(
+                f"{where}['options'] has {unknown}, which method {method!r} does not take; "
+                f"it takes {sorted(allowed)}"
+            )
+        if solver.explicit:
+            for alpha in alphas(scene):
+                column = Column(alpha, scene["n_grains"])
+                bound = stable_dt(column, method, **options)
+                dt = options.get("dt", solver.defaults["dt"])
+                if dt >= bound:
+                    raise ValueError(
+                        f"{where}['options']['dt']={dt} breaks the stability bound of {method!r} at "
+                        f"alpha={alpha}, n_grains={scene['n_grains']}: dt must be < {bound:.6g} "
+                        f"(omega_max={column.omega_max:.6g})"
+                    )

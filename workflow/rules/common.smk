@@ -1,0 +1,31 @@
+import numpy as np
+
+from granular_column import analysis, scenes
+from granular_column.model import Column
+
+scenes.check_config(config)
+
+RESULTS = config["results_dir"]
+DECAY = config["decay"]
+COLLAPSE = config["collapse"]
+PROFILES = config["profiles"]
+
+
+wildcard_constraints:
+    scene="|".join(scenes.SCENES),
+    alpha=r"[0-9]+(\.[0-9]+)?",
+
+
+def labels(scene):
+    """The alpha labels of a scene, as they appear in file names."""
+    return [scenes.alpha_label(a) for a in scenes.alphas(scene)]
+
+
+def times_of(wildcards):
+    return scenes.scene_times(config[wildcards.scene], float(wildcards.alpha)).tolist()
+
+
+def reflection_time(scene):
+    """When the front reaches the bottom of a scene's column (theory's z0(t) = N)."""
+    column = Column(scenes.alphas(scene)[0], scene["n_grains"])
+    return round(analysis.reflection_time(column), 1)

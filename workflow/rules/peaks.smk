@@ -1,0 +1,26 @@
+rule extract_peaks:
+    """The peak track of the decay scene: t, z_w, w_max, z_v, v_max."""
+    input:
+        f"{RESULTS}/fields/decay/alpha_{{alpha}}.npz",
+    output:
+        f"{RESULTS}/peaks/alpha_{{alpha}}.csv",
+    log:
+        f"{RESULTS}/logs/extract_peaks/alpha_{{alpha}}.log",
+    script:
+        "../../scripts/extract_peaks.py"
+
+
+rule extract_pulses:
+    """The collapse scene's pulses in the self-similar variables of Section IV."""
+    input:
+        f"{RESULTS}/fields/collapse/alpha_{{alpha}}.npz",
+    output:
+        f"{RESULTS}/pulses/alpha_{{alpha}}.csv",
+    params:
+        alpha=lambda w: float(w.alpha),
+        depths=COLLAPSE["depths"],
+        x_range=COLLAPSE["x_range"],
+    log:
+        f"{RESULTS}/logs/extract_pulses/alpha_{{alpha}}.log",
+    script:
+        "../../scripts/extract_pulses.py"

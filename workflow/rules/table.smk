@@ -1,0 +1,22 @@
+rule make_table:
+    """Table I: the paper's alphas, with the paper's values and the theory beside ours."""
+    input:
+        f"{RESULTS}/exponents.csv",
+    output:
+        csv=report(
+            f"{RESULTS}/table1.csv",
+            caption="../report/table1.rst",
+            category="Table I",
+        ),
+        md=f"{RESULTS}/table1.md",
+        html=report(
+            f"{RESULTS}/table1.html",
+            caption="../report/table1.rst",
+            category="Table I",
+        ),
+    params:
+        paper=config["table"]["paper"],
+    log:
+        f"{RESULTS}/logs/make_table.log",
+    script:
+        "../../scripts/make_table.py"
