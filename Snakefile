@@ -1,8 +1,6 @@
-"""Regenerate Figs 1-7 and Table I of Phys. Rev. E 66, 011307 (2002).
-
-    snakemake all --cores 2        # everything
-    snakemake paper --cores 2      # the paper only
-"""
+# Regenerate Figs 1-7 and Table I of Phys. Rev. E 66, 011307 (2002).
+#   snakemake all --cores 2      the paper and every further study
+#   snakemake paper --cores 2    the paper only
 
 from snakemake.utils import min_version, validate
 

@@ -13,7 +13,7 @@ profiles:
   n_grains: 1000
   times: [50, 150, 250, 350]
   method: chebyshev  # exact; four snapshots cost well under a second
-  options: {tol: 1.0e-12}
+  options: {}  # the defaults: tol = 1e-12 per output interval
 
 # Figs 3-6 and Table I: N = 10^4, the peaks every `interval` until the front reaches
 # `stop_depth`, at every alpha of the grid (it includes Table I's 1.5, 2, 3, 4, 5).
@@ -23,7 +23,7 @@ decay:
   interval: 10
   stop_depth: 9000
   method: chebyshev  # exact to `tol` per interval, with the active window
-  options: {tol: 1.0e-10}
+  options: {}  # the defaults: tol = 1e-12 per output interval
   figure_alpha: 2.0  # the alpha of Figs 3-4
   fit:
     # The local exponent uses two maxima `lag` apart and is fitted for z >= z_min.
@@ -37,7 +37,7 @@ collapse:
   n_grains: 10000
   depths: [1000, 2000, 3000, 4000, 5000, 6000, 7000, 8000, 9000]
   method: chebyshev
-  options: {tol: 1.0e-10}
+  options: {}  # the defaults: tol = 1e-12 per output interval
   x_range: [-12, 4]  # the part of the rescaled pulse that is kept and plotted
 
 # Table I of the paper, to compare with.

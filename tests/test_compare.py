@@ -136,3 +136,14 @@ def test_missing_directory_is_usage_error(old, tmp_path, capsys):
     assert "not found" in capsys.readouterr().err
     with pytest.raises(NotADirectoryError):
         compare_dirs(tmp_path / "nope", old)
+
+
+def test_ignored_files_are_not_compared(tmp_path):
+    old, new = tmp_path / "old", tmp_path / "new"
+    for d in (old, new):
+        d.mkdir()
+    (old / "work_precision.csv").write_text("wall_s\n1.0\n")
+    (new / "work_precision.csv").write_text("wall_s\n2.0\n")
+    (old / "timing_only_here.csv").write_text("a\n1\n")
+    assert len(compare_dirs(old, new)) == 2
+    assert compare_dirs(old, new, ignore=("work_precision.csv", "timing_*")) == []

@@ -1,6 +1,23 @@
-"""Impulse waves in a vertical column of heavy grains (Phys. Rev. E 66, 011307, 2002)."""
+"""Impulse waves in a vertical column of heavy grains (Phys. Rev. E 66, 011307, 2002).
 
-from granular_column.model import Column
-from granular_column.solvers import METHODS, SimulationResult, UnstableIntegrationError, simulate, stable_dt
+The top-level names are imported on first use, so that a script that only analyses or
+plots does not pay for loading numba and scipy.
+"""
 
-__all__ = ["Column", "METHODS", "SimulationResult", "UnstableIntegrationError", "simulate", "stable_dt"]
+from importlib import import_module
+
+_EXPORTS = {
+    "Column": "granular_column.model",
+    "METHODS": "granular_column.solvers",
+    "SimulationResult": "granular_column.solvers",
+    "UnstableIntegrationError": "granular_column.solvers",
+    "simulate": "granular_column.solvers",
+    "stable_dt": "granular_column.solvers",
+}
+__all__ = list(_EXPORTS)
+
+
+def __getattr__(name):
+    if name in _EXPORTS:
+        return getattr(import_module(_EXPORTS[name]), name)
+    raise AttributeError(f"module 'granular_column' has no attribute {name!r}")

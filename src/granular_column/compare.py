@@ -3,6 +3,7 @@
 Usage::
 
     python -m granular_column.compare OLD NEW [--diff-dir DIR] [--rms-tol X] [--rtol Y] [--atol Z]
+                                              [--ignore GLOB ...]
 
 Both trees are walked recursively and files are matched by their path relative to OLD / NEW.
 
@@ -39,6 +40,7 @@ import shutil
 import sys
 import tempfile
 from dataclasses import dataclass
+from fnmatch import fnmatch
 from pathlib import Path
 
 import matplotlib.image as mpimg
@@ -63,13 +65,15 @@ class Difference:
         return f"{self.path}: {self.kind}: {self.detail}"
 
 
-def _files(root: Path, exclude: Path | None) -> set[str]:
+def _files(root: Path, exclude: Path | None, ignore: tuple[str, ...] = ()) -> set[str]:
     out = set()
     for p in root.rglob("*"):
         if p.is_file() and p.suffix.lower() in COMPARED:
             if exclude is not None and p.resolve().is_relative_to(exclude):
                 continue
-            out.add(p.relative_to(root).as_posix())
+            rel = p.relative_to(root).as_posix()
+            if not any(fnmatch(rel, pattern) for pattern in ignore):
+                out.add(rel)
     return out
 
 
@@ -171,18 +175,20 @@ def compare_dirs(
     rms_tol: float = RMS_TOL,
     rtol: float = RTOL,
     atol: float = ATOL,
+    ignore: tuple[str, ...] = (),
 ) -> list[Difference]:
     """Compare the png and csv files of two results trees; see the module docstring.
 
     Side-by-side panels of differing images go to *diff_dir* (default ``NEW/../compare-diff``);
-    files inside *diff_dir* are never compared themselves.
+    files inside *diff_dir* are never compared themselves, nor those whose relative path matches
+    a glob of *ignore* (e.g. timing studies, whose wall times differ from run to run).
     """
     old, new = Path(old), Path(new)
     for d in (old, new):
         if not d.is_dir():
             raise NotADirectoryError(f"not a directory: {d}")
     diff_dir = Path(diff_dir) if diff_dir is not None else default_diff_dir(new)
-    in_old, in_new = _files(old, diff_dir.resolve()), _files(new, diff_dir.resolve())
+    in_old, in_new = (_files(d, diff_dir.resolve(), tuple(ignore)) for d in (old, new))
     diffs = [Difference(p, "only in OLD", "missing in NEW") for p in sorted(in_old - in_new)]
     diffs += [Difference(p, "only in NEW", "missing in OLD") for p in sorted(in_new - in_old)]
     for rel in sorted(in_old & in_new):
@@ -213,14 +219,17 @@ def main(argv: list[str] | None = None) -> int:
     )
     ap.add_argument("--rtol", type=float, default=RTOL, help=f"csv relative tolerance (default {RTOL:g})")
     ap.add_argument("--atol", type=float, default=ATOL, help=f"csv absolute tolerance (default {ATOL:g})")
+    ap.add_argument("--ignore", action="append", default=[], metavar="GLOB",
+                    help="skip files whose relative path matches GLOB (repeatable)")
     args = ap.parse_args(argv)
     for d in (args.old, args.new):
         if not d.is_dir():
             print(f"error: results directory not found: {d}", file=sys.stderr)
             return 2
     diff_dir = args.diff_dir if args.diff_dir is not None else default_diff_dir(args.new)
-    diffs = compare_dirs(args.old, args.new, diff_dir, args.rms_tol, args.rtol, args.atol)
-    n = len(_files(args.old, diff_dir.resolve()) | _files(args.new, diff_dir.resolve()))
+    ignore = tuple(args.ignore)
+    diffs = compare_dirs(args.old, args.new, diff_dir, args.rms_tol, args.rtol, args.atol, ignore)
+    n = len(_files(args.old, diff_dir.resolve(), ignore) | _files(args.new, diff_dir.resolve(), ignore))
     if not diffs:
         print(f"{n} files compared, all match")
         return 0

@@ -9,6 +9,10 @@ RESULTS = config["results_dir"]
 DECAY = config["decay"]
 COLLAPSE = config["collapse"]
 PROFILES = config["profiles"]
+PROFILE_FIELDS = (
+    f"{RESULTS}/fields/profiles/alpha_{scenes.alpha_label(PROFILES['alpha'])}.npz"
+)
+FIGURE_ALPHA = scenes.alpha_label(DECAY["figure_alpha"])
 
 
 wildcard_constraints:
@@ -29,3 +33,12 @@ def reflection_time(scene):
     """When the front reaches the bottom of a scene's column (theory's z0(t) = N)."""
     column = Column(scenes.alphas(scene)[0], scene["n_grains"])
     return round(analysis.reflection_time(column), 1)
+
+
+def figure(number):
+    """Both files of one figure; the PNG goes into the report with its caption."""
+    png = f"{RESULTS}/figures/fig{number}.png"
+    return {
+        "png": report(png, caption=f"../report/fig{number}.rst", category="Figures"),
+        "pdf": f"{RESULTS}/figures/fig{number}.pdf",
+    }

@@ -5,12 +5,12 @@ rule fit_exponents:
     output:
         summary=f"{RESULTS}/exponents/alpha_{{alpha}}.csv",
         fits=f"{RESULTS}/exponents/alpha_{{alpha}}_fits.csv",
+    log:
+        f"{RESULTS}/logs/fit_exponents/alpha_{{alpha}}.log",
     params:
         alpha=lambda w: float(w.alpha),
         lags=DECAY["fit"]["lags"],
         z_min=DECAY["fit"]["z_min"],
-    log:
-        f"{RESULTS}/logs/fit_exponents/alpha_{{alpha}}.log",
     script:
         "../../scripts/fit_exponents.py"
 

@@ -1,26 +1,13 @@
-PROFILE_FIELDS = f"{RESULTS}/fields/profiles/alpha_{scenes.alpha_label(PROFILES['alpha'])}.npz"
-FIGURE_ALPHA = scenes.alpha_label(DECAY["figure_alpha"])
-
-
-def figure(number):
-    """Both files of one figure; the PNG goes into the report with its caption."""
-    png = f"{RESULTS}/figures/fig{number}.png"
-    return {
-        "png": report(png, caption=f"../report/fig{number}.rst", category="Figures"),
-        "pdf": f"{RESULTS}/figures/fig{number}.pdf",
-    }
-
-
 rule plot_fig1:
     input:
         PROFILE_FIELDS,
     output:
         **figure(1),
+    log:
+        f"{RESULTS}/logs/plot/fig1.log",
     params:
         field="w",
         reflection_time=reflection_time(PROFILES),
-    log:
-        f"{RESULTS}/logs/plot/fig1.log",
     script:
         "../../scripts/plot_profiles.py"
 
@@ -30,11 +17,11 @@ rule plot_fig2:
         PROFILE_FIELDS,
     output:
         **figure(2),
+    log:
+        f"{RESULTS}/logs/plot/fig2.log",
     params:
         field="v",
         reflection_time=reflection_time(PROFILES),
-    log:
-        f"{RESULTS}/logs/plot/fig2.log",
     script:
         "../../scripts/plot_profiles.py"
 
@@ -45,10 +32,10 @@ rule plot_fig3:
         fits=f"{RESULTS}/exponents/alpha_{FIGURE_ALPHA}_fits.csv",
     output:
         **figure(3),
-    params:
-        field="w",
     log:
         f"{RESULTS}/logs/plot/fig3.log",
+    params:
+        field="w",
     script:
         "../../scripts/plot_local_exponents.py"
 
@@ -59,10 +46,10 @@ rule plot_fig4:
         fits=f"{RESULTS}/exponents/alpha_{FIGURE_ALPHA}_fits.csv",
     output:
         **figure(4),
-    params:
-        field="v",
     log:
         f"{RESULTS}/logs/plot/fig4.log",
+    params:
+        field="v",
     script:
         "../../scripts/plot_local_exponents.py"
 
@@ -73,10 +60,10 @@ rule plot_fig5:
         table=f"{RESULTS}/table1.csv",
     output:
         **figure(5),
-    params:
-        beta="beta1",
     log:
         f"{RESULTS}/logs/plot/fig5.log",
+    params:
+        beta="beta1",
     script:
         "../../scripts/plot_exponents.py"
 
@@ -87,10 +74,10 @@ rule plot_fig6:
         table=f"{RESULTS}/table1.csv",
     output:
         **figure(6),
-    params:
-        beta="beta2",
     log:
         f"{RESULTS}/logs/plot/fig6.log",
+    params:
+        beta="beta2",
     script:
         "../../scripts/plot_exponents.py"
 

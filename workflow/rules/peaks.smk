@@ -16,11 +16,11 @@ rule extract_pulses:
         f"{RESULTS}/fields/collapse/alpha_{{alpha}}.npz",
     output:
         f"{RESULTS}/pulses/alpha_{{alpha}}.csv",
+    log:
+        f"{RESULTS}/logs/extract_pulses/alpha_{{alpha}}.log",
     params:
         alpha=lambda w: float(w.alpha),
         depths=COLLAPSE["depths"],
         x_range=COLLAPSE["x_range"],
-    log:
-        f"{RESULTS}/logs/extract_pulses/alpha_{{alpha}}.log",
     script:
         "../../scripts/extract_pulses.py"

@@ -14,9 +14,9 @@ rule make_table:
             caption="../report/table1.rst",
             category="Table I",
         ),
-    params:
-        paper=config["table"]["paper"],
     log:
         f"{RESULTS}/logs/make_table.log",
+    params:
+        paper=config["table"]["paper"],
     script:
         "../../scripts/make_table.py"

@@ -1,0 +1,98 @@
+"""Measurements and theory against exact, hand-made inputs."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from granular_column import analysis, theory
+from granular_column.model import Column
+
+
+def test_peak_interpolation_is_exact_on_a_parabola():
+    z = np.arange(1, 11, dtype=float)
+    rows = np.array([3.0 - 2.0 * (z - 5.3) ** 2, 1.0 - (z - 7.9) ** 2])
+    depth, value = analysis.peaks(rows)
+    np.testing.assert_allclose(depth, [5.3, 7.9], rtol=1e-14)
+    np.testing.assert_allclose(value, [3.0, 1.0], rtol=1e-14)
+
+
+def test_peak_on_the_boundary_is_taken_as_it_is():
+    depth, value = analysis.peaks(np.array([[5.0, 4.0, 1.0, 0.0]]))
+    assert depth[0] == 1 and value[0] == 5.0
+
+
+def power_law_track(beta_w, beta_v, curvature=0.0):
+    t = np.arange(10.0, 1010.0, 10.0)
+    z = t**1.3
+    return pd.DataFrame({
+        "t": t, "z_w": z, "w_max": z ** -(beta_w + curvature * z ** (-1 / 3)),
+        "z_v": z, "v_max": z**-beta_v,
+    })
+
+
+def test_local_exponent_of_a_power_law_is_its_exponent():
+    local = analysis.local_exponents(power_law_track(0.136, 0.219), "v", lag=20)
+    np.testing.assert_allclose(local["exponent"], 0.219, rtol=1e-12)
+    assert len(local) == 98
+
+
+def test_extrapolation_recovers_the_intercept_of_a_straight_line():
+    z = np.linspace(500, 9000, 50)
+    local = pd.DataFrame({"z": z, "exponent": 0.2 - 0.09 * z ** (-1 / 3)})
+    intercept, slope = analysis.extrapolate(local, z_min=1000)
+    assert intercept == pytest.approx(0.2, abs=1e-12)
+    assert slope == pytest.approx(-0.09, abs=1e-10)
+
+
+def test_fit_family_spread_is_zero_for_a_pure_power_law_and_not_otherwise():
+    beta, error, fits = analysis.fit_exponent(power_law_track(0.15, 0.2), "w", [10, 20], [500, 1000])
+    assert beta == pytest.approx(0.15, abs=1e-10) and error < 1e-10 and len(fits) == 4
+    _, error, _ = analysis.fit_exponent(power_law_track(0.15, 0.2, curvature=0.3), "w", [10, 20],
+                                        [500, 1000])
+    assert error > 1e-5
+
+
+def test_lag_must_be_a_multiple_of_the_sampling():
+    with pytest.raises(ValueError, match="lag=15"):
+        analysis.local_exponents(power_law_track(0.1, 0.2), "w", lag=15)
+
+
+def test_too_few_points_for_the_fit_names_z_min():
+    with pytest.raises(ValueError, match="z_min=1000000000"):
+        analysis.extrapolate(pd.DataFrame({"z": [10.0, 20.0], "exponent": [0.1, 0.1]}), z_min=1e9)
+
+
+def test_front_arrival_inverts_front_position():
+    for alpha in (1.5, 2.0, 5.0):
+        assert theory.front_position(theory.front_arrival_time(9000, alpha), alpha) == pytest.approx(9000)
+    # the digest's number: the front reaches N = 1000 at t ~ 237 for alpha = 2
+    assert analysis.reflection_time(Column(2.0, 1000)) == pytest.approx(237.1, abs=0.1)
+
+
+def test_beta2_branches_meet_at_alpha_three_and_switch_there():
+    assert theory.beta2_dispersive(3.0) == pytest.approx(theory.beta1(3.0))
+    assert theory.beta2(2.0) == pytest.approx(5 / 24)
+    assert theory.beta2(5.0) == pytest.approx(0.2)
+    np.testing.assert_allclose(theory.beta2([1.5, 4.0]), [0.25, 0.1875])
+
+
+def test_scalings_of_section_four():
+    assert theory.pulse_length(1000.0, 2.0) == pytest.approx(10.0)
+    assert theory.pulse_length(1000.0, 5.0) == pytest.approx(1000.0**0.4)
+    x, f = theory.rescale_pulse(np.array([990.0, 1000.0]), np.array([1.0, 2.0]), 1000.0, 2.0, "velocity")
+    np.testing.assert_allclose(x, [-1.0, 0.0])
+    np.testing.assert_allclose(f, np.array([1.0, 2.0]) * 1000.0 ** (5 / 24))
+    with pytest.raises(ValueError, match="kind='pressure'"):
+        theory.rescale_pulse(x, f, 1000.0, 2.0, "pressure")
+
+
+def test_table_one_needs_every_alpha_of_the_paper():
+    exponents = pd.DataFrame({"alpha": [2.0], "beta1": [0.1], "beta1_err": [0.0], "beta2": [0.2],
+                              "beta2_err": [0.0], "beta1_theory": [0.1], "beta2_theory": [0.2]})
+    paper = pd.DataFrame({"alpha": [2.0, 3.0], "beta1": [0.136, 0.167], "beta2": [0.219, 0.189]})
+    with pytest.raises(ValueError, match=r"alpha=\[3.0\]"):
+        analysis.table_one(exponents, paper)
+    table = analysis.table_one(exponents, paper.iloc[:1])
+    assert list(table.columns) == analysis.TABLE_COLUMNS
+    markdown = analysis.table_one_markdown(table)
+    assert "| -0.0360 |" in markdown and "| -0.0190 |" in markdown  # deviations from the paper

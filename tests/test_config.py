@@ -1,0 +1,100 @@
+"""The configuration is checked before anything runs; files are written and read safely."""
+
+import copy
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from snakemake.exceptions import WorkflowError
+from snakemake.utils import validate
+
+from granular_column import Column, io, scenes, simulate
+
+ROOT = Path(__file__).resolve().parents[1]
+SCHEMA = str(ROOT / "workflow/schemas/config.schema.yaml")
+
+
+@pytest.fixture
+def config():
+    return yaml.safe_load((ROOT / "config.yaml").read_text())
+
+
+def changed(config, scene, key, value):
+    config = copy.deepcopy(config)
+    config[scene][key] = value
+    return config
+
+
+def test_the_shipped_config_is_valid(config):
+    validate(config, SCHEMA)
+    scenes.check_config(config)
+
+
+@pytest.mark.parametrize(
+    ("scene", "key", "value", "named"),
+    [
+        ("decay", "alpha", [1.0, 2.0], "['decay']['alpha'][0]"),
+        ("profiles", "alpha", 0.5, "['profiles']['alpha']"),
+        ("profiles", "n_grains", 2, "['profiles']['n_grains']"),
+        ("profiles", "times", [-1, 2], "['profiles']['times'][0]"),
+        ("decay", "interval", 0, "['decay']['interval']"),
+        ("decay", "method", "euler", "['decay']['method']"),
+        ("collapse", "dephts", [1000], "'dephts'"),
+    ],
+)
+def test_schema_rejects_bad_values_naming_the_key(config, scene, key, value, named):
+    with pytest.raises(WorkflowError) as error:
+        validate(changed(config, scene, key, value), SCHEMA)
+    assert named in str(error.value)
+
+
+@pytest.mark.parametrize(
+    ("scene", "key", "value", "message"),
+    [
+        ("profiles", "times", [50, 350, 250], r"config\['profiles'\]\['times'\] must be strictly increasing"),
+        ("decay", "stop_depth", 10000, r"\['stop_depth'\]=10000 must be < n_grains=10000"),
+        ("collapse", "depths", [1000, 20000], r"\['depths'\] must all be < n_grains=10000"),
+        ("decay", "figure_alpha", 2.1, r"\['figure_alpha'\]=2.1 is not in"),
+        ("decay", "options", {"tol": 1e-10, "dt": 0.1}, r"has \['dt'\], which method 'chebyshev' does not"),
+        ("profiles", "method", "euler", r"'euler' is unknown; known methods: \["),
+    ],
+)
+def test_check_config_rejects_what_the_schema_cannot_see(config, scene, key, value, message):
+    with pytest.raises(ValueError, match=message):
+        scenes.check_config(changed(config, scene, key, value))
+
+
+def test_scene_times():
+    decay = {"interval": 10, "stop_depth": 9000}
+    times = scenes.scene_times(decay, 2.0)
+    assert times[0] == 10 and np.all(np.diff(times) == 10)
+    t_stop = 4 / 3 * 9000**0.75  # the front z0(t) = (3t/4)^(4/3) passes 9000 at t = 1231.5
+    assert times[-2] < t_stop <= times[-1] == 1240
+    collapse = scenes.scene_times({"depths": [1000, 9000]}, 2.0)
+    np.testing.assert_allclose(collapse, [4 / 3 * 1000**0.75, 4 / 3 * 9000**0.75])
+    assert scenes.alpha_label(2.0) == "2" and scenes.alpha_label(1.75) == "1.75"
+
+
+def test_atomic_write_leaves_nothing_when_the_writer_fails(tmp_path):
+    target = tmp_path / "table.csv"
+    target.write_text("old\n")
+    with pytest.raises(RuntimeError), io.atomic_write(target, "w") as handle:
+        handle.write("half a line")
+        raise RuntimeError("killed")
+    assert target.read_text() == "old\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["table.csv"]
+
+
+def test_damaged_fields_file_names_the_file(tmp_path):
+    path = tmp_path / "alpha_2.npz"
+    io.save_fields(path, simulate(Column(2.0, 50), [1.0, 2.0]), alpha=2.0, n_grains=50)
+    times, w, v, meta = io.load_fields(path)
+    assert w.shape == (2, 50) and meta["alpha"] == 2.0
+    data = path.read_bytes()
+    path.write_bytes(data[: len(data) // 2])  # a truncated file, as a crash mid-copy leaves it
+    with pytest.raises(io.CorruptResultError, match="alpha_2.npz.*rerun"):
+        io.load_fields(path)
+    path.write_bytes(b"not a zip file")
+    with pytest.raises(io.CorruptResultError, match="alpha_2.npz"):
+        io.load_fields(path)
