@@ -19,6 +19,7 @@ include: "workflow/rules/peaks.smk"
 include: "workflow/rules/exponents.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/table.smk"
+include: "workflow/rules/studies.smk"
 
 
 report: "workflow/report/workflow.rst"
@@ -37,7 +38,15 @@ PAPER = [
     f"{RESULTS}/exponents.csv",
 ]
 # Studies beyond the paper add their targets here.
-STUDIES = []
+STUDIES = [
+    *expand(
+        f"{RESULTS}/figures/{{name}}.{{ext}}",
+        name=["work_precision", "stability"],
+        ext=["png", "pdf"],
+    ),
+    f"{RESULTS}/work_precision.csv",
+    f"{RESULTS}/stability.csv",
+]
 
 
 rule all:

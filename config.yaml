@@ -1,6 +1,14 @@
 # Configuration of the paper pipeline. Every block is one scene: it models only the
 # grains, the times and the accuracy that its figures need. Validated against
 # workflow/schemas/config.schema.yaml and granular_column.scenes.check_config.
+#
+# The method of every scene is chebyshev, from the work-precision chart
+# (results/figures/work_precision.png, README "Which method for which job"): at Table I's
+# three digits rkn4 at 0.95 x stable_dt is about 2x faster at ONE alpha, but a scene has one
+# `options` for all its alphas, so a fixed step must fit the stiffest (alpha = 5), and then
+# rkn4 is slower than chebyshev over the scene (decay: 3.4 s against 3.2 s). chebyshev is the
+# fastest method with one setting for every alpha, exact to its tol, with no step to choose;
+# its cost hardly depends on tol, so the default 1e-12 costs nothing.
 
 # Where every output goes (CI writes a second run elsewhere and compares).
 results_dir: results
@@ -12,7 +20,7 @@ profiles:
   alpha: 2.0
   n_grains: 1000
   times: [50, 150, 250, 350]
-  method: chebyshev  # exact; four snapshots cost well under a second
+  method: chebyshev  # exact; the four snapshots cost 4 ms
   options: {}  # the defaults: tol = 1e-12 per output interval
 
 # Figs 3-6 and Table I: N = 10^4, the peaks every `interval` until the front reaches
@@ -48,3 +56,60 @@ table:
     - {alpha: 3.0, beta1: 0.167, beta2: 0.189}
     - {alpha: 4.0, beta1: 0.187, beta2: 0.194}
     - {alpha: 5.0, beta1: 0.200, beta2: 0.202}
+
+# Studies beyond the paper: part of `snakemake all`, not of `snakemake paper`. Their
+# outputs hold wall times, so they differ from run to run. See docs/methods.md.
+studies:
+  # Speed against accuracy on the decay scene's task (its n_grains, times and fit above),
+  # at each alpha. Each method is swept over its accuracy setting; the error is measured
+  # against `reference`. Costs about 2.5 minutes on 2 cores.
+  work_precision:
+    alpha: [2.0, 5.0]
+    reference: {method: chebyshev, options: {tol: 1.0e-13}}
+    beta_target: 5.0e-4  # Table I's three digits: |error of beta| below half the last digit
+    sweep:
+      repeats: 3  # wall time: the minimum of 3 runs after a JIT warm-up...
+      single_run_above_s: 5.0  # ...or of one run, if it takes longer than this
+      probe: 1.05  # a fixed-step method first runs at probe * stable_dt (expected to fail),
+      start: 0.95  # then at start * stable_dt and smaller steps,
+      ratio: 0.5  # each `ratio` times the last,
+      target_error: 1.0e-8  # until the field error is below this,
+      max_run_s: 2.0  # or the next run would take longer than this,
+      sweep_budget_s: 25.0  # or the sweep has taken this long in all.
+    methods:
+      - {method: verlet}
+      - {method: rkn4}
+      - {method: rk4}
+      - {method: gear5, options: {corrector: "3/16"}}
+      - {method: gear5, options: {corrector: "3/20"}}
+      - {method: chebyshev, setting: tol, values: [1.0e-2, 1.0e-4, 1.0e-6, 1.0e-8, 1.0e-10, 1.0e-12]}
+      # with its default omega_cut = 6 the modal method keeps every mode the kick excites
+      # whatever tol is, so its first point is already at its accuracy floor (~1e-10)
+      - {method: modal, setting: tol, values: [1.0e-2, 1.0e-6, 1.0e-10]}
+      - {method: dop853, setting: rtol, values: [1.0e-3, 1.0e-6, 1.0e-9], linked: {atol: 1.0e-3}}
+  # The largest stable dt of each explicit method, by bisection on actual runs: from a random
+  # state filtered towards the fast modes (the paper's kick leaves them at rest), a run is
+  # stable if its energy stays below `energy_growth` times the initial energy for `periods`
+  # periods of omega_max. About a minute on 2 cores.
+  stability:
+    alpha: [1.5, 3.0, 5.0]
+    n_grains: [100, 1000, 10000, 100000]
+    test:
+      periods: 200
+      energy_growth: 10.0
+      checks: 20  # energy checks per run
+      rel_tol: 0.005  # bisection stops when the bracket is this narrow (relative)
+      seed: 0
+      power: 4  # the state is (A / omega_max^2)^power times a Gaussian random vector
+    # The same test for runs of different lengths, on one column: weak instabilities show
+    # only in long runs. The decay scene's runs last 4000-5000 periods of omega_max.
+    run_length:
+      alpha: 5.0
+      n_grains: 1000
+      periods: [10, 30, 100, 300, 1000, 3000, 10000, 30000]
+    methods:
+      - {method: verlet}
+      - {method: rkn4}
+      - {method: rk4}
+      - {method: gear5, options: {corrector: "3/16"}}
+      - {method: gear5, options: {corrector: "3/20"}}

@@ -11,5 +11,11 @@ write_csv(table, snakemake.output.csv)
 write_text(table_one_markdown(table), snakemake.output.md)
 write_text(table.to_html(index=False, float_format="%.4f") + "\n", snakemake.output.html)
 for row in table.itertuples():
-    log.info("alpha=%g beta1=%.4f (paper %.3f) beta2=%.4f (paper %.3f)",
-             row.alpha, row.beta1, row.beta1_paper, row.beta2, row.beta2_paper)
+    log.info(
+        "alpha=%g beta1=%.4f (paper %.3f) beta2=%.4f (paper %.3f)",
+        row.alpha,
+        row.beta1,
+        row.beta1_paper,
+        row.beta2,
+        row.beta2_paper,
+    )

@@ -14,8 +14,10 @@ if beta == "beta1":
     branches = [(r"$(\alpha-1)/4\alpha$", (1, 6), theory.beta1)]
     label = r"$\beta_1$"
 else:
-    branches = [(r"$(\alpha+3)/12\alpha$, $\alpha<3$", (1, 3), theory.beta2_dispersive),
-                (r"$(\alpha-1)/4\alpha$, $\alpha>3$", (3, 6), theory.beta1)]
+    branches = [
+        (r"$(\alpha+3)/12\alpha$, $\alpha<3$", (1, 3), theory.beta2_dispersive),
+        (r"$(\alpha-1)/4\alpha$, $\alpha>3$", (3, 6), theory.beta1),
+    ]
     label = r"$\beta_2$"
 log.info("%d alphas", len(exponents))
 plotting.save(plotting.exponent_against_alpha(exponents, beta, label, branches), snakemake.output.png)

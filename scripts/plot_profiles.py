@@ -12,9 +12,15 @@ field = {"w": w, "v": v}[p.field]
 reflected = [t for t in times if t > p.reflection_time]
 note = None
 if reflected:
-    note = (f"The front reaches the bottom (n = {meta['n_grains']}) at t ≈ {p.reflection_time:g}: "
-            f"the profiles at t = {', '.join(f'{t:g}' for t in reflected)} include the reflected wave.")
+    note = (
+        f"The front reaches the bottom (n = {meta['n_grains']}) at t ≈ {p.reflection_time:g}: "
+        f"the profiles at t = {', '.join(f'{t:g}' for t in reflected)} include the reflected wave."
+    )
     log.warning(note)
-fig = plotting.profiles(np.arange(1, field.shape[1] + 1), dict(zip(times, field, strict=True)),
-                        {"w": "displacement $w_n$", "v": "velocity $w_n'$"}[p.field], note)
+fig = plotting.profiles(
+    np.arange(1, field.shape[1] + 1),
+    dict(zip(times, field, strict=True)),
+    {"w": "displacement $w_n$", "v": "velocity $w_n'$"}[p.field],
+    note,
+)
 plotting.save(fig, snakemake.output.png)

@@ -24,10 +24,15 @@ def test_peak_on_the_boundary_is_taken_as_it_is():
 def power_law_track(beta_w, beta_v, curvature=0.0):
     t = np.arange(10.0, 1010.0, 10.0)
     z = t**1.3
-    return pd.DataFrame({
-        "t": t, "z_w": z, "w_max": z ** -(beta_w + curvature * z ** (-1 / 3)),
-        "z_v": z, "v_max": z**-beta_v,
-    })
+    return pd.DataFrame(
+        {
+            "t": t,
+            "z_w": z,
+            "w_max": z ** -(beta_w + curvature * z ** (-1 / 3)),
+            "z_v": z,
+            "v_max": z**-beta_v,
+        }
+    )
 
 
 def test_local_exponent_of_a_power_law_is_its_exponent():
@@ -47,8 +52,7 @@ def test_extrapolation_recovers_the_intercept_of_a_straight_line():
 def test_fit_family_spread_is_zero_for_a_pure_power_law_and_not_otherwise():
     beta, error, fits = analysis.fit_exponent(power_law_track(0.15, 0.2), "w", [10, 20], [500, 1000])
     assert beta == pytest.approx(0.15, abs=1e-10) and error < 1e-10 and len(fits) == 4
-    _, error, _ = analysis.fit_exponent(power_law_track(0.15, 0.2, curvature=0.3), "w", [10, 20],
-                                        [500, 1000])
+    _, error, _ = analysis.fit_exponent(power_law_track(0.15, 0.2, curvature=0.3), "w", [10, 20], [500, 1000])
     assert error > 1e-5
 
 
@@ -87,8 +91,17 @@ def test_scalings_of_section_four():
 
 
 def test_table_one_needs_every_alpha_of_the_paper():
-    exponents = pd.DataFrame({"alpha": [2.0], "beta1": [0.1], "beta1_err": [0.0], "beta2": [0.2],
-                              "beta2_err": [0.0], "beta1_theory": [0.1], "beta2_theory": [0.2]})
+    exponents = pd.DataFrame(
+        {
+            "alpha": [2.0],
+            "beta1": [0.1],
+            "beta1_err": [0.0],
+            "beta2": [0.2],
+            "beta2_err": [0.0],
+            "beta1_theory": [0.1],
+            "beta2_theory": [0.2],
+        }
+    )
     paper = pd.DataFrame({"alpha": [2.0, 3.0], "beta1": [0.136, 0.167], "beta2": [0.219, 0.189]})
     with pytest.raises(ValueError, match=r"alpha=\[3.0\]"):
         analysis.table_one(exponents, paper)

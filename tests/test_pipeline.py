@@ -28,7 +28,9 @@ TIMING_OUTPUTS = ("work_precision.csv", "figures/work_precision.png")
 def snakemake(*args, check=True, **kwargs):
     run = subprocess.run([*SNAKEMAKE, *args], cwd=ROOT, capture_output=True, text=True, **kwargs)
     if check and run.returncode != 0:
-        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{run.stdout[-3000:]}\n{run.stderr[-3000:]}")
+        raise AssertionError(
+            f"snakemake {' '.join(args)} failed:\n{run.stdout[-3000:]}\n{run.stderr[-3000:]}"
+        )
     return run
 
 
@@ -47,8 +49,12 @@ def paper_run(tmp_path_factory):
 
 
 def test_pipeline_reproduces_the_committed_baselines(paper_run):
-    differences = compare_dirs(ROOT / "results", paper_run, diff_dir=paper_run.parent / "diff",
-                               ignore=TIMING_OUTPUTS + ("stability.csv", "figures/stability.png"))
+    differences = compare_dirs(
+        ROOT / "results",
+        paper_run,
+        diff_dir=paper_run.parent / "diff",
+        ignore=TIMING_OUTPUTS + ("stability.csv", "figures/stability.png"),
+    )
     assert differences == [], "\n".join(map(str, differences))
 
 
@@ -97,8 +103,16 @@ def override(tmp_path, results, **scenes):
 def test_adding_an_alpha_reruns_only_its_chain_and_the_aggregates(paper_run, tmp_path):
     alphas = yaml.safe_load((ROOT / "config.yaml").read_text())["decay"]["alpha"]
     counts = dry_run_counts("paper", *override(tmp_path, paper_run, decay={"alpha": [*alphas, 2.6]}))
-    assert counts == {"simulate": 1, "extract_peaks": 1, "fit_exponents": 1, "collect_exponents": 1,
-                      "make_table": 1, "plot_fig5": 1, "plot_fig6": 1, "paper": 1}
+    assert counts == {
+        "simulate": 1,
+        "extract_peaks": 1,
+        "fit_exponents": 1,
+        "collect_exponents": 1,
+        "make_table": 1,
+        "plot_fig5": 1,
+        "plot_fig6": 1,
+        "paper": 1,
+    }
 
 
 def test_changing_the_profiles_column_reruns_only_figs_1_and_2(paper_run, tmp_path):
@@ -107,8 +121,9 @@ def test_changing_the_profiles_column_reruns_only_figs_1_and_2(paper_run, tmp_pa
 
 
 def test_bad_config_stops_before_anything_runs(tmp_path):
-    run = snakemake("-n", "paper", *override(tmp_path, tmp_path / "r", decay={"stop_depth": 20000}),
-                    check=False)
+    run = snakemake(
+        "-n", "paper", *override(tmp_path, tmp_path / "r", decay={"stop_depth": 20000}), check=False
+    )
     assert run.returncode != 0
     assert "['stop_depth']=20000 must be < n_grains=10000" in run.stdout + run.stderr
 
@@ -118,8 +133,13 @@ def test_killed_simulation_is_redone_not_trusted(tmp_path):
     target = results / "fields/decay/alpha_1.5.npz"
     # a slow method, so that the job is surely still running when it is killed
     slow = override(tmp_path, results, decay={"method": "dop853", "options": {"rtol": 1e-11, "atol": 1e-14}})
-    job = subprocess.Popen([*SNAKEMAKE, str(target), *slow], cwd=ROOT, start_new_session=True,
-                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    job = subprocess.Popen(
+        [*SNAKEMAKE, str(target), *slow],
+        cwd=ROOT,
+        start_new_session=True,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     log = results / "logs/simulate/decay/alpha_1.5.log"
     deadline = time.monotonic() + 120
     while not (log.exists() and "progress" in log.read_text()):

@@ -97,13 +97,33 @@ def rescaled_pulses(times, w, v, alpha, depths, x_range):
         x, displacement = theory.rescale_pulse(z, w_t, z0, alpha, "displacement")
         _, velocity = theory.rescale_pulse(z, v_t, z0, alpha, "velocity")
         keep = (x >= x_range[0]) & (x <= x_range[1])
-        rows.append(pd.DataFrame({"alpha": alpha, "depth": depth, "t": t, "z": z[keep], "x": x[keep],
-                                  "displacement": displacement[keep], "velocity": velocity[keep]}))
+        rows.append(
+            pd.DataFrame(
+                {
+                    "alpha": alpha,
+                    "depth": depth,
+                    "t": t,
+                    "z": z[keep],
+                    "x": x[keep],
+                    "displacement": displacement[keep],
+                    "velocity": velocity[keep],
+                }
+            )
+        )
     return pd.concat(rows, ignore_index=True)
 
 
-TABLE_COLUMNS = ["alpha", "beta1", "beta1_err", "beta2", "beta2_err",
-                 "beta1_paper", "beta2_paper", "beta1_theory", "beta2_theory"]
+TABLE_COLUMNS = [
+    "alpha",
+    "beta1",
+    "beta1_err",
+    "beta2",
+    "beta2_err",
+    "beta1_paper",
+    "beta2_paper",
+    "beta1_theory",
+    "beta2_theory",
+]
 
 
 def table_one(exponents, paper):
@@ -131,6 +151,9 @@ def table_one_markdown(table):
         )
     worst1 = (table["beta1"] - table["beta1_paper"]).abs().max()
     worst2 = (table["beta2"] - table["beta2_paper"]).abs().max()
-    lines += ["", f"Largest deviation from the paper: |Δβ1| = {worst1:.4f}, |Δβ2| = {worst2:.4f}.",
-              "The ± is the spread over the fit choices (lag, lower depth) of config.yaml."]
+    lines += [
+        "",
+        f"Largest deviation from the paper: |Δβ1| = {worst1:.4f}, |Δβ2| = {worst2:.4f}.",
+        "The ± is the spread over the fit choices (lag, lower depth) of config.yaml.",
+    ]
     return "\n".join(lines) + "\n"

@@ -219,8 +219,13 @@ def main(argv: list[str] | None = None) -> int:
     )
     ap.add_argument("--rtol", type=float, default=RTOL, help=f"csv relative tolerance (default {RTOL:g})")
     ap.add_argument("--atol", type=float, default=ATOL, help=f"csv absolute tolerance (default {ATOL:g})")
-    ap.add_argument("--ignore", action="append", default=[], metavar="GLOB",
-                    help="skip files whose relative path matches GLOB (repeatable)")
+    ap.add_argument(
+        "--ignore",
+        action="append",
+        default=[],
+        metavar="GLOB",
+        help="skip files whose relative path matches GLOB (repeatable)",
+    )
     args = ap.parse_args(argv)
     for d in (args.old, args.new):
         if not d.is_dir():

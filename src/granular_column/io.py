@@ -57,8 +57,14 @@ def save_fields(path, result, **meta):
         **meta,
     }
     with atomic_write(path) as handle:
-        np.savez(handle, times=result.times, w=result.w, v=result.v, active=result.active,
-                 meta=np.array(json.dumps(record, sort_keys=True)))
+        np.savez(
+            handle,
+            times=result.times,
+            w=result.w,
+            v=result.v,
+            active=result.active,
+            meta=np.array(json.dumps(record, sort_keys=True)),
+        )
 
 
 def load_fields(path):
@@ -80,7 +86,9 @@ def load_fields(path):
     except FileNotFoundError:
         raise
     except Exception as error:  # zipfile, zlib, ValueError, JSON errors: all mean damage
-        raise CorruptResultError(f"{path}: cannot be read ({type(error).__name__}: {error}); {hint}") from None
+        raise CorruptResultError(
+            f"{path}: cannot be read ({type(error).__name__}: {error}); {hint}"
+        ) from None
     if w.shape != v.shape or w.shape[0] != times.shape[0] or not np.all(np.isfinite(w)):
         raise CorruptResultError(f"{path}: inconsistent or non-finite fields {w.shape}; {hint}")
     return times, w, v, meta

@@ -21,10 +21,11 @@ class Column:
     n_grains: int
 
     def __post_init__(self):
-        if not np.isfinite(self.alpha) or self.alpha <= 1:
+        if not (_is_real(self.alpha) and np.isfinite(self.alpha) and self.alpha > 1):
             raise ValueError(f"alpha must be a finite number > 1, got alpha={self.alpha!r}")
-        if int(self.n_grains) != self.n_grains or self.n_grains < 2:
+        if not (_is_real(self.n_grains) and float(self.n_grains).is_integer() and self.n_grains >= 2):
             raise ValueError(f"n_grains must be an integer >= 2, got n_grains={self.n_grains!r}")
+        object.__setattr__(self, "alpha", float(self.alpha))
         object.__setattr__(self, "n_grains", int(self.n_grains))
 
     @property
@@ -87,3 +88,7 @@ class Column:
         """
         p = 1 - self.gamma / 2
         return (np.maximum(z, 1.0) ** p + p * t) ** (1 / p)
+
+
+def _is_real(x) -> bool:
+    return isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, bool)

@@ -46,9 +46,7 @@ def check_config(config: dict):
                 raise ValueError(f"{where}[{key!r}] must be strictly increasing, got {scene[key]}")
         for key in ("stop_depth",):
             if key in scene and scene[key] >= scene["n_grains"]:
-                raise ValueError(
-                    f"{where}[{key!r}]={scene[key]} must be < n_grains={scene['n_grains']}"
-                )
+                raise ValueError(f"{where}[{key!r}]={scene[key]} must be < n_grains={scene['n_grains']}")
         if "depths" in scene and max(scene["depths"]) >= scene["n_grains"]:
             raise ValueError(
                 f"{where}['depths'] must all be < n_grains={scene['n_grains']}, got {max(scene['depths'])}"

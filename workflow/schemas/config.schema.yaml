@@ -22,6 +22,21 @@ definitions:
     type: object
     default: {}
     description: options of the method (see granular_column.METHODS)
+  study_method:
+    type: object
+    additionalProperties: false
+    required: [method]
+    description: >-
+      one method of a study: its fixed options, and for a method without a time step the
+      option swept (setting) over values; linked options are set to factor * value
+    properties:
+      method: {$ref: "#/definitions/method"}
+      options: {$ref: "#/definitions/options"}
+      setting: {type: string}
+      values: {$ref: "#/definitions/positive_numbers"}
+      linked:
+        type: object
+        additionalProperties: {type: number}
   positive_numbers:
     type: array
     minItems: 1
@@ -87,4 +102,72 @@ properties:
             alpha: {$ref: "#/definitions/alpha"}
             beta1: {type: number}
             beta2: {type: number}
-required: [profiles, decay, collapse, table]
+  studies:
+    type: object
+    additionalProperties: false
+    description: studies beyond the paper (snakemake all); see docs/methods.md
+    required: [work_precision, stability]
+    properties:
+      work_precision:
+        type: object
+        additionalProperties: false
+        required: [alpha, reference, beta_target, sweep, methods]
+        properties:
+          alpha: {$ref: "#/definitions/alphas"}
+          reference:
+            type: object
+            additionalProperties: false
+            required: [method]
+            properties:
+              method: {type: string, enum: [chebyshev, modal]}
+              options: {$ref: "#/definitions/options"}
+          beta_target: {type: number, exclusiveMinimum: 0}
+          sweep:
+            type: object
+            additionalProperties: false
+            properties:
+              repeats: {type: integer, minimum: 1}
+              single_run_above_s: {type: number, minimum: 0}
+              probe: {type: number, minimum: 0, description: "0: no run above the bound"}
+              start: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+              ratio: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+              target_error: {type: number, exclusiveMinimum: 0}
+              max_run_s: {type: number, exclusiveMinimum: 0}
+              sweep_budget_s: {type: number, exclusiveMinimum: 0}
+          methods:
+            type: array
+            minItems: 1
+            items: {$ref: "#/definitions/study_method"}
+      stability:
+        type: object
+        additionalProperties: false
+        required: [alpha, n_grains, test, run_length, methods]
+        properties:
+          alpha: {$ref: "#/definitions/alphas"}
+          n_grains:
+            type: array
+            minItems: 1
+            items: {$ref: "#/definitions/n_grains"}
+          test:
+            type: object
+            additionalProperties: false
+            properties:
+              periods: {type: number, exclusiveMinimum: 0}
+              energy_growth: {type: number, exclusiveMinimum: 1}
+              checks: {type: integer, minimum: 1}
+              rel_tol: {type: number, exclusiveMinimum: 0}
+              seed: {type: integer, minimum: 0}
+              power: {type: integer, minimum: 0}
+          run_length:
+            type: object
+            additionalProperties: false
+            required: [alpha, n_grains, periods]
+            properties:
+              alpha: {$ref: "#/definitions/alpha"}
+              n_grains: {$ref: "#/definitions/n_grains"}
+              periods: {$ref: "#/definitions/positive_numbers"}
+          methods:
+            type: array
+            minItems: 1
+            items: {$ref: "#/definitions/study_method"}
+required: [profiles, decay, collapse, table, studies]

@@ -95,7 +95,9 @@ class Solver:
         self._rest = self.options["window_tol"] * scale
         self._energy0 = float(self.column.energy(w0, v0))
         windowed = self.options["window"]
-        m = self._initial_window(w0, v0, times) if windowed else n
+        # a margin below the moving grains: a state may hold more than (w, v) (Gear's higher
+        # derivatives of the kick reach two grains further down)
+        m = min(n, self._edge(w0, v0) + self.guard) if windowed else n
         state = self.start(w0[:m], v0[:m])
         w_out = np.zeros((len(times), n))
         v_out = np.zeros((len(times), n))
@@ -116,9 +118,6 @@ class Solver:
 
     def progress(self, t, t_end):
         """Called after every output; replaced by :func:`simulate`'s ``progress`` callback."""
-
-    def _initial_window(self, w0, v0, times):
-        return len(w0)
 
     def _edge(self, w, v):
         """Number of leading grains that hold every value above the rest level."""
@@ -144,17 +143,19 @@ class Solver:
         """Explicit methods: fail loudly on non-finite fields or energy growth."""
         if not self.explicit:
             return
-        energy = float(self.column.energy(w, v))
+        with np.errstate(over="ignore", invalid="ignore"):
+            energy = float(self.column.energy(w, v))
         bound = (1 + self.options["max_energy_growth"]) * self._energy0
         if not np.isfinite(energy) or energy > bound:
             dt = self.options["dt"]
             omega = self.column.omega_max
+            interval = self.stability_interval(**self.options)
             raise UnstableIntegrationError(
                 f"method {self.name!r} is unstable at t={t:g}: energy {energy:.3g} exceeds "
                 f"{bound:.3g} (initial energy times 1 + max_energy_growth="
                 f"{self.options['max_energy_growth']}); dt={dt:g}, omega_max={omega:.6g}, "
-                f"omega_max*dt={omega * dt:.4g}, stability bound omega_max*dt < "
-                f"{self.stability_interval(**self.options):.4g} (dt < {self.stability_interval(**self.options) / omega:.4g})"
+                f"omega_max*dt={omega * dt:.4g}, stability bound omega_max*dt < {interval:.4g} "
+                f"(dt < {interval / omega:.4g})"
             )
 
 
@@ -227,9 +228,21 @@ def simulate(column: Column, times, method: str = "chebyshev", w0=None, v0=None,
 
 
 def stable_dt(column: Column, method: str, **options) -> float:
-    """Largest stable time step of an explicit method: its stability interval / omega_max."""
+    """Largest stable time step of an explicit method: its stability interval over the
+    column's highest mode frequency, ``column.omega_max``.
+
+    The interval is the largest omega*dt at which the method's one-step matrix for a single
+    oscillator has spectral radius at most 1 + ``steppers.STEP_GROWTH``; the module docstring
+    of :mod:`granular_column.solvers.steppers` gives each method's value and where it comes
+    from. ``options`` are the method's own (e.g. the Gear corrector) and are checked as by
+    :func:`simulate`. A windowed run computes fewer grains early on, whose highest frequency
+    is lower, so this bound is safe for it too.
+    """
     cls = get_method(method)
     if not cls.explicit:
-        raise ValueError(f"method={method!r} has no time step; explicit methods: "
-                         f"{sorted(k for k, c in METHODS.items() if c.explicit)}")
-    return cls.stability_interval(**{**cls.defaults, **options}) / column.omega_max
+        raise ValueError(
+            f"method={method!r} has no time step; explicit methods: "
+            f"{sorted(k for k, c in METHODS.items() if c.explicit)}"
+        )
+    solver = cls(column, **options)
+    return cls.stability_interval(**solver.options) / column.omega_max

@@ -18,9 +18,7 @@ def _check_tol(tol):
     if not (np.isfinite(tol) and tol > 0):
         raise ValueError(f"tol must be a finite number > 0, got tol={tol!r}")
     if tol < _TOL_FLOOR:
-        raise ValueError(
-            f"tol={tol!r} is below what double precision can deliver; use tol >= {_TOL_FLOOR:g}"
-        )
+        raise ValueError(f"tol={tol!r} is below what double precision can deliver; use tol >= {_TOL_FLOOR:g}")
 
 
 def gershgorin_bound(diag, off):
@@ -97,10 +95,18 @@ class Modal(Solver):
     """
 
     name = "modal"
-    defaults: ClassVar[dict] = {"tol": 1e-12, "omega_cut": 6.0}
+    defaults: ClassVar[dict] = {"tol": 1e-10, "omega_cut": 6.0}
+    # The eigenvectors (stemr) carry errors of ~1e-10 at N = 10^4 (measured against
+    # chebyshev in the work-precision study); a smaller tol would be silently missed.
+    tol_floor: ClassVar[float] = 1e-10
 
     def check_options(self):
         _check_tol(self.options["tol"])
+        if self.options["tol"] < self.tol_floor:
+            raise ValueError(
+                f"tol={self.options['tol']!r} is below what modal delivers (about {self.tol_floor:g}: "
+                "the accuracy of its eigenvectors); use tol >= 1e-10, or chebyshev for more digits"
+            )
         if not self.options["omega_cut"] > 0:
             raise ValueError(f"omega_cut must be > 0, got omega_cut={self.options['omega_cut']!r}")
         self.work.update(modes=0, eigensolves=0)
@@ -135,8 +141,7 @@ class Modal(Solver):
             )
             self.work["eigensolves"] += 1
             missed = [
-                np.linalg.norm(x - modes @ (modes.T @ x)) / max(np.linalg.norm(x), 1e-300)
-                for x in (w0, v0)
+                np.linalg.norm(x - modes @ (modes.T @ x)) / max(np.linalg.norm(x), 1e-300) for x in (w0, v0)
             ]
             if max(missed) <= tol or lam_cut >= lam_max:
                 break

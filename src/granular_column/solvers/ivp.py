@@ -25,15 +25,22 @@ class DOP853(Solver):
     def advance(self, state, span):
         w, v = state
         m = len(w)
-        diag, off = self.blocks(m)
+        k = self.column.springs[:m]
         force = np.empty(m)
 
         def rhs(_t, y):
-            kernels.accel(y[:m], diag, off, force)
+            kernels.force(y[:m], k, force)
             return np.concatenate([y[m:], force])
 
-        sol = solve_ivp(rhs, (0.0, span), np.concatenate([w, v]), method="DOP853",
-                        rtol=self.options["rtol"], atol=self.options["atol"], t_eval=[span])
+        sol = solve_ivp(
+            rhs,
+            (0.0, span),
+            np.concatenate([w, v]),
+            method="DOP853",
+            rtol=self.options["rtol"],
+            atol=self.options["atol"],
+            t_eval=[span],
+        )
         if not sol.success:
             raise RuntimeError(f"dop853 failed: {sol.message}")
         self.work["rhs_evaluations"] += sol.nfev

@@ -1,8 +1,30 @@
 """Fixed-step explicit methods: velocity Verlet, a 4th-order symplectic splitting, RK4, Gear.
 
-Each method's stability interval (the largest omega*dt that stays bounded) follows from
-its one-step matrix on a single oscillator of unit frequency, ``step_matrix(h)``,
-h = omega*dt: the first h at which that matrix's spectral radius exceeds one.
+Stability. Every method, applied to one oscillator x'' = -x with step h = omega*dt, is a
+linear map of its state, ``step_matrix(h)`` (tests check it against the kernels). A mode of
+the column of frequency omega is stable when that matrix's spectral radius rho(omega*dt)
+is at most one. The stability interval is the first h at which rho exceeds 1 + STEP_GROWTH,
+found on a grid of spacing 1e-3 (up to 2 per force evaluation, the most any such method
+reaches, plus one) and refined by root finding; stable_dt is that h over omega_max.
+
+STEP_GROWTH is there for the Gear methods, which have no sharp bound: their principal root
+grows slowly, by C h^8 per step with corrector 3/20 at every h (weakly unstable at every dt),
+and past h ~ 0.31 with 3/16. At the bound a mode at omega_max grows by at most a factor e in
+10^6 steps; runs here take ~10^5 steps and seed that mode with roundoff only (1e-16), so it
+stays invisible. For the other methods rho rises steeply past one and the tolerance hardly
+moves the bound: by 1.4e-7 relative for rk4, by less than 1e-12 for verlet and rkn4, where
+rho grows like sqrt(h - h_c). The values (``stability_interval``):
+
+- verlet: 2 (analytic: trace 2 - h^2 of the step matrix reaches -2);
+- rk4: 2*sqrt(2) = 2.8284 (analytic: |1 - h^2/2 + h^4/24 + i(h - h^3/6)| = 1);
+- rkn4: 3.1635, measured. The trace of the step matrix dips to -2 - 5.7e-6 near h = 3.166:
+  an unstable band h = 3.1635 .. 3.1685 (rho up to 1.0024 per step); past it the method is
+  stable again up to h = 5.027. In a long column some mode falls into the band, so 3.1635
+  is the bound;
+- gear5, corrector 3/16: 0.3274, measured (the principal root crosses one at 0.3130);
+- gear5, corrector 3/20: 0.2483, measured (C h^8 reaches STEP_GROWTH).
+  With either corrector a parasitic root leaves the unit circle through -1 at h = 0.799
+  (3/16) or 0.840 (3/20); from there on the growth is violent.
 """
 
 from functools import cache
@@ -14,6 +36,9 @@ from scipy.optimize import brentq
 from granular_column.solvers import kernels
 from granular_column.solvers.base import Solver, _pad, register
 
+# Largest growth of a mode's amplitude per step that still counts as stable (see above).
+STEP_GROWTH = 1e-6
+
 # Blanes & Moan, J. Comput. Appl. Math. 142, 313 (2002), Table 3, SRKN_6^b (order 4):
 # kick b1, drift a1, kick b2, drift a2, kick b3, drift a3, kick b4, then the mirror image.
 _A1, _A2 = 0.245298957184271, 0.604872665711080
@@ -22,6 +47,8 @@ _A3 = 0.5 - (_A1 + _A2)
 _B4 = 1 - 2 * (_B1 + _B2 + _B3)
 SRKN6B_KICKS = np.array([_B1, _B2, _B3, _B4, _B3, _B2, _B1])
 SRKN6B_DRIFTS = np.array([_A1, _A2, _A3, _A3, _A2, _A1])
+VERLET_KICKS = np.array([0.5, 0.5])
+VERLET_DRIFTS = np.array([1.0])
 
 # Gear corrector for second-order equations (Gear 1966; Allen & Tildesley, Computer
 # Simulation of Liquids, app. E): c0 = 3/20 for position-only forces, 3/16 otherwise.
@@ -36,8 +63,9 @@ class Stepper(Solver):
 
     explicit: ClassVar[bool] = True
     matvecs_per_step: ClassVar[int] = 1
-    order: ClassVar[int]
+    order: ClassVar[int]  # global order of accuracy
     defaults: ClassVar[dict] = {"dt": 0.01, "max_energy_growth": 0.05}
+    shape_options: ClassVar[tuple] = ()  # options that change the step matrix
 
     def check_options(self):
         dt = self.options["dt"]
@@ -48,58 +76,71 @@ class Stepper(Solver):
             raise ValueError(f"max_energy_growth must be > 0, got max_energy_growth={growth!r}")
         self.work.update(steps=0, grain_steps=0)
 
+    def springs(self, m):
+        """Springs of the top ``m`` grains, the last one standing for the wall below grain m."""
+        return self.column.springs[:m]
+
     def advance(self, state, span):
         n_steps = int(np.ceil(span / self.options["dt"] * (1 - 1e-12)))
         dt = span / n_steps
         m = self.fields(state)[0].shape[-1]
-        diag, off = self.blocks(m)
-        state = self.step(state, diag, off, dt, n_steps)
+        state, matvecs = self.step(state, self.springs(m), dt, n_steps)
         self.work["steps"] += n_steps
         self.work["grain_steps"] += m * n_steps
-        self.count(m, n_steps * self.matvecs_per_step)
+        self.count(m, matvecs)
         return state
+
+    def step(self, state, k, dt, n_steps):
+        """Advance ``state`` by ``n_steps`` of ``dt``; return it and the forces it took."""
+        raise NotImplementedError
 
     @classmethod
     def stability_interval(cls, **options) -> float:
-        return _stability_interval(cls, tuple(sorted((k, v) for k, v in options.items() if k in cls.shape_options)))
-
-    shape_options: ClassVar[tuple] = ()
+        """Largest omega*dt that is stable for every mode (see the module docstring)."""
+        shape = tuple((k, options[k]) for k in cls.shape_options if k in options)
+        return _stability_interval(cls, shape)
 
     @classmethod
-    def spectral_radius(cls, h, **options):
+    def spectral_radius(cls, h, **options) -> float:
         return float(np.max(np.abs(np.linalg.eigvals(cls.step_matrix(h, **options)))))
 
 
 @cache
-def _stability_interval(cls, options, growth=1e-12):
-    """First h = omega*dt where the one-step spectral radius exceeds 1 + growth."""
+def _stability_interval(cls, options, spacing=1e-3):
+    """First h = omega*dt where the one-step spectral radius exceeds 1 + STEP_GROWTH."""
     options = dict(options)
-    grid = np.linspace(1e-3, 4.0, 4000)
-    unstable = [h for h in grid if cls.spectral_radius(h, **options) > 1 + growth]
-    if not unstable:
-        return float(grid[-1])
-    hi = unstable[0]
-    lo = grid[max(0, np.searchsorted(grid, hi) - 1)]
-    return brentq(lambda h: cls.spectral_radius(h, **options) - 1 - growth, lo, hi, xtol=1e-12)
+
+    def excess(h):
+        return cls.spectral_radius(h, **options) - 1 - STEP_GROWTH
+
+    n_grid = int(round((2 * cls.matvecs_per_step + 1) / spacing))
+    for i in range(1, n_grid + 1):
+        if excess(i * spacing) > 0:
+            if i == 1:
+                return 0.0
+            return brentq(excess, (i - 1) * spacing, i * spacing, xtol=1e-13)
+    raise RuntimeError(f"{cls.name}: no instability found up to omega*dt = {n_grid * spacing}")
 
 
 class _KickDrift(Stepper):
-    """State (w, v, -A w): the force is carried over so each step costs its kicks less one."""
+    """A symmetric kick-drift splitting on the plain state (w, v), see ``kernels.kick_drift``."""
 
-    def start(self, w, v):
-        a = np.empty_like(w)
-        kernels.accel(w, *self.blocks(len(w)), a)
-        self.count(len(w), 1)
-        return w.copy(), v.copy(), a
+    kicks: ClassVar[np.ndarray]
+    drifts: ClassVar[np.ndarray]
 
-    def fields(self, state):
-        return state[0], state[1]
+    def step(self, state, k, dt, n_steps):
+        kernels.kick_drift(*state, k, dt, n_steps, self.kicks, self.drifts)
+        return state, n_steps * len(self.drifts) + 1
 
-    def resize(self, state, m):
-        w, v, a = (_pad(x, m) for x in state)
-        if m > len(state[0]):  # new grains at rest carry no force, but the old last grain
-            kernels.accel(w, *self.blocks(m), a)  # now has a neighbour instead of the wall
-        return w, v, a
+    @classmethod
+    def step_matrix(cls, h):
+        """One step of kick(k0) drift(d0) kick(k1) ... on (w, v) for w'' = -w, h = dt."""
+        matrix = np.eye(2)
+        for i, kick in enumerate(cls.kicks):
+            matrix = np.array([[1, 0], [-kick * h, 1]]) @ matrix
+            if i < len(cls.drifts):
+                matrix = np.array([[1, cls.drifts[i] * h], [0, 1]]) @ matrix
+        return matrix
 
 
 @register
@@ -108,54 +149,32 @@ class Verlet(_KickDrift):
 
     name = "verlet"
     order = 2
-
-    def step(self, state, diag, off, dt, n_steps):
-        kernels.verlet(*state, diag, off, dt, n_steps)
-        return state
-
-    @staticmethod
-    def step_matrix(h):
-        return _splitting_matrix(h, np.array([0.5, 0.5]), np.array([1.0]))
+    kicks, drifts = VERLET_KICKS, VERLET_DRIFTS
 
 
 @register
 class RKN4(_KickDrift):
-    """Blanes & Moan (2002) SRKN_6^b: fourth order, symplectic, six forces per step."""
+    """Blanes & Moan (2002) SRKN_6^b: fourth order, symplectic, six forces per step,
+    stable for omega_max*dt < 3.1635 (see the module docstring)."""
 
     name = "rkn4"
     order = 4
     matvecs_per_step = len(SRKN6B_DRIFTS)
-
-    def step(self, state, diag, off, dt, n_steps):
-        kernels.splitting(*state, diag, off, dt, n_steps, SRKN6B_KICKS, SRKN6B_DRIFTS)
-        return state
-
-    @staticmethod
-    def step_matrix(h):
-        return _splitting_matrix(h, SRKN6B_KICKS, SRKN6B_DRIFTS)
-
-
-def _splitting_matrix(h, kicks, drifts):
-    """One step of kick(k0) drift(d0) kick(k1) ... on (w, v) for w'' = -w, h = dt."""
-    matrix = np.eye(2)
-    for i, kick in enumerate(kicks):
-        matrix = np.array([[1, 0], [-kick * h, 1]]) @ matrix
-        if i < len(drifts):
-            matrix = np.array([[1, drifts[i] * h], [0, 1]]) @ matrix
-    return matrix
+    kicks, drifts = SRKN6B_KICKS, SRKN6B_DRIFTS
 
 
 @register
 class RK4(Stepper):
-    """Classical Runge-Kutta: fourth order, not symplectic, stable for omega_max*dt < 2.83."""
+    """Classical Runge-Kutta: fourth order, not symplectic (the energy decays), stable for
+    omega_max*dt < 2*sqrt(2)."""
 
     name = "rk4"
     order = 4
     matvecs_per_step = 4
 
-    def step(self, state, diag, off, dt, n_steps):
-        kernels.rk4(*state, diag, off, dt, n_steps)
-        return state
+    def step(self, state, k, dt, n_steps):
+        kernels.rk4(*state, k, dt, n_steps)
+        return state, 4 * n_steps
 
     @staticmethod
     def step_matrix(h):
@@ -165,15 +184,17 @@ class RK4(Stepper):
 
 @register
 class Gear5(Stepper):
-    """The paper's integrator: Gear's order-five predictor-corrector for x'' = f(x).
+    """The paper's integrator: Gear's predictor-corrector on six scaled derivatives for x'' = f(x).
 
-    The state is the six scaled derivatives dt^k x^(k)/k!. They start from the equations
-    of motion (x'' = -A x, x''' = -A v, x'''' = A^2 x, x''''' = A^2 v); starting them from
-    zeros would drop the global error to second order.
+    Measured global order: 5 with corrector 3/16, 6 with 3/20 (the coefficient Gear derived
+    for forces that depend on positions only), both started from exact derivatives. They come
+    from the equations of motion (x'' = -A x, x''' = -A v, x'''' = A^2 x, x''''' = A^2 v);
+    starting them from zeros would drop the global error to second order. Not symplectic:
+    the energy drifts (down with 3/16, up with 3/20). Stability: see the module docstring.
     """
 
     name = "gear5"
-    order = 5
+    order = 5  # with the default corrector; 6 with "3/20"
     defaults = {**Stepper.defaults, "corrector": "3/16"}
     shape_options = ("corrector",)
 
@@ -186,11 +207,11 @@ class Gear5(Stepper):
             )
 
     def start(self, w, v):
-        diag, off = self.blocks(len(w))
+        k = self.springs(len(w))
         derivatives = [w, v]
-        for _ in range(4):  # x^(k+2) = -A x^(k)
+        for _ in range(4):  # x^(j+2) = -A x^(j)
             a = np.empty_like(w)
-            kernels.accel(derivatives[-2], diag, off, a)
+            kernels.force(derivatives[-2], k, a)
             derivatives.append(a)
         self.count(len(w), 4)
         dt = self.options["dt"]
@@ -207,17 +228,25 @@ class Gear5(Stepper):
     def copy(self, state):
         return state[0].copy(), state[1]
 
-    def step(self, state, diag, off, dt, n_steps):
+    def step(self, state, k, dt, n_steps):
         r, dt_r = state
         if dt != dt_r:  # rescale the scaled derivatives to the new step
             r = r * ((dt / dt_r) ** np.arange(6))[:, None]
-        kernels.gear5(r, diag, off, dt, n_steps, GEAR_CORRECTORS[self.options["corrector"]])
-        return r, dt
+        kernels.gear5(r, k, dt, n_steps, GEAR_CORRECTORS[self.options["corrector"]])
+        return (r, dt), n_steps
 
     @staticmethod
     def step_matrix(h, corrector="3/16"):
-        pascal = np.array([[np.prod(range(j - i + 1, j + 1)) / np.prod(range(1, i + 1)) if j >= i else 0
-                            for j in range(6)] for i in range(6)], dtype=float)
+        pascal = np.array(
+            [
+                [
+                    np.prod(range(j - i + 1, j + 1)) / np.prod(range(1, i + 1)) if j >= i else 0
+                    for j in range(6)
+                ]
+                for i in range(6)
+            ],
+            dtype=float,
+        )
         # mismatch = (h^2/2)(-r0) - r2 on the predicted values
         mismatch = np.zeros(6)
         mismatch[0], mismatch[2] = -0.5 * h * h, -1.0

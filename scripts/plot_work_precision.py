@@ -1,0 +1,11 @@
+"""Rule plot_work_precision: field and exponent errors against wall time."""
+
+import pandas as pd
+
+from granular_column import plotting
+from granular_column.io import logger_to
+
+log = logger_to(snakemake.log[0])
+table = pd.read_csv(snakemake.input[0], keep_default_na=False, na_values=[""])
+log.info("%d points for alpha %s", len(table), sorted(table["alpha"].unique()))
+plotting.save(plotting.work_precision(table, snakemake.params.beta_target), snakemake.output.png)

@@ -1,0 +1,50 @@
+"""Shared test fixtures: an exact reference solution from a dense eigendecomposition of A."""
+
+import os
+
+# Small dense problems only: threaded BLAS gains nothing and, on a loaded machine, loses 100x.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+from scipy.linalg import eigh  # noqa: E402
+
+
+def dense_matrix(column):
+    """A as a dense matrix, built from the equations of motion grain by grain (not from
+    Column.tridiagonal), so that the model itself is checked too."""
+    n, gamma = column.n_grains, column.gamma
+    a = np.zeros((n, n))
+    for i in range(n):  # grain n = i + 1: w'' = (n-1)^g (w_{n-1} - w_n) - n^g (w_n - w_{n+1})
+        above, below = float(i) ** gamma if i else 0.0, float(i + 1) ** gamma
+        a[i, i] = above + below
+        if i:
+            a[i, i - 1] = -above
+        if i + 1 < n:
+            a[i, i + 1] = -below
+    return a
+
+
+def exact_solution(column, times, w0=None, v0=None):
+    """(w, v) at ``times`` (rows) of w'' = -A w, from scipy.linalg.eigh of the dense A."""
+    kick_w, kick_v = column.initial_state()
+    w0 = kick_w if w0 is None else w0
+    v0 = kick_v if v0 is None else v0
+    lam, modes = eigh(dense_matrix(column))
+    omega = np.sqrt(lam)
+    a, b = modes.T @ w0, (modes.T @ v0) / omega
+    phase = np.outer(np.asarray(times, dtype=float), omega)
+    w = (np.cos(phase) * a + np.sin(phase) * b) @ modes.T
+    v = (np.cos(phase) * b * omega - np.sin(phase) * a * omega) @ modes.T
+    return w, v
+
+
+@pytest.fixture(scope="session")
+def exact():
+    return exact_solution
+
+
+@pytest.fixture(scope="session")
+def dense():
+    return dense_matrix

@@ -1,0 +1,131 @@
+from granular_column import studies
+
+WORK_PRECISION = config["studies"]["work_precision"]
+STABILITY = config["studies"]["stability"]
+studies.check_studies(config)
+
+
+rule work_precision:
+    """Every method swept over its accuracy setting on the decay task at one alpha, timed."""
+    output:
+        temp(f"{RESULTS}/work_precision/alpha_{{alpha}}.csv"),
+    log:
+        f"{RESULTS}/logs/work_precision/alpha_{{alpha}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/work_precision/alpha_{{alpha}}.tsv"
+    threads: workflow.cores  # alone on the machine, so that the wall times mean something
+    params:
+        alpha=lambda w: float(w.alpha),
+        decay=DECAY,
+        methods=WORK_PRECISION["methods"],
+        reference=WORK_PRECISION["reference"],
+        sweep=WORK_PRECISION["sweep"],
+    script:
+        "../../scripts/work_precision.py"
+
+
+rule collect_work_precision:
+    """The work-precision table of every alpha, with the Pareto fronts marked."""
+    input:
+        expand(
+            f"{RESULTS}/work_precision/alpha_{{alpha}}.csv",
+            alpha=[scenes.alpha_label(a) for a in WORK_PRECISION["alpha"]],
+        ),
+    output:
+        f"{RESULTS}/work_precision.csv",
+    log:
+        f"{RESULTS}/logs/collect_work_precision.log",
+    params:
+        beta_target=WORK_PRECISION["beta_target"],
+    script:
+        "../../scripts/collect_work_precision.py"
+
+
+rule plot_work_precision:
+    """Error against wall time, field and exponents, with the Pareto front."""
+    input:
+        f"{RESULTS}/work_precision.csv",
+    output:
+        png=report(
+            f"{RESULTS}/figures/work_precision.png",
+            caption="../report/work_precision.rst",
+            category="Studies",
+        ),
+        pdf=f"{RESULTS}/figures/work_precision.pdf",
+    log:
+        f"{RESULTS}/logs/plot/work_precision.log",
+    params:
+        beta_target=WORK_PRECISION["beta_target"],
+    script:
+        "../../scripts/plot_work_precision.py"
+
+
+rule stability_map:
+    """The largest stable dt of every explicit method, for every column size, at one alpha."""
+    output:
+        temp(f"{RESULTS}/stability/alpha_{{alpha}}.csv"),
+    log:
+        f"{RESULTS}/logs/stability_map/alpha_{{alpha}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/stability_map/alpha_{{alpha}}.tsv"
+    params:
+        alpha=lambda w: float(w.alpha),
+        n_grains=STABILITY["n_grains"],
+        methods=STABILITY["methods"],
+        test=STABILITY["test"],
+    script:
+        "../../scripts/stability_map.py"
+
+
+rule stability_run_length:
+    """The largest stable dt against the length of the test run, on one column."""
+    output:
+        temp(f"{RESULTS}/stability/run_length.csv"),
+    log:
+        f"{RESULTS}/logs/stability_run_length.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/stability_run_length.tsv"
+    params:
+        scan=STABILITY["run_length"],
+        methods=STABILITY["methods"],
+        test=STABILITY["test"],
+    script:
+        "../../scripts/stability_run_length.py"
+
+
+rule collect_stability:
+    """The stability map and the run-length scan in one table (column `test`)."""
+    input:
+        maps=expand(
+            f"{RESULTS}/stability/alpha_{{alpha}}.csv",
+            alpha=[scenes.alpha_label(a) for a in STABILITY["alpha"]],
+        ),
+        run_length=f"{RESULTS}/stability/run_length.csv",
+    output:
+        f"{RESULTS}/stability.csv",
+    log:
+        f"{RESULTS}/logs/collect_stability.log",
+    script:
+        "../../scripts/collect_stability.py"
+
+
+rule plot_stability:
+    """omega_max * dt_max against N and against the run length, with the methods' bounds."""
+    input:
+        f"{RESULTS}/stability.csv",
+    output:
+        png=report(
+            f"{RESULTS}/figures/stability.png",
+            caption="../report/stability.rst",
+            category="Studies",
+        ),
+        pdf=f"{RESULTS}/figures/stability.pdf",
+    log:
+        f"{RESULTS}/logs/plot/stability.log",
+    params:
+        methods=STABILITY["methods"],
+        test=STABILITY["test"],
+        decay=DECAY,
+        decay_alpha=WORK_PRECISION["alpha"],
+    script:
+        "../../scripts/plot_stability.py"
