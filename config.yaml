@@ -62,7 +62,7 @@ table:
 studies:
   # Speed against accuracy on the decay scene's task (its n_grains, times and fit above),
   # at each alpha. Each method is swept over its accuracy setting; the error is measured
-  # against `reference`. Costs about 2.5 minutes on 2 cores.
+  # against `reference`. Costs about 2 minutes on 2 cores (57 s + 63 s, measured).
   work_precision:
     alpha: [2.0, 5.0]
     reference: {method: chebyshev, options: {tol: 1.0e-13}}

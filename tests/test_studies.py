@@ -198,7 +198,6 @@ def test_modal_refuses_a_tolerance_below_its_eigenvector_accuracy(tol):
         simulate(Column(2.0, 50), [1.0, 2.0], "modal", tol=tol)
 
 
-
 @pytest.mark.parametrize("method", ["chebyshev", "modal"])
 @pytest.mark.parametrize("tol", [1e-16, 1e-20])
 def test_exact_methods_refuse_a_tolerance_below_double_precision(method, tol):
