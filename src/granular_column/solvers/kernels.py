@@ -213,48 +213,44 @@ def chebyshev(w, v, diag, off, lam_max, c_cos, c_sinc, c_sin):
 
     With f = cos(sqrt(A) t), g = sin(sqrt(A) t)/sqrt(A), h = sqrt(A) sin(sqrt(A) t):
     w <- f w + g v and v <- -h w + f v, each series summed by the three-term recurrence
-    T_{k+1}(B) x = 2 B T_k(B) x - T_{k-1}(B) x. Returns the new (w, v).
+    T_{k+1}(B) x = 2 B T_k(B) x - T_{k-1}(B) x. One pass over the grains per degree does
+    the product with B, the recurrence and the accumulation for both w and v.
+    Returns the new (w, v).
     """
     m = w.shape[0]
     scale = 2.0 / lam_max
     b_diag = scale * diag - 1.0
-    b_off = scale * off
+    b_off = np.zeros(m + 1)  # b_off[i] couples grains i-1 and i; zero beyond both ends
+    b_off[1:m] = scale * off
     new_w = c_cos[0] * w + c_sinc[0] * v
     new_v = c_cos[0] * v - c_sin[0] * w
-    tw_prev, tv_prev = w.copy(), v.copy()
-    tw, tv = np.empty(m), np.empty(m)
-    tw_next, tv_next = np.empty(m), np.empty(m)
-    _apply(w, b_diag, b_off, tw)
-    _apply(v, b_diag, b_off, tv)
+    # padded copies: index i + 1 holds grain i, so that every grain has two neighbours
+    tw_prev, tv_prev = np.zeros(m + 2), np.zeros(m + 2)
+    tw_prev[1 : m + 1], tv_prev[1 : m + 1] = w, v
+    tw, tv = np.zeros(m + 2), np.zeros(m + 2)
+    for i in range(m):  # T_1 = B T_0
+        tw[i + 1] = b_diag[i] * w[i] + b_off[i] * tw_prev[i] + b_off[i + 1] * tw_prev[i + 2]
+        tv[i + 1] = b_diag[i] * v[i] + b_off[i] * tv_prev[i] + b_off[i + 1] * tv_prev[i + 2]
     degree = c_cos.shape[0] - 1
     for k in range(1, degree + 1):
         cf, cg, ch = c_cos[k], c_sinc[k], c_sin[k]
-        for i in range(m):
-            new_w[i] += cf * tw[i] + cg * tv[i]
-            new_v[i] += cf * tv[i] - ch * tw[i]
-        if k == degree:
-            break
+        if k == 1:
+            for i in range(m):
+                new_w[i] += cf * tw[i + 1] + cg * tv[i + 1]
+                new_v[i] += cf * tv[i + 1] - ch * tw[i + 1]
+            continue
+        for i in range(m):  # T_k = 2 B T_(k-1) - T_(k-2), written over T_(k-2)
+            nw = 2.0 * (b_diag[i] * tw[i + 1] + b_off[i] * tw[i] + b_off[i + 1] * tw[i + 2]) - tw_prev[i + 1]
+            nv = 2.0 * (b_diag[i] * tv[i + 1] + b_off[i] * tv[i] + b_off[i + 1] * tv[i + 2]) - tv_prev[i + 1]
+            tw_prev[i + 1] = nw
+            tv_prev[i + 1] = nv
+            new_w[i] += cf * nw + cg * nv
+            new_v[i] += cf * nv - ch * nw
+        tw_prev, tw = tw, tw_prev
+        tv_prev, tv = tv, tv_prev
         if k % DEPTH == 0:
             flush(tw)
             flush(tv)
-        _apply(tw, b_diag, b_off, tw_next)
-        _apply(tv, b_diag, b_off, tv_next)
-        for i in range(m):
-            tw_next[i] = 2.0 * tw_next[i] - tw_prev[i]
-            tv_next[i] = 2.0 * tv_next[i] - tv_prev[i]
-        tw_prev, tw, tw_next = tw, tw_next, tw_prev
-        tv_prev, tv, tv_next = tv, tv_next, tv_prev
     flush(new_w)
     flush(new_v)
     return new_w, new_v
-
-
-@njit(cache=True)
-def _apply(x, diag, off, out):
-    """out = M x for the symmetric tridiagonal M given by ``diag`` and ``off``."""
-    m = x.shape[0]
-    for i in range(m):
-        out[i] = diag[i] * x[i]
-    for i in range(m - 1):
-        out[i] += off[i] * x[i + 1]
-        out[i + 1] += off[i] * x[i]
