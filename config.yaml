@@ -2,13 +2,11 @@
 # grains, the times and the accuracy that its figures need. Validated against
 # workflow/schemas/config.schema.yaml and granular_column.scenes.check_config.
 #
-# The method of every scene is chebyshev, from the work-precision chart
-# (results/figures/work_precision.png, README "Which method for which job"): at Table I's
-# three digits rkn4 at 0.95 x stable_dt is about 2x faster at ONE alpha, but a scene has one
-# `options` for all its alphas, so a fixed step must fit the stiffest (alpha = 5), and then
-# rkn4 is slower than chebyshev over the scene (decay: 3.4 s against 3.2 s). chebyshev is the
-# fastest method with one setting for every alpha, exact to its tol, with no step to choose;
-# its cost hardly depends on tol, so the default 1e-12 costs nothing.
+# The method of every scene is chebyshev, the fastest method at Table I's accuracy on the
+# work-precision chart (results/figures/work_precision.png, README "Which method for which
+# job"): 1.2-1.4x faster than rkn4, the best stepper, 7-8x faster than the paper's gear5 and
+# 25-29x faster than dop853. It is exact to its tol, its cost hardly depends on tol, and it
+# has no step to fit to every alpha of a scene.
 
 # Where every output goes (CI writes a second run elsewhere and compares).
 results_dir: results
@@ -62,7 +60,7 @@ table:
 studies:
   # Speed against accuracy on the decay scene's task (its n_grains, times and fit above),
   # at each alpha. Each method is swept over its accuracy setting; the error is measured
-  # against `reference`. Costs about 2 minutes on 2 cores (57 s + 63 s, measured).
+  # against `reference`. Costs about 2 minutes on 2 cores (62 s + 59 s, measured).
   work_precision:
     alpha: [2.0, 5.0]
     reference: {method: chebyshev, options: {tol: 1.0e-13}}
