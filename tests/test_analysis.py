@@ -109,3 +109,22 @@ def test_table_one_needs_every_alpha_of_the_paper():
     assert list(table.columns) == analysis.TABLE_COLUMNS
     markdown = analysis.table_one_markdown(table)
     assert "| -0.0360 |" in markdown and "| -0.0190 |" in markdown  # deviations from the paper
+
+
+def test_saved_figures_carry_no_volatile_metadata(tmp_path, monkeypatch):
+    from granular_column import plotting
+
+    monkeypatch.delenv("SOURCE_DATE_EPOCH", raising=False)
+    for name in ("a", "b"):
+        fig, ax = plotting.figure()
+        ax.plot([0, 1], [0, 1])
+        plotting.save(fig, tmp_path / f"{name}.png")
+    assert (tmp_path / "a.png").read_bytes() == (tmp_path / "b.png").read_bytes()
+    assert (tmp_path / "a.pdf").read_bytes() == (tmp_path / "b.pdf").read_bytes()
+    assert b"Software" not in (tmp_path / "a.png").read_bytes()
+    assert b"CreationDate" not in (tmp_path / "a.pdf").read_bytes()
+    assert b"Producer" not in (tmp_path / "a.pdf").read_bytes()
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", "946684800")  # 2000-01-01
+    fig, ax = plotting.figure()
+    plotting.save(fig, tmp_path / "dated.png")
+    assert b"D:20000101" in (tmp_path / "dated.pdf").read_bytes()

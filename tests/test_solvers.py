@@ -72,6 +72,15 @@ def test_exact_methods_from_a_general_state(method, exact):
     assert rel_error(result.v, v_ref) <= 1e-10
 
 
+def test_chebyshev_keeps_its_accuracy_over_thousands_of_intervals(exact):
+    column = Column(2.0, 200)  # the wave reflects from the bottom many times
+    times = np.arange(1.0, 3001.0, 1.0)  # 3000 output intervals
+    result = simulate(column, times, "chebyshev")
+    w_ref, v_ref = exact(column, times[-5:])
+    assert rel_error(result.w[-5:], w_ref) <= 1e-9
+    assert rel_error(result.v[-5:], v_ref) <= 1e-9
+
+
 def test_chebyshev_tolerance_is_honoured(exact):
     column = Column(2.0, 200)
     times = np.arange(10.0, 101.0, 10.0)

@@ -45,12 +45,18 @@ def figure(**kwargs):
 
 
 def save(fig, png_path):
-    """Save ``fig`` as PNG and as PDF beside it, atomically and without volatile metadata."""
-    os.environ.setdefault("SOURCE_DATE_EPOCH", "0")
+    """Save ``fig`` as PNG and as PDF beside it, atomically and without volatile metadata.
+
+    The PDF has no creation date, unless SOURCE_DATE_EPOCH is set: matplotlib then dates it
+    from that variable, as reproducible builds expect.
+    """
     png_path = Path(png_path)
+    pdf_metadata = dict(PDF_METADATA)
+    if "SOURCE_DATE_EPOCH" in os.environ:
+        del pdf_metadata["CreationDate"]
     for path, fmt, metadata in (
         (png_path, "png", PNG_METADATA),
-        (png_path.with_suffix(".pdf"), "pdf", PDF_METADATA),
+        (png_path.with_suffix(".pdf"), "pdf", pdf_metadata),
     ):
         with atomic_write(path) as handle:
             fig.savefig(handle, format=fmt, metadata=metadata)
