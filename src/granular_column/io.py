@@ -81,9 +81,7 @@ def load_fields(path):
                 raise CorruptResultError(f"{path}: missing {missing}; {hint}")
             times, w, v = data["times"], data["w"], data["v"]
             meta = json.loads(str(data["meta"]))
-    except CorruptResultError:
-        raise
-    except FileNotFoundError:
+    except (CorruptResultError, FileNotFoundError):
         raise
     except Exception as error:  # zipfile, zlib, ValueError, JSON errors: all mean damage
         raise CorruptResultError(

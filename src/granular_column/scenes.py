@@ -44,9 +44,10 @@ def check_config(config: dict):
         for key in ("times", "depths"):
             if key in scene and np.any(np.diff(scene[key]) <= 0):
                 raise ValueError(f"{where}[{key!r}] must be strictly increasing, got {scene[key]}")
-        for key in ("stop_depth",):
-            if key in scene and scene[key] >= scene["n_grains"]:
-                raise ValueError(f"{where}[{key!r}]={scene[key]} must be < n_grains={scene['n_grains']}")
+        if "stop_depth" in scene and scene["stop_depth"] >= scene["n_grains"]:
+            raise ValueError(
+                f"{where}['stop_depth']={scene['stop_depth']} must be < n_grains={scene['n_grains']}"
+            )
         if "depths" in scene and max(scene["depths"]) >= scene["n_grains"]:
             raise ValueError(
                 f"{where}['depths'] must all be < n_grains={scene['n_grains']}, got {max(scene['depths'])}"
