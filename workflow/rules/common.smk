@@ -1,7 +1,10 @@
+from pathlib import Path
+
 import numpy as np
 
 from granular_column import analysis, scenes
 from granular_column.model import Column
+from granular_column.provenance import code_hash
 
 scenes.check_config(config)
 
@@ -42,3 +45,10 @@ def figure(number):
         "png": report(png, caption=f"../report/fig{number}.rst", category="Figures"),
         "pdf": f"{RESULTS}/figures/fig{number}.pdf",
     }
+
+
+def library_code(script):
+    """Content hash of scripts/<script>.py and of the library modules it imports: as a
+    param, it makes a change to that code rerun the rule (granular_column.provenance).
+    """
+    return code_hash(Path(workflow.basedir) / "scripts" / f"{script}.py")

@@ -8,6 +8,7 @@ rule fit_exponents:
     log:
         f"{RESULTS}/logs/fit_exponents/alpha_{{alpha}}.log",
     params:
+        code=library_code("fit_exponents"),
         alpha=lambda w: float(w.alpha),
         lags=DECAY["fit"]["lags"],
         z_min=DECAY["fit"]["z_min"],
@@ -23,5 +24,7 @@ rule collect_exponents:
         f"{RESULTS}/exponents.csv",
     log:
         f"{RESULTS}/logs/collect_exponents.log",
+    params:
+        code=library_code("collect_exponents"),
     script:
         "../../scripts/collect_exponents.py"

@@ -6,6 +6,7 @@ rule plot_fig1:
     log:
         f"{RESULTS}/logs/plot/fig1.log",
     params:
+        code=library_code("plot_profiles"),
         field="w",
         reflection_time=reflection_time(PROFILES),
     script:
@@ -20,6 +21,7 @@ rule plot_fig2:
     log:
         f"{RESULTS}/logs/plot/fig2.log",
     params:
+        code=library_code("plot_profiles"),
         field="v",
         reflection_time=reflection_time(PROFILES),
     script:
@@ -35,6 +37,7 @@ rule plot_fig3:
     log:
         f"{RESULTS}/logs/plot/fig3.log",
     params:
+        code=library_code("plot_local_exponents"),
         field="w",
     script:
         "../../scripts/plot_local_exponents.py"
@@ -49,6 +52,7 @@ rule plot_fig4:
     log:
         f"{RESULTS}/logs/plot/fig4.log",
     params:
+        code=library_code("plot_local_exponents"),
         field="v",
     script:
         "../../scripts/plot_local_exponents.py"
@@ -63,6 +67,7 @@ rule plot_fig5:
     log:
         f"{RESULTS}/logs/plot/fig5.log",
     params:
+        code=library_code("plot_exponents"),
         beta="beta1",
     script:
         "../../scripts/plot_exponents.py"
@@ -77,6 +82,7 @@ rule plot_fig6:
     log:
         f"{RESULTS}/logs/plot/fig6.log",
     params:
+        code=library_code("plot_exponents"),
         beta="beta2",
     script:
         "../../scripts/plot_exponents.py"
@@ -89,5 +95,7 @@ rule plot_fig7:
         **figure(7),
     log:
         f"{RESULTS}/logs/plot/fig7.log",
+    params:
+        code=library_code("plot_collapse"),
     script:
         "../../scripts/plot_collapse.py"

@@ -6,6 +6,8 @@ rule extract_peaks:
         f"{RESULTS}/peaks/alpha_{{alpha}}.csv",
     log:
         f"{RESULTS}/logs/extract_peaks/alpha_{{alpha}}.log",
+    params:
+        code=library_code("extract_peaks"),
     script:
         "../../scripts/extract_peaks.py"
 
@@ -19,6 +21,7 @@ rule extract_pulses:
     log:
         f"{RESULTS}/logs/extract_pulses/alpha_{{alpha}}.log",
     params:
+        code=library_code("extract_pulses"),
         alpha=lambda w: float(w.alpha),
         depths=COLLAPSE["depths"],
         x_range=COLLAPSE["x_range"],

@@ -7,6 +7,7 @@ rule simulate:
     benchmark:
         f"{RESULTS}/benchmarks/simulate/{{scene}}/alpha_{{alpha}}.tsv"
     params:
+        code=library_code("simulate"),
         alpha=lambda w: float(w.alpha),
         n_grains=lambda w: config[w.scene]["n_grains"],
         times=times_of,

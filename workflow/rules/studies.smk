@@ -15,6 +15,7 @@ rule work_precision:
         f"{RESULTS}/benchmarks/work_precision/alpha_{{alpha}}.tsv"
     threads: workflow.cores  # alone on the machine, so that the wall times mean something
     params:
+        code=library_code("work_precision"),
         alpha=lambda w: float(w.alpha),
         decay=DECAY,
         methods=WORK_PRECISION["methods"],
@@ -36,6 +37,7 @@ rule collect_work_precision:
     log:
         f"{RESULTS}/logs/collect_work_precision.log",
     params:
+        code=library_code("collect_work_precision"),
         beta_target=WORK_PRECISION["beta_target"],
     script:
         "../../scripts/collect_work_precision.py"
@@ -55,6 +57,7 @@ rule plot_work_precision:
     log:
         f"{RESULTS}/logs/plot/work_precision.log",
     params:
+        code=library_code("plot_work_precision"),
         beta_target=WORK_PRECISION["beta_target"],
     script:
         "../../scripts/plot_work_precision.py"
@@ -69,6 +72,7 @@ rule stability_map:
     benchmark:
         f"{RESULTS}/benchmarks/stability_map/alpha_{{alpha}}.tsv"
     params:
+        code=library_code("stability_map"),
         alpha=lambda w: float(w.alpha),
         n_grains=STABILITY["n_grains"],
         methods=STABILITY["methods"],
@@ -86,6 +90,7 @@ rule stability_run_length:
     benchmark:
         f"{RESULTS}/benchmarks/stability_run_length.tsv"
     params:
+        code=library_code("stability_run_length"),
         scan=STABILITY["run_length"],
         methods=STABILITY["methods"],
         test=STABILITY["test"],
@@ -105,6 +110,8 @@ rule collect_stability:
         f"{RESULTS}/stability.csv",
     log:
         f"{RESULTS}/logs/collect_stability.log",
+    params:
+        code=library_code("collect_stability"),
     script:
         "../../scripts/collect_stability.py"
 
@@ -123,6 +130,7 @@ rule plot_stability:
     log:
         f"{RESULTS}/logs/plot/stability.log",
     params:
+        code=library_code("plot_stability"),
         methods=STABILITY["methods"],
         test=STABILITY["test"],
         decay=DECAY,

@@ -17,6 +17,7 @@ rule make_table:
     log:
         f"{RESULTS}/logs/make_table.log",
     params:
+        code=library_code("make_table"),
         paper=config["table"]["paper"],
     script:
         "../../scripts/make_table.py"

@@ -1,0 +1,95 @@
+"""Which library code a workflow script runs, as a content hash.
+
+Snakemake's code trigger sees a rule's script, not the library modules the script imports.
+A rule passes ``code_hash(script)`` as a param instead: the hash covers the script and every
+module of this package that it imports, directly or through other modules (found by reading
+the import statements, without importing anything). Editing a kernel changes the hash of
+every rule whose script reaches that kernel, and Snakemake's params trigger reruns exactly
+those rules (and, through their outputs, everything downstream). Because it hashes content,
+not modification times, a fresh clone or a branch switch reruns nothing that did not change.
+"""
+
+import ast
+import hashlib
+from pathlib import Path
+
+PACKAGE = "granular_column"
+PACKAGE_DIR = Path(__file__).resolve().parent
+
+
+def module_file(name: str) -> Path | None:
+    """The source file of module ``name`` of this package, or None if it has none."""
+    parts = name.split(".")
+    if parts[0] != PACKAGE:
+        return None
+    base = PACKAGE_DIR.joinpath(*parts[1:])
+    for candidate in (base.with_suffix(".py"), base / "__init__.py"):
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def _lazy_exports(init: Path) -> dict[str, str]:
+    """The ``_EXPORTS`` table of a package ``__init__`` (name -> module it is loaded from)."""
+    for node in ast.parse(init.read_text()).body:
+        if isinstance(node, ast.Assign) and any(getattr(t, "id", "") == "_EXPORTS" for t in node.targets):
+            return ast.literal_eval(node.value)
+    return {}
+
+
+def imported_modules(path: Path, name: str | None = None) -> set[str]:
+    """Modules of this package that the file at ``path`` (module ``name``, if it is one) imports.
+
+    Importing ``a.b.c`` runs ``a`` and ``a.b`` too, so parent packages are included; a name
+    taken from a package (``from a import x``) counts as module ``a.x`` when that exists.
+    """
+    found = set()
+    package = None
+    if name is not None:
+        package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    for node in ast.walk(ast.parse(Path(path).read_text())):
+        if isinstance(node, ast.Import):
+            found.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            module = node.module or ""
+            if node.level:  # relative import inside the package
+                base = package.split(".")[: len(package.split(".")) - node.level + 1]
+                module = ".".join(base + ([module] if module else []))
+            found.add(module)
+            for alias in node.names:
+                found.add(f"{module}.{alias.name}")
+    modules = set()
+    for module in found:
+        parts = module.split(".")
+        for i in range(1, len(parts) + 1):
+            prefix = ".".join(parts[:i])
+            if module_file(prefix) is not None:
+                modules.add(prefix)
+    for module in list(modules):
+        init = module_file(module)
+        if init is not None and init.name == "__init__.py":
+            for alias in set(found) & {f"{module}.{n}" for n in _lazy_exports(init)}:
+                modules.add(_lazy_exports(init)[alias.rpartition(".")[2]])
+    return modules
+
+
+def library_closure(script) -> list[Path]:
+    """Every source file of this package that running ``script`` can execute, sorted."""
+    todo = list(imported_modules(Path(script)))
+    seen = {}
+    while todo:
+        name = todo.pop()
+        if name in seen:
+            continue
+        seen[name] = module_file(name)
+        todo.extend(imported_modules(seen[name], name) - set(seen))
+    return sorted(set(seen.values()))
+
+
+def code_hash(script) -> str:
+    """SHA-256 of ``script`` and of every library module in its :func:`library_closure`."""
+    digest = hashlib.sha256()
+    for path in [Path(script), *library_closure(script)]:
+        label = path.relative_to(PACKAGE_DIR.parent) if path.is_relative_to(PACKAGE_DIR) else path.name
+        digest.update(str(label).encode() + b"\0" + path.read_bytes() + b"\0")
+    return digest.hexdigest()[:16]
