@@ -82,9 +82,10 @@ def test_column_is_frozen_and_normalised():
 @pytest.mark.parametrize(
     "alpha, n_grains, name",
     [
-        (1.0, 10, "alpha"),
+        (0.999, 10, "alpha"),
         (0.9, 10, "alpha"),
-        (float("inf"), 10, "alpha"),
+        (float("-inf"), 10, "alpha"),
+        (float("nan"), 10, "alpha"),
         ("2", 10, "alpha"),
         (2.0, 1, "n_grains"),
         (2.0, 3.5, "n_grains"),

@@ -15,14 +15,18 @@ class Column:
     grains n and n+1, counted from the top) of stiffness ``k_n = n^gamma``,
     ``gamma = (alpha - 1) / alpha``. The top is free and a fixed wall sits just below
     the last grain (its contact has stiffness ``N^gamma``).
+
+    Two exact limits are accepted besides the paper's alpha > 1: ``alpha=1`` (flat contacts,
+    the uniform chain k_n = 1) and ``alpha=float("inf")`` (k_n = n, gamma = 1); see
+    :mod:`granular_column.exact_chains` for their closed-form solutions.
     """
 
     alpha: float
     n_grains: int
 
     def __post_init__(self):
-        if not (_is_real(self.alpha) and np.isfinite(self.alpha) and self.alpha > 1):
-            raise ValueError(f"alpha must be a finite number > 1, got alpha={self.alpha!r}")
+        if not (_is_real(self.alpha) and not np.isnan(self.alpha) and self.alpha >= 1):
+            raise ValueError(f"alpha must be a number >= 1 (or float('inf')), got alpha={self.alpha!r}")
         if not (_is_real(self.n_grains) and float(self.n_grains).is_integer() and self.n_grains >= 2):
             raise ValueError(f"n_grains must be an integer >= 2, got n_grains={self.n_grains!r}")
         object.__setattr__(self, "alpha", float(self.alpha))
@@ -30,7 +34,8 @@ class Column:
 
     @property
     def gamma(self) -> float:
-        return (self.alpha - 1) / self.alpha
+        """(alpha - 1) / alpha: 0 at alpha = 1, and its limit 1 at alpha = inf."""
+        return 1.0 if np.isinf(self.alpha) else (self.alpha - 1) / self.alpha
 
     @cached_property
     def springs(self) -> np.ndarray:

@@ -1,38 +1,54 @@
-"""Long-wave theory of Section IV: the k=0 front, the decay exponents, self-similar scalings."""
+"""Long-wave theory of Section IV: the k=0 front, the decay exponents, self-similar scalings.
+
+Every function also takes the exact limits alpha = 1 (uniform chain: a front at unit speed,
+beta1 = 0, beta2 = 1/3, the Airy decay) and alpha = inf (k_n = n: z0 = (t/2)^2,
+beta1 = beta2 = 1/4, L = z0^(1/2)), where the formulas in alpha are taken as their limits.
+"""
 
 import numpy as np
 
 
+def _limit(alpha, finite, at_infinity):
+    """``finite(alpha)`` where alpha is finite, the limit ``at_infinity`` where it is inf."""
+    alpha = np.asarray(alpha, dtype=float)
+    if np.any(np.isnan(alpha) | (alpha < 1)):
+        raise ValueError(f"alpha must be >= 1 (or inf), got alpha={alpha!r}")
+    infinite = np.isinf(alpha)
+    with np.errstate(invalid="ignore"):
+        value = finite(np.where(infinite, 2.0, alpha))
+    return np.where(infinite, at_infinity, value) if np.any(infinite) else value
+
+
 def front_position(t, alpha):
     """Depth z0(t) = ((alpha+1) t / (2 alpha))^(2 alpha / (alpha+1)) of the k=0 wave."""
-    return ((alpha + 1) * np.asarray(t, dtype=float) / (2 * alpha)) ** (2 * alpha / (alpha + 1))
+    t = np.asarray(t, dtype=float)
+    return _limit(alpha, lambda a: ((a + 1) * t / (2 * a)) ** (2 * a / (a + 1)), (t / 2) ** 2)
 
 
 def front_arrival_time(z, alpha):
     """Time at which the k=0 front reaches depth z (the inverse of :func:`front_position`)."""
-    return 2 * alpha / (alpha + 1) * np.asarray(z, dtype=float) ** ((alpha + 1) / (2 * alpha))
+    z = np.asarray(z, dtype=float)
+    return _limit(alpha, lambda a: 2 * a / (a + 1) * z ** ((a + 1) / (2 * a)), 2 * z**0.5)
 
 
 def beta1(alpha):
     """Displacement decay exponent (alpha-1)/(4 alpha), for every alpha > 1."""
-    alpha = np.asarray(alpha, dtype=float)
-    return (alpha - 1) / (4 * alpha)
+    return _limit(alpha, lambda a: (a - 1) / (4 * a), 0.25)
 
 
 def beta2(alpha):
     """Velocity decay exponent: (alpha+3)/(12 alpha) below alpha=3, (alpha-1)/(4 alpha) above."""
-    alpha = np.asarray(alpha, dtype=float)
-    return np.where(alpha < 3, beta2_dispersive(alpha), beta1(alpha))
+    return np.where(np.asarray(alpha, dtype=float) < 3, beta2_dispersive(alpha), beta1(alpha))
 
 
 def beta2_dispersive(alpha):
     """The branch (alpha+3)/(12 alpha) of beta2, which holds for 1 < alpha < 3."""
-    return (np.asarray(alpha, dtype=float) + 3) / (12 * np.asarray(alpha, dtype=float))
+    return _limit(alpha, lambda a: (a + 3) / (12 * a), 1 / 12)
 
 
 def pulse_length(z0, alpha):
     """Width L of the self-similar pulse: z0^(1/3) for alpha < 3, z0^((alpha-1)/(2 alpha)) above."""
-    exponent = 1 / 3 if alpha < 3 else (alpha - 1) / (2 * alpha)
+    exponent = 1 / 3 if alpha < 3 else float(_limit(alpha, lambda a: (a - 1) / (2 * a), 0.5))
     return np.asarray(z0, dtype=float) ** exponent
 
 
