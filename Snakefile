@@ -20,6 +20,7 @@ include: "workflow/rules/exponents.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/table.smk"
 include: "workflow/rules/studies.smk"
+include: "workflow/rules/deep.smk"
 
 
 report: "workflow/report/workflow.rst"
@@ -27,6 +28,7 @@ report: "workflow/report/workflow.rst"
 
 localrules:
     all,
+    deep,
     paper,
 
 
@@ -47,6 +49,13 @@ STUDIES = [
     f"{RESULTS}/work_precision.csv",
     f"{RESULTS}/stability.csv",
 ]
+# The deep scene (Fig 8): does the decay reach the long-wave theory?
+DEEP_TARGETS = [
+    *expand(f"{RESULTS}/figures/fig8.{{ext}}", ext=["png", "pdf"]),
+    f"{RESULTS}/deep/exponents.csv",
+    f"{RESULTS}/table1_deep.csv",
+    f"{RESULTS}/table1_deep.md",
+]
 
 
 rule all:
@@ -54,6 +63,13 @@ rule all:
     input:
         PAPER,
         STUDIES,
+        DEEP_TARGETS,
+
+
+rule deep:
+    """Fig 8 and the deep extrapolation alone (with the paper's exponents it compares to)."""
+    input:
+        DEEP_TARGETS,
 
 
 rule paper:

@@ -46,6 +46,29 @@ collapse:
   options: {}  # the defaults: tol = 1e-12 per output interval
   x_range: [-12, 4]  # the part of the rescaled pulse that is kept and plotted
 
+# Fig 8 and the deep extrapolation (snakemake all, not snakemake paper): does the decay reach
+# the long-wave theory? N = 10^6, peaks every `interval` until the front reaches
+# `stop_depth`, tracked while simulating (granular_column.tracking, the moving window): no
+# fields are stored. One job per alpha. The check in scenes.check_config keeps the front plus
+# `ahead` pulse lengths inside the column.
+deep:
+  alpha: [1.5, 2.0, 2.5, 3.0, 4.0, 5.0]
+  n_grains: 1000000
+  interval: 10
+  stop_depth: 900000
+  ahead: 10  # pulse lengths L(z0) ahead of the front that must stay inside the column
+  options: {window: moving}  # chebyshev's options (tol: 1e-12 by default)
+  fit:
+    lag: 10  # the local exponent from two maxima `lag` apart, as in Figs 3-4
+    # beta_eff(z) = beta_inf + c z^-p: p free (within p_bounds), the paper's 1/3, the
+    # uniform chain's 2/3; each fitted for z >= each z_min. beta_inf is the midpoint of the
+    # range over every (model, z_min), its uncertainty the half-width.
+    models: [free, 0.3333333333333333, 0.6666666666666666]
+    p_bounds: [0.05, 2.0]
+    z_min: [1000, 10000, 100000]
+  figure:
+    z_range: [100, 1000000]  # the depths plotted in Fig 8
+
 # Table I of the paper, to compare with.
 table:
   paper:

@@ -154,6 +154,65 @@ def table_one_markdown(table):
     lines += [
         "",
         f"Largest deviation from the paper: |Δβ1| = {worst1:.4f}, |Δβ2| = {worst2:.4f}.",
-        "The ± is the spread over the fit choices (lag, lower depth) of config.yaml.",
+        "The ± is only the spread of the N = 10⁴ extrapolation over the fit choices (lag, lower "
+        "depth) of config.yaml, not its model error; table1_deep.md (snakemake all) adds the model "
+        "error that the N = 10⁶ runs measure.",
     ]
     return "\n".join(lines) + "\n"
+
+
+def table_one_deep(table, deep):
+    """Table I beside the deep extrapolation: for each beta, the N = 10^4 value with its fit
+    spread (``_err``), the deep beta_inf and its model-and-range uncertainty (``_deep``,
+    ``_deep_err``), the N = 10^4 value's distance from it (``_bias``) and the total
+    uncertainty of the N = 10^4 value, the three added in quadrature (``_total_err``)."""
+    keep = ["alpha"] + [f"{b}{s}" for b in ("beta1", "beta2") for s in ("", "_err")]
+    deep = deep[keep].rename(columns={c: f"{c}_deep" for c in keep[1:]})
+    deep = deep.rename(columns={"beta1_err_deep": "beta1_deep_err", "beta2_err_deep": "beta2_deep_err"})
+    out = table.merge(deep, on="alpha", how="left", validate="one_to_one")  # NaN: no deep run
+    for b in ("beta1", "beta2"):
+        out[f"{b}_bias"] = out[b] - out[f"{b}_deep"]
+        out[f"{b}_total_err"] = np.sqrt(
+            out[f"{b}_err"] ** 2 + out[f"{b}_bias"] ** 2 + out[f"{b}_deep_err"] ** 2
+        )
+    return out
+
+
+def table_one_deep_markdown(table, n_shallow, n_deep):
+    """The deep Table I rendered: the decay scene's beta (N = ``n_shallow``) with its total ±,
+    beta_inf from the deep scene (N = ``n_deep``), the paper's and the theory's."""
+    a, b = f"N = {_count(n_shallow)}", f"N = {_count(n_deep)}"
+    lines = [
+        f"| α | β1 ({a}) | β1∞ ({b}) | β1 paper | β1 theory | β2 ({a}) | β2∞ ({b}) | β2 paper | β2 theory |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in table.itertuples():
+        cells = [f"{r.alpha:g}"]
+        for b in ("beta1", "beta2"):
+            g = lambda s, b=b, r=r: getattr(r, f"{b}{s}")  # noqa: E731
+            ran = np.isfinite(g("_deep"))
+            cells += [
+                f"{g(''):.4f} ± {g('_total_err'):.4f}"
+                if ran
+                else f"{g(''):.4f} ± {g('_err'):.4f} (fit only)",
+                f"{g('_deep'):.4f} ± {g('_deep_err'):.4f}" if ran else "— (not in deep.alpha)",
+                f"{g('_paper'):.3f}",
+                f"{g('_theory'):.4f}",
+            ]
+        lines.append("| " + " | ".join(cells) + " |")
+    lines += [
+        "",
+        f"β∞ ({b}): the midpoint of the extrapolations β_eff(z) = β∞ + c z^(-p) with p free, 1/3 and "
+        "2/3 over every lower fit depth, ± their half-range. The ± of the N = 10⁴ value adds in quadrature "
+        "its spread over fit choices, its distance from β∞ and β∞'s own ±: the range in which the "
+        f"asymptotic exponent lies, as far as the exact solution of a column of {b} can tell.",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def _count(n):
+    """10⁶ for a power of ten, else the number itself."""
+    exponent = int(round(np.log10(n)))
+    if 10**exponent != n:
+        return f"{n:g}"
+    return "10" + str(exponent).translate(str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻"))

@@ -4,9 +4,13 @@ A scene (``profiles``, ``decay``, ``collapse``) is a dict with ``alpha``, ``n_gr
 ``method``, ``options`` and one way to give its output times: ``times`` (explicit),
 ``interval`` with ``stop_depth`` (every ``interval`` until the front z0(t) passes
 ``stop_depth``), or ``depths`` (when the front z0(t) is at each depth).
+
+The ``deep`` scene (Fig 8) has no fields: its peaks are tracked while simulating, always
+with chebyshev; it is checked by :func:`check_deep`.
 """
 
 import numpy as np
+from scipy.optimize import brentq
 
 from granular_column import theory
 from granular_column.model import Column
@@ -32,12 +36,55 @@ def alphas(scene: dict) -> list[float]:
 
 
 def alpha_label(alpha: float) -> str:
-    """The label of an alpha in file names: 2.0 -> '2', 1.75 -> '1.75'."""
+    """The label of an alpha in file names: 2.0 -> '2', 1.75 -> '1.75', inf -> 'inf'
+    (``.inf`` in YAML, ``float("inf")`` in Python; both round-trip through ``float``)."""
     return f"{float(alpha):g}"
+
+
+def max_stop_depth(n_grains: int, alpha: float, ahead: float) -> float:
+    """The deepest front z0 for which z0 + ``ahead`` pulse lengths L(z0) stay inside the column."""
+    reach = lambda z: z + ahead * float(theory.pulse_length(z, alpha)) - n_grains  # noqa: E731
+    return float(brentq(reach, 1.0, float(n_grains))) if reach(1.0) < 0 else 0.0
+
+
+def check_deep(scene: dict):
+    """The deep scene: the front plus the measured span inside the column, fits inside the run."""
+    where = "config['deep']"
+    n, stop, ahead = scene["n_grains"], scene["stop_depth"], scene["ahead"]
+    for alpha in alphas(scene):
+        deepest = max_stop_depth(n, alpha, ahead)
+        if stop > deepest:
+            raise ValueError(
+                f"{where}['stop_depth']={stop:g}: at alpha={alpha:g} the front plus ahead={ahead:g} pulse "
+                f"lengths must stay inside n_grains={n}; the largest allowed stop_depth is {int(deepest)}"
+            )
+    fit = scene["fit"]
+    if max(fit["z_min"]) >= stop:
+        raise ValueError(
+            f"{where}['fit']['z_min'] must all be < stop_depth={stop:g}, got {max(fit['z_min'])}"
+        )
+    lo, hi = fit.get("p_bounds", (0.05, 2.0))
+    if not lo < hi:
+        raise ValueError(f"{where}['fit']['p_bounds']={[lo, hi]} must be increasing")
+    z_range = scene["figure"]["z_range"]
+    if not z_range[0] < z_range[1]:
+        raise ValueError(f"{where}['figure']['z_range']={z_range} must be increasing")
+    if fit["lag"] % scene["interval"] != 0:
+        raise ValueError(
+            f"{where}['fit']['lag']={fit['lag']} must be a multiple of interval={scene['interval']}"
+        )
+    allowed = {**METHODS["chebyshev"].common_defaults, **METHODS["chebyshev"].defaults}
+    unknown = sorted(set(scene.get("options", {})) - set(allowed))
+    if unknown:
+        raise ValueError(
+            f"{where}['options'] has {unknown}, which chebyshev does not take; it takes {sorted(allowed)}"
+        )
 
 
 def check_config(config: dict):
     """Checks that a JSON schema cannot express; raise ValueError naming the key."""
+    if "deep" in config:
+        check_deep(config["deep"])
     for name in SCENES:
         scene = config[name]
         where = f"config[{name!r}]"

@@ -20,7 +20,7 @@ FIGURE_ALPHA = scenes.alpha_label(DECAY["figure_alpha"])
 
 wildcard_constraints:
     scene="|".join(scenes.SCENES),
-    alpha=r"[0-9]+(\.[0-9]+)?",
+    alpha=r"[0-9]+(\.[0-9]+)?|inf",
 
 
 def labels(scene):

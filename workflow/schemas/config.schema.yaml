@@ -10,6 +10,7 @@ definitions:
   alphas:
     type: array
     minItems: 1
+    uniqueItems: true
     items: {$ref: "#/definitions/alpha"}
   method:
     type: string
@@ -87,6 +88,55 @@ properties:
         minItems: 2
         maxItems: 2
         items: {type: number}
+  deep:
+    type: object
+    additionalProperties: false
+    description: the deep scene of Fig 8 (snakemake all); peaks tracked while simulating
+    required: [alpha, n_grains, interval, stop_depth, ahead, fit, figure]
+    properties:
+      alpha: {$ref: "#/definitions/alphas"}
+      n_grains: {$ref: "#/definitions/n_grains"}
+      interval: {type: number, exclusiveMinimum: 0}
+      stop_depth: {type: number, exclusiveMinimum: 0}
+      ahead:
+        type: number
+        minimum: 0
+        description: pulse lengths ahead of the front at stop_depth that must fit in the column
+      options: {$ref: "#/definitions/options"}
+      fit:
+        type: object
+        additionalProperties: false
+        required: [lag, models, z_min]
+        properties:
+          lag: {type: number, exclusiveMinimum: 0}
+          models:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items:
+              anyOf:
+                - {type: string, enum: [free]}
+                - {type: number, exclusiveMinimum: 0, maximum: 4}
+          p_bounds:
+            type: array
+            minItems: 2
+            maxItems: 2
+            items: {type: number, exclusiveMinimum: 0, maximum: 4}
+          z_min:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: number, minimum: 1}
+      figure:
+        type: object
+        additionalProperties: false
+        required: [z_range]
+        properties:
+          z_range:
+            type: array
+            minItems: 2
+            maxItems: 2
+            items: {type: number, minimum: 1}
   table:
     type: object
     additionalProperties: false
@@ -170,4 +220,4 @@ properties:
             type: array
             minItems: 1
             items: {$ref: "#/definitions/study_method"}
-required: [profiles, decay, collapse, table, studies]
+required: [profiles, decay, collapse, deep, table, studies]

@@ -1,0 +1,37 @@
+"""Rule track_deep: the peak track of one alpha of the deep scene, measured while simulating."""
+
+import time
+
+from granular_column import Column
+from granular_column.growing_track import track_peaks
+from granular_column.io import logger_to, write_csv
+from granular_column.scenes import scene_times
+
+log = logger_to(snakemake.log[0])
+p = snakemake.params
+column = Column(p.alpha, p.n_grains)
+times = scene_times({"interval": p.interval, "stop_depth": p.stop_depth}, p.alpha)
+log.info(
+    "alpha=%g n_grains=%d options=%s: peaks every %g to t=%g (front at %g)",
+    p.alpha,
+    p.n_grains,
+    dict(p.options),
+    p.interval,
+    times[-1],
+    p.stop_depth,
+)
+last = [0.0]
+
+
+def progress(t, t_end):
+    """Log the simulated time reached, every 5 s of wall time and at the end."""
+    now = time.monotonic()
+    if now - last[0] >= 5.0 or t == t_end:
+        last[0] = now
+        log.info("progress: t=%g of %g (%.0f%%)", t, t_end, 100 * t / t_end)
+
+
+run = track_peaks(column, times, method_options=dict(p.options), progress=progress, log=log)
+log.info("done in %.1f s, work %s", run.wall_time, run.work)
+log.info("self-check: %s", run.self_check)
+write_csv(run.track, snakemake.output[0])
