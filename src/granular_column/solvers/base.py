@@ -25,6 +25,7 @@ class SimulationResult:
     wall_time: float
     work: dict  # e.g. steps, matvecs, grain_steps
     active: np.ndarray = field(default=None)  # grains computed for each output
+    self_check: dict = field(default_factory=dict)  # what a run's own check measured, if any
 
 
 class Solver:
@@ -43,6 +44,7 @@ class Solver:
     common_defaults: ClassVar[dict] = {"window": True, "window_tol": 1e-13}
     explicit: ClassVar[bool] = False
     guard: ClassVar[int] = 16  # grains at the window's end that must stay at rest
+    windows: ClassVar[tuple] = (True, False)  # the allowed values of the ``window`` option
 
     def __init__(self, column: Column, **options):
         allowed = {**self.common_defaults, **self.defaults}
@@ -55,6 +57,11 @@ class Solver:
         self.options = {**allowed, **options}
         if not self.options["window_tol"] > 0:
             raise ValueError(f"window_tol must be > 0, got window_tol={self.options['window_tol']!r}")
+        window = self.options["window"]
+        if not (isinstance(window, (bool, np.bool_)) or (isinstance(window, str) and window in self.windows)):
+            raise ValueError(
+                f"method {self.name!r} got window={window!r}; it takes one of {list(self.windows)}"
+            )
         self.work = {"matvecs": 0, "grain_matvecs": 0}
         self.check_options()
         full_diag, full_off = column.tridiagonal()
@@ -90,31 +97,44 @@ class Solver:
 
     # --- driver ------------------------------------------------------------------------
     def run(self, w0, v0, times):
+        """The fields on the whole column at ``times``: (w, v, active) from :meth:`stream`."""
         n = self.column.n_grains
-        scale = max(np.abs(w0).max(), np.abs(v0).max())
-        self._rest = self.options["window_tol"] * scale
-        self._energy0 = float(self.column.energy(w0, v0))
+        w_out = np.zeros((len(times), n))
+        v_out = np.zeros((len(times), n))
+        active = np.empty(len(times), dtype=int)
+        for i, (_, first, w, v) in enumerate(self.stream(w0, v0, times)):
+            w_out[i, first : first + len(w)] = w
+            v_out[i, first : first + len(v)] = v
+            active[i] = len(w)
+        return w_out, v_out, active
+
+    def stream(self, w0, v0, times):
+        """Yield ``(t, first, w, v)`` for each output time: the fields of the computed grains
+        ``first .. first + len(w) - 1`` (0-based); every other grain is at rest (w = v = 0)
+        for the growing window. The arrays are the solver's own: copy them to keep them.
+        """
+        n = self.column.n_grains
+        self._start_run(w0, v0)
         windowed = self.options["window"]
         # a margin below the moving grains: a state may hold more than (w, v) (Gear's higher
         # derivatives of the kick reach two grains further down)
         m = min(n, self._edge(w0, v0) + self.guard) if windowed else n
         state = self.start(w0[:m], v0[:m])
-        w_out = np.zeros((len(times), n))
-        v_out = np.zeros((len(times), n))
-        active = np.empty(len(times), dtype=int)
         t_now = 0.0
-        for i, t in enumerate(times):
+        for t in times:
             span = t - t_now
             if span > 0:
                 state = self._advance_windowed(state, span) if windowed else self.advance(state, span)
                 t_now = t
             w, v = self.fields(state)
             self.check(w, v, t)
-            w_out[i, : len(w)] = w
-            v_out[i, : len(v)] = v
-            active[i] = len(w)
+            yield t, 0, w, v
             self.progress(t, times[-1])
-        return w_out, v_out, active
+
+    def _start_run(self, w0, v0):
+        scale = max(np.abs(w0).max(), np.abs(v0).max())
+        self._rest = self.options["window_tol"] * scale
+        self._energy0 = float(self.column.energy(w0, v0))
 
     def progress(self, t, t_end):
         """Called after every output; replaced by :func:`simulate`'s ``progress`` callback."""
@@ -224,7 +244,8 @@ def simulate(column: Column, times, method: str = "chebyshev", w0=None, v0=None,
     start = time.perf_counter()
     w, v, active = solver.run(w0, v0, times)
     wall = time.perf_counter() - start
-    return SimulationResult(times, w, v, method, dict(solver.options), wall, dict(solver.work), active)
+    check = dict(getattr(solver, "self_check", {}))
+    return SimulationResult(times, w, v, method, dict(solver.options), wall, dict(solver.work), active, check)
 
 
 def stable_dt(column: Column, method: str, **options) -> float:

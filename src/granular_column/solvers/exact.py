@@ -4,10 +4,11 @@ from functools import lru_cache
 from typing import ClassVar
 
 import numpy as np
+from scipy.fft import dct
 from scipy.linalg import eigh_tridiagonal
 from scipy.special import jv
 
-from granular_column.solvers import kernels
+from granular_column.solvers import kernels, moving
 from granular_column.solvers.base import Solver, register
 
 # Double precision cannot resolve a truncation below this, whatever the degree.
@@ -60,29 +61,109 @@ def propagator_coefficients(span, lam_max, tol):
     return tuple(c[: max(keep, 1)] for c in series)
 
 
+def ghost_coefficients(span, lam_max, n):
+    """Chebyshev coefficients on [0, lam_max], degree < n, of phi(l) = (1 - cos(sqrt(l) s))/l
+    and psi(l) = (s - sin(sqrt(l) s)/sqrt(l))/l, s = ``span``: the displacement answers
+    (Duhamel) to a force that is constant, resp. grows as t, from t = 0 on. From the values
+    at the n Chebyshev points (DCT-II); n must exceed the degree where they fall below 1e-17.
+    """
+    nodes = np.cos(np.pi * (np.arange(n) + 0.5) / n)
+    lam = 0.5 * lam_max * (nodes + 1.0)
+    x = np.sqrt(lam) * span
+    phi = 0.5 * span**2 * np.sinc(x / (2 * np.pi)) ** 2
+    # (x - sin x)/x^3, by its series where the difference would cancel
+    small = x < 1.0
+    xs = x[small] ** 2
+    series = np.zeros_like(xs)
+    term = np.full_like(xs, 1.0 / 6.0)
+    for j in range(12):
+        series += term
+        term = -term * xs / ((2 * j + 4) * (2 * j + 5))
+    ratio = np.empty_like(x)
+    ratio[small] = series
+    big = x[~small]
+    ratio[~small] = (big - np.sin(big)) / big**3
+    psi = span**3 * ratio
+    out = []
+    for f in (phi, psi):
+        c = dct(f, type=2) / n
+        c[0] *= 0.5
+        out.append(c)
+    return tuple(out)
+
+
 @register
 class Chebyshev(Solver):
     """Exact up to ``tol``: (w, v) are propagated over each output interval by Chebyshev
     series of the propagator in A. The degree follows from the Gershgorin bound on the
     active window's spectrum and from ``tol``; the cost is two products with A per degree.
+
+    ``window="moving"`` also drops the grains behind the pulse that can no longer change the
+    measured peaks (nor the span ``trail`` behind the front at ``trail_times``, default every
+    output): see :mod:`granular_column.solvers.moving` for the rule, its boundary condition
+    ``back_bc``, its margin ``back_margin`` and the self-check (``check_fraction``,
+    ``check_tol``) that every such run makes and records in ``SimulationResult.self_check``.
     """
 
     name = "chebyshev"
-    defaults: ClassVar[dict] = {"tol": 1e-12}
+    defaults: ClassVar[dict] = {
+        "tol": 1e-12,
+        "trail": None,
+        "trail_times": None,
+        "back_bc": "frozen",
+        "back_margin": 8.0,
+        "lag_safety": 1.5,
+        "check_fraction": 0.1,
+        "check_tol": 1e-9,
+    }
+    windows: ClassVar[tuple] = (True, False, "moving")
 
     def check_options(self):
         _check_tol(self.options["tol"])
+        moving.check_moving_options(self.options, self.column.n_grains)
         self.work["degree_max"] = 0
+        self.self_check = {}
+
+    def stream(self, w0, v0, times):
+        if self.options["window"] != "moving":
+            yield from super().stream(w0, v0, times)
+            return
+        self._start_run(w0, v0)
+        run = moving.MovingRun(self, times)
+        self.self_check = run.report
+        for out in run.stream(w0, v0):
+            yield out
+            self.progress(out[0], times[-1])
 
     def advance(self, state, span):
         w, v = state
         diag, off = self.blocks(len(w))
+        return self.propagate(w, v, diag, off, span)
+
+    def propagate(self, w, v, diag, off, span, ghost=None):
+        """(w, v) after ``span`` under w'' = -A w + f, A the tridiagonal (diag, off).
+
+        ``ghost`` = (f0, f1): a force f0 + f1 t on the top grain (the spring to a ghost grain
+        above, see :mod:`granular_column.solvers.moving`); None: no force.
+        """
         lam_max = gershgorin_bound(diag, off)
         coefficients = propagator_coefficients(span, lam_max, self.options["tol"])
         degree = len(coefficients[0]) - 1
         self.count(len(w), 2 * degree)
         self.work["degree_max"] = max(self.work["degree_max"], degree)
-        return kernels.chebyshev(w, v, diag, off, lam_max, *coefficients)
+        w, v = kernels.chebyshev(w, v, diag, off, lam_max, *coefficients)
+        if ghost is not None and (ghost[0] or ghost[1]):
+            f0, f1 = ghost
+            n = degree + 41
+            phi, psi = ghost_coefficients(span, lam_max, n)
+            sinc = np.zeros(n)
+            sinc[: degree + 1] = coefficients[1]
+            reach = min(len(w), n + 1)
+            dw, dv = kernels.chebyshev_top(diag, off, lam_max, f0 * phi + f1 * psi, f0 * sinc + f1 * phi, reach)
+            self.count(reach // 2, n)
+            w[:reach] += dw
+            v[:reach] += dv
+        return w, v
 
 
 @register

@@ -254,3 +254,40 @@ def chebyshev(w, v, diag, off, lam_max, c_cos, c_sinc, c_sin):
     flush(new_w)
     flush(new_v)
     return new_w, new_v
+
+
+@njit(cache=True)
+def chebyshev_top(diag, off, lam_max, a, b, m):
+    """(sum_k a_k T_k(B) e_0, sum_k b_k T_k(B) e_0) on the first ``m`` grains, B = 2A/lam_max - 1
+    and e_0 the top grain: series in A applied to a force on the top grain alone. T_k(B) e_0
+    reaches k grains down, so degree k costs k grains."""
+    n = diag.shape[0]
+    m = min(m, n)
+    scale = 2.0 / lam_max
+    out_a = np.zeros(m)
+    out_b = np.zeros(m)
+    prev = np.zeros(m + 2)  # index i + 1 holds grain i
+    cur = np.zeros(m + 2)
+    prev[1] = 1.0
+    out_a[0] = a[0]
+    out_b[0] = b[0]
+    degree = a.shape[0] - 1
+    if degree == 0:
+        return out_a, out_b
+    cur[1] = scale * diag[0] - 1.0
+    if m > 1:
+        cur[2] = scale * off[0]
+    for i in range(min(2, m)):
+        out_a[i] += a[1] * cur[i + 1]
+        out_b[i] += b[1] * cur[i + 1]
+    for k in range(2, degree + 1):
+        reach = min(k + 1, m)
+        for i in range(reach):
+            left = scale * off[i - 1] * cur[i] if i > 0 else 0.0
+            right = scale * off[i] * cur[i + 2] if i + 1 < n else 0.0
+            x = 2.0 * ((scale * diag[i] - 1.0) * cur[i + 1] + left + right) - prev[i + 1]
+            prev[i + 1] = x
+            out_a[i] += a[k] * x
+            out_b[i] += b[k] * x
+        prev, cur = cur, prev
+    return out_a, out_b

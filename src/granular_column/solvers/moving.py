@@ -1,0 +1,332 @@
+"""The moving window of the exact propagator: only the grains that can still change what is
+measured are computed (``chebyshev`` with ``window="moving"``).
+
+Ahead of the pulse the window ends, as the growing window does, where the grains are still
+at rest. Behind it, grains are dropped once an error made at the cut can no longer reach
+anything measured before the run ends. The rule is causal:
+
+* Long waves travel at most at the local sound speed z^(gamma/2) (``Column.front_reach``);
+  in u = z^p / p, p = 1 - gamma/2, every characteristic moves at speed 1. Dispersion
+  spreads a disturbance ahead of its characteristic by an Airy tail whose width grows as
+  the cube root of the distance travelled. An error made at depth z_b at time t_c is thus
+  below ``margin * tol`` beyond
+
+      R(z_b, tau) = F + K (F - z_b)^(1/3) + C,   F = front_reach(z_b, tau),  tau = t - t_c,
+
+  with K = ``back_margin`` and C = 2 K grains (K = 8 leaves below 1e-12 of the source,
+  measured in ``tests/test_moving_window.py``).
+* What is measured at output t_j lies ahead of P_j = min(z0(t_j) - trail_j, z_peak(t_j)) - 3:
+  the two peaks (of w and v) with the grains the parabola uses, and the span ``trail``
+  behind the k=0 front z0 that a snapshot needs. The future peak positions are predicted
+  as z0 - c L(z0), with L the pulse length of ``theory.pulse_length`` and c ``lag_safety``
+  times the largest lag ratio (z0 - z_peak) / L seen so far.
+* Before each output interval the back edge moves to the deepest z_b with R(z_b, t_j - t_c)
+  <= P_j for every later output j (for 1 < alpha < 3 the last output decides: the window
+  is then constant in u, about K z_end^(1/3 - gamma/2) wide, a few tens of z^(1/3) in z).
+
+Two checks run with every run; a failure raises :class:`MovingWindowError`:
+
+* ``cone``: at every output, the cone of every cut made so far is ahead of nothing that is
+  measured now (this tests the prediction of the peak positions, exactly);
+* ``rerun``: over the last ``check_fraction`` of the outputs, a second window with twice
+  the margin and twice the trailing length runs beside the first, from the first's state;
+  the peaks (depth and amplitude, of w and v) of the two must agree to ``check_tol``
+  (relative). The difference is the error of the cuts made during that stretch.
+
+The boundary condition at the back edge (``back_bc``): the grain above the window is a
+ghost that is
+
+* ``"frozen"``: held at its displacement when it was dropped, with v = 0;
+* ``"coast"``: moving on at its velocity when it was dropped (w = w_b + v_b (t - t_b));
+* ``"free"``: absent (the window's top grain is a free end).
+
+Frozen and coast add the spring to the ghost as a force k_b G(t) on the window's top grain,
+G linear in t over each interval, which the propagator takes exactly (Duhamel: series of
+(1 - cos)/A and (t - sin/sqrt(A))/A applied to the top grain, see ``exact.ghost_coefficients``).
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from granular_column import analysis, theory
+
+BACK_BCS = ("frozen", "coast", "free")
+# Grains the measurement needs beside the peak grain: the parabola's two neighbours and one
+# more, so that a shift of the argmax by one grain is still inside.
+PEAK_SPAN = 3
+# Grains per cube root of the depth kept ahead of the long-wave reach of the last moving grain
+# (the Airy tail of the front falls below the rest level 1e-13 within about 6 of them).
+AHEAD_AIRY = 8.0
+
+
+class MovingWindowError(RuntimeError):
+    """A moving-window run failed its own check: its error may exceed what it promises."""
+
+
+def check_moving_options(options, n_grains):
+    """Validate the options of the moving window; ValueError names the option."""
+    bc = options["back_bc"]
+    if bc not in BACK_BCS:
+        raise ValueError(f"back_bc must be one of {list(BACK_BCS)}, got back_bc={bc!r}")
+    for key in ("back_margin", "lag_safety"):
+        value = options[key]
+        if not (isinstance(value, (int, float)) and np.isfinite(value) and value > 0):
+            raise ValueError(f"{key} must be a finite number > 0, got {key}={value!r}")
+    fraction = options["check_fraction"]
+    if not (isinstance(fraction, (int, float)) and 0 <= fraction <= 1):
+        raise ValueError(f"check_fraction must be in [0, 1], got check_fraction={fraction!r}")
+    if not (isinstance(options["check_tol"], (int, float)) and options["check_tol"] > 0):
+        raise ValueError(f"check_tol must be > 0, got check_tol={options['check_tol']!r}")
+    trail = options["trail"]
+    if not (trail is None or callable(trail) or (isinstance(trail, (int, float)) and 0 <= trail <= n_grains)):
+        raise ValueError(
+            f"trail must be None, a number of grains in [0, n_grains={n_grains}] or a function of "
+            f"the front depth, got trail={trail!r}"
+        )
+
+
+def trail_lengths(trail, z0):
+    """The span (grains) behind the front z0 that must be kept: ``trail`` as given."""
+    if trail is None:
+        return np.zeros_like(z0)
+    if callable(trail):
+        out = np.array([float(trail(z)) for z in z0])
+    else:
+        out = np.full_like(z0, float(trail))
+    if not np.all(np.isfinite(out) & (out >= 0)):
+        raise ValueError(f"trail must give finite lengths >= 0, got {out[~(np.isfinite(out) & (out >= 0))][:3]}")
+    return out
+
+
+@dataclass
+class Window:
+    """The computed grains lo .. lo + len(w) - 1 (0-based) and the ghost above them."""
+
+    lo: int
+    w: np.ndarray
+    v: np.ndarray
+    ghost_w: float = 0.0
+    ghost_v: float = 0.0
+    t_ghost: float = 0.0
+    cuts: list = field(default_factory=list)  # (z_b, t_c): first computed depth, from when
+
+    def copy(self):
+        return Window(self.lo, self.w.copy(), self.v.copy(), self.ghost_w, self.ghost_v, self.t_ghost, list(self.cuts))
+
+
+class Cone:
+    """The causal rule of the back edge (see the module docstring), for one run."""
+
+    def __init__(self, column, times, margin, lag_safety, trail, trail_mask, stretch=1.0):
+        self.column = column
+        self.times = times
+        self.margin = float(margin)
+        self.lag_safety = float(lag_safety)
+        self.p = 1 - column.gamma / 2
+        self.z0 = np.maximum(theory.front_position(times, column.alpha), 1.0)
+        self.length = theory.pulse_length(self.z0, column.alpha)
+        self.trail = np.where(trail_mask, trail_lengths(trail, self.z0), 0.0) * stretch
+        self.stretch = stretch
+        self.lag_ratio = 2.0  # (z0 - z_peak) / L, the largest seen so far (2 before any)
+        self.snapshots = np.flatnonzero(trail_mask & (self.trail > 0))
+
+    def reach(self, z_b, tau):
+        """Depth beyond which an error made at depth z_b is negligible after time tau."""
+        front = self.column.front_reach(z_b, tau)
+        return front + self.margin * np.cbrt(np.maximum(front - z_b, 0.0)) + 2 * self.margin
+
+    def protected(self, idx):
+        """P_j: the shallowest depth measured at the outputs ``idx`` (predicted)."""
+        lag = self.stretch * (self.lag_safety * self.lag_ratio * self.length[idx] + PEAK_SPAN)
+        return self.z0[idx] - np.maximum(lag, self.trail[idx])
+
+    def observe(self, j, z_peak):
+        """Update the lag ratio from the peaks measured at output j."""
+        ratio = (self.z0[j] - z_peak) / self.length[j]
+        self.lag_ratio = max(self.lag_ratio, float(ratio))
+
+    def back_edge(self, i, t_c):
+        """Deepest z_b (1-based depth of the first computed grain) allowed from time t_c, when
+        the next output is i. The worst error of a cut is the one made first, at t_c."""
+        n_out = len(self.times)
+        near = np.arange(i, min(n_out, i + 32))
+        far = i + np.unique(np.geomspace(32, max(n_out - i, 33), 64).astype(int))
+        idx = np.unique(np.concatenate([near, far[far < n_out], [n_out - 1], self.snapshots[self.snapshots >= i]]))
+        tau = self.times[idx] - t_c
+        target = self.protected(idx)
+        p = self.p
+        # zero-margin solution and its travel (an upper bound on the travel with the margin)
+        base = np.maximum(target, 1.0) ** p - p * tau
+        z_free = np.where(base > 1.0, np.maximum(base, 1.0) ** (1 / p), 0.0)
+        travel = np.maximum(target - z_free, 0.0)
+        edge = target - self.margin * np.cbrt(travel) - 2 * self.margin
+        base = np.maximum(edge, 1.0) ** p - p * tau
+        z_b = np.where((base > 1.0) & (edge > 1.0), np.maximum(base, 1.0) ** (1 / p), 0.0)
+        return float(z_b.min())
+
+    def violation(self, j, cuts, z_measured):
+        """Grains by which the cone of a past cut reaches beyond what is measured at output j."""
+        if not cuts:
+            return 0.0
+        z_b, t_c = np.array(cuts, dtype=float).T
+        keep = t_c < self.times[j]
+        if not keep.any():
+            return 0.0
+        return float(np.max(self.reach(z_b[keep], self.times[j] - t_c[keep])) - z_measured)
+
+
+class MovingRun:
+    """The moving-window driver of a :class:`~granular_column.solvers.exact.Chebyshev` solver."""
+
+    def __init__(self, solver, times):
+        self.solver = solver
+        self.column = solver.column
+        self.times = np.asarray(times, dtype=float)
+        opts = solver.options
+        self.bc = opts["back_bc"]
+        trail_times = opts["trail_times"]
+        if trail_times is None:
+            mask = np.ones(len(self.times), dtype=bool)
+        else:
+            mask = np.isin(self.times, np.asarray(trail_times, dtype=float))
+        args = (self.column, self.times, opts["back_margin"], opts["lag_safety"], opts["trail"], mask)
+        self.cone = Cone(*args)
+        self.shadow_cone = Cone(
+            self.column, self.times, 2 * opts["back_margin"], opts["lag_safety"], opts["trail"], mask, stretch=2.0
+        )
+        self.trail_z = np.where(mask, trail_lengths(opts["trail"], self.cone.z0), 0.0)
+        n_check = int(np.ceil(opts["check_fraction"] * len(self.times)))
+        enough = n_check and len(self.times) >= 3
+        self.fork = len(self.times) - max(n_check, 2) if enough else len(self.times)
+        self.report = {
+            "back_bc": self.bc,
+            "back_margin": opts["back_margin"],
+            "check_margin": 2 * opts["back_margin"],
+            "check_tol": opts["check_tol"],
+            "check_from_t": float(self.times[self.fork]) if self.fork < len(self.times) else None,
+            "check_outputs": 0,
+            "check_max_dev": 0.0,
+            "check_dev": {},
+            "cone_worst_gap": None,
+            "lag_ratio": None,
+            "window_max": 0,
+            "window_at_end": 0,
+        }
+
+    # --- propagation -----------------------------------------------------------------
+    def _blocks(self, lo, m):
+        diag = self.solver._diag[lo : lo + m].copy()
+        off = self.solver._off[lo : lo + m - 1]
+        if lo > 0 and self.bc == "free":
+            diag[0] -= self.column.springs[lo - 1]
+        return diag, off
+
+    def _advance(self, win, t_now, span):
+        """Advance the window over ``span``, growing it ahead as the growing window does."""
+        solver, n = self.solver, self.column.n_grains
+        # ahead: the long-wave reach of the last moving grain, its Airy tail (down to the rest
+        # level), and the guard; where that is short, the interval is redone with more
+        edge = win.lo + solver._edge(win.w, win.v)
+        reach = self.column.front_reach(edge, span)
+        ahead = reach - edge + AHEAD_AIRY * np.cbrt(reach) + 2 * solver.guard
+        m = max(min(n, int(np.ceil(edge + ahead))) - win.lo, len(win.w))
+        ghost = None
+        if win.lo > 0 and self.bc != "free":
+            k = self.column.springs[win.lo - 1]
+            position = win.ghost_w + win.ghost_v * (t_now - win.t_ghost)
+            ghost = (k * position, k * win.ghost_v)
+        while True:
+            diag, off = self._blocks(win.lo, m)
+            w, v = solver.propagate(_pad(win.w, m), _pad(win.v, m), diag, off, span, ghost)
+            if win.lo + m >= n or solver._quiet(w, v):
+                break
+            ahead *= 2
+            m = min(n, int(np.ceil(edge + ahead))) - win.lo
+        win.w, win.v = w, v
+
+    def _cut(self, win, cone, i, t_c):
+        z_b = cone.back_edge(i, t_c)
+        lo = max(win.lo, int(np.floor(z_b)) - 1)
+        lo = min(lo, win.lo + len(win.w) - 2 * self.solver.guard)
+        if lo <= win.lo:
+            return
+        drop = lo - win.lo
+        win.ghost_w = float(win.w[drop - 1])
+        win.ghost_v = float(win.v[drop - 1]) if self.bc == "coast" else 0.0
+        win.t_ghost = t_c
+        win.w, win.v = win.w[drop:].copy(), win.v[drop:].copy()
+        win.lo = lo
+        win.cuts.append((lo + 1, t_c))
+
+    # --- the run -----------------------------------------------------------------------
+    def stream(self, w0, v0):
+        solver, times = self.solver, self.times
+        m = min(self.column.n_grains, solver._edge(w0, v0) + solver.guard)
+        win = Window(0, w0[:m].copy(), v0[:m].copy())
+        shadow = None
+        t_now = 0.0
+        for i, t in enumerate(times):
+            span = t - t_now
+            if i == self.fork + 1 and self.fork < len(times) - 1:
+                shadow = win.copy()
+            if span > 0:
+                self._cut(win, self.cone, i, t_now)
+                self._advance(win, t_now, span)
+                if shadow is not None:
+                    self._cut(shadow, self.shadow_cone, i, t_now)
+                    self._advance(shadow, t_now, span)
+                t_now = t
+            z_w, w_max, z_v, v_max = _peaks(win)
+            self._check_cone(i, win, min(z_w, z_v))
+            if shadow is not None:
+                self._compare(t, (z_w, w_max, z_v, v_max), _peaks(shadow))
+            self.report["window_max"] = max(self.report["window_max"], len(win.w))
+            yield t, win.lo, win.w, win.v
+        self.report["window_at_end"] = len(win.w)
+        self.report["lag_ratio"] = self.cone.lag_ratio
+        self.report["first_grain_at_end"] = win.lo
+        if self.report["check_max_dev"] > self.report["check_tol"]:
+            raise MovingWindowError(
+                f"moving window self-check failed: over t >= {self.report['check_from_t']:g} the peaks "
+                f"differ from a rerun with twice the trailing length by {self.report['check_max_dev']:.3g} "
+                f"(relative) > check_tol={self.report['check_tol']:g}; raise back_margin "
+                f"(now {self.report['back_margin']:g})"
+            )
+
+    def _check_cone(self, j, win, z_peak):
+        self.cone.observe(j, z_peak)
+        self.shadow_cone.observe(j, z_peak)
+        needed = min(z_peak - PEAK_SPAN, self.cone.z0[j] - self.trail_z[j]) if self.trail_z[j] else z_peak - PEAK_SPAN
+        gap = -self.cone.violation(j, win.cuts, needed)
+        worst = self.report["cone_worst_gap"]
+        self.report["cone_worst_gap"] = gap if worst is None else min(worst, gap)
+        if gap < 0:
+            raise MovingWindowError(
+                f"moving window: at t={self.times[j]:g} the measured span starts at depth {needed:.1f}, "
+                f"{-gap:.1f} grains inside the cone of a cut made earlier (the peaks lag the front more "
+                f"than predicted); raise lag_safety (now {self.cone.lag_safety:g})"
+            )
+
+    def _compare(self, t, main, check):
+        self.report["check_outputs"] += 1
+        names = ("z_w", "w_max", "z_v", "v_max")
+        for name, a, b in zip(names, main, check, strict=True):
+            dev = abs(a - b) / max(abs(b), 1e-300)
+            if dev > self.report["check_dev"].get(name, 0.0):
+                self.report["check_dev"][name] = dev
+            self.report["check_max_dev"] = max(self.report["check_max_dev"], dev)
+
+
+def _peaks(win):
+    (z_w,), (w_max,) = analysis.peaks(win.w[None, :])
+    (z_v,), (v_max,) = analysis.peaks(win.v[None, :])
+    return z_w + win.lo, w_max, z_v + win.lo, v_max
+
+
+def _pad(x, m):
+    if len(x) >= m:
+        return x[:m].copy()
+    out = np.zeros(m)
+    out[: len(x)] = x
+    return out
