@@ -128,3 +128,32 @@ def test_saved_figures_carry_no_volatile_metadata(tmp_path, monkeypatch):
     fig, ax = plotting.figure()
     plotting.save(fig, tmp_path / "dated.png")
     assert b"D:20000101" in (tmp_path / "dated.pdf").read_bytes()
+
+
+def test_table_one_deep_adds_the_model_error_in_quadrature():
+    table = pd.DataFrame(
+        {
+            "alpha": [2.0, 3.0],
+            "beta1": [0.136, 0.1675],
+            "beta1_err": [0.0003, 0.0],
+            "beta2": [0.219, 0.19],
+            "beta2_err": [0.0004, 0.0005],
+            "beta1_paper": [0.136, 0.167],
+            "beta2_paper": [0.219, 0.189],
+            "beta1_theory": [0.125, 1 / 6],
+            "beta2_theory": [0.2083, 1 / 6],
+        }
+    )
+    deep = pd.DataFrame(
+        {"alpha": [2.0], "beta1": [0.132], "beta1_err": [0.003], "beta2": [0.215], "beta2_err": [0.0012]}
+    )
+    out = analysis.table_one_deep(table, deep)
+    row = out.iloc[0]
+    assert row["beta1_bias"] == pytest.approx(0.004)
+    assert row["beta1_total_err"] == pytest.approx(np.sqrt(0.0003**2 + 0.004**2 + 0.003**2))
+    assert row["beta2_total_err"] == pytest.approx(np.sqrt(0.0004**2 + 0.004**2 + 0.0012**2))
+    assert np.isnan(out.iloc[1]["beta1_deep"])  # alpha = 3 has no deep run: said so, not guessed
+    text = analysis.table_one_deep_markdown(out, 10_000, 1_000_000)
+    assert "N = 10⁴" in text and "N = 10⁶" in text
+    assert "0.1360 ± 0.0050" in text and "0.1320 ± 0.0030" in text
+    assert "not in deep.alpha" in text and "nan" not in text

@@ -9,7 +9,7 @@ import yaml
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
-from granular_column import Column, io, scenes, simulate
+from granular_column import Column, io, scenes, simulate, theory
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = str(ROOT / "workflow/schemas/config.schema.yaml")
@@ -98,3 +98,56 @@ def test_damaged_fields_file_names_the_file(tmp_path):
     path.write_bytes(b"not a zip file")
     with pytest.raises(io.CorruptResultError, match="alpha_2.npz"):
         io.load_fields(path)
+
+
+def deep_changed(config, **changes):
+    config = copy.deepcopy(config)
+    for key, value in changes.items():
+        if key in ("lag", "z_min", "models", "p_bounds"):
+            config["deep"]["fit"][key] = value
+        else:
+            config["deep"][key] = value
+    return config
+
+
+@pytest.mark.parametrize(
+    ("changes", "named"),
+    [
+        ({"alpha": [2.0, 2.0]}, "['deep']['alpha']"),
+        ({"alpha": [1.0]}, "['deep']['alpha'][0]"),
+        ({"n_grains": 2}, "['deep']['n_grains']"),
+        ({"models": ["free", "free"]}, "['deep']['fit']['models']"),
+        ({"models": ["p-free"]}, "['deep']['fit']['models'][0]"),
+        ({"z_min": [1000, 1000]}, "['deep']['fit']['z_min']"),
+        ({"ahead": -1}, "['deep']['ahead']"),
+    ],
+)
+def test_schema_rejects_bad_deep_values(config, changes, named):
+    with pytest.raises(WorkflowError) as error:
+        validate(deep_changed(config, **changes), SCHEMA)
+    assert named in str(error.value)
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        # alpha = 5: L(z0) = z0^0.4, so z0 + 10 L(z0) <= 10^6 allows z0 up to 997490
+        ({"stop_depth": 998_000}, r"=998000: at alpha=5 .* largest allowed stop_depth is 997490"),
+        ({"stop_depth": 1_000_000}, r"at alpha=1.5 .* largest allowed stop_depth is 999000"),
+        ({"z_min": [1000, 950_000]}, r"\['fit'\]\['z_min'\] must all be < stop_depth=900000"),
+        ({"lag": 15}, r"\['fit'\]\['lag'\]=15 must be a multiple of interval=10"),
+        ({"p_bounds": [1.0, 0.5]}, r"\['p_bounds'\]=\[1.0, 0.5\] must be increasing"),
+        ({"options": {"dt": 0.1}}, r"\['deep'\]\['options'\] has \['dt'\]"),
+    ],
+)
+def test_check_config_rejects_bad_deep_scenes(config, changes, message):
+    with pytest.raises(ValueError, match=message):
+        scenes.check_config(deep_changed(config, **changes))
+
+
+def test_max_stop_depth_keeps_the_front_and_its_span_inside():
+    for alpha in (1.5, 3.0, 5.0, float("inf")):
+        z = scenes.max_stop_depth(10**6, alpha, 10)
+        assert z + 10 * theory.pulse_length(z, alpha) == pytest.approx(10**6, rel=1e-9)
+    infinity = float("inf")
+    assert scenes.alpha_label(infinity) == "inf" and float(scenes.alpha_label(infinity)) == infinity
