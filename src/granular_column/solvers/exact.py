@@ -1,12 +1,10 @@
 """Exact propagation of the linear system w'' = -A w: Chebyshev series and normal modes."""
 
-from functools import lru_cache
 from typing import ClassVar
 
 import numpy as np
 from scipy.fft import dct
 from scipy.linalg import eigh_tridiagonal
-from scipy.special import jv
 
 from granular_column.solvers import kernels, moving
 from granular_column.solvers.base import Solver, register
@@ -30,7 +28,12 @@ def gershgorin_bound(diag, off):
     return float(radius.max())
 
 
-@lru_cache(maxsize=256)
+def quantized_bound(lam_max):
+    """``lam_max`` rounded up to the grid 2^(j/64): the series for nearby windows are then the
+    same (computed once per run), at the cost of at most 0.6 % more degree."""
+    return float(2.0 ** (np.ceil(64 * np.log2(lam_max)) / 64))
+
+
 def propagator_coefficients(span, lam_max, tol):
     """Chebyshev coefficients on [0, lam_max] of cos(sqrt(l) t), sin(sqrt(l) t)/sqrt(l) and
     sqrt(l) sin(sqrt(l) t), t = ``span``, cut where each tail sum drops below tol/100.
@@ -39,11 +42,13 @@ def propagator_coefficients(span, lam_max, tol):
     sqrt(l) = sqrt(lam_max) cos(theta/2)): cos -> 2 (-1)^k J_2k(a); sqrt(l) sin ->
     sqrt(lam_max) (-1)^k (J_2k+1 - J_2k-1); sin/sqrt(l), the time integral of cos, ->
     (4/sqrt(lam_max)) (-1)^k sum_j J_2k+1+2j(a). The k=0 terms take half the factor.
+    The Bessel values come from Miller's backward recurrence (``kernels.bessel_sequence``:
+    1e-16 absolute against mpmath at a = 2000, where scipy's ``jv`` is off by 3e-14).
     """
     omega = np.sqrt(lam_max)
     a = omega * span
     n_terms = int(a / 2 + 10 * np.cbrt(a) + 30)  # J_n(a) is far below 1e-16 for n > 2 n_terms
-    bessel = jv(np.arange(2 * n_terms + 2), a)
+    bessel = kernels.bessel_sequence(a, 2 * n_terms + 2)
     k = np.arange(n_terms)
     sign = (-1.0) ** k
     odd_tails = np.cumsum(bessel[1::2][::-1])[::-1][:n_terms]
@@ -110,7 +115,7 @@ class Chebyshev(Solver):
         "tol": 1e-12,
         "trail": None,
         "trail_times": None,
-        "back_bc": "frozen",
+        "back_bc": "free",
         "back_margin": 8.0,
         "lag_safety": 1.5,
         "check_fraction": 0.1,
@@ -123,6 +128,8 @@ class Chebyshev(Solver):
         moving.check_moving_options(self.options, self.column.n_grains)
         self.work["degree_max"] = 0
         self.self_check = {}
+        # the series of this run, by (span, lam_max): computed once per run (and timed with it)
+        self._series = {}
 
     def stream(self, w0, v0, times):
         if self.options["window"] != "moving":
@@ -140,14 +147,25 @@ class Chebyshev(Solver):
         diag, off = self.blocks(len(w))
         return self.propagate(w, v, diag, off, span)
 
+    def series(self, span, lam_max, ghost=0):
+        """The run's Chebyshev coefficients for (span, lam_max): the propagator's, or with
+        ``ghost`` = n those of :func:`ghost_coefficients`."""
+        key = (span, lam_max, ghost)
+        if key not in self._series:
+            if ghost:
+                self._series[key] = ghost_coefficients(span, lam_max, ghost)
+            else:
+                self._series[key] = propagator_coefficients(span, lam_max, self.options["tol"])
+        return self._series[key]
+
     def propagate(self, w, v, diag, off, span, ghost=None):
         """(w, v) after ``span`` under w'' = -A w + f, A the tridiagonal (diag, off).
 
         ``ghost`` = (f0, f1): a force f0 + f1 t on the top grain (the spring to a ghost grain
         above, see :mod:`granular_column.solvers.moving`); None: no force.
         """
-        lam_max = gershgorin_bound(diag, off)
-        coefficients = propagator_coefficients(span, lam_max, self.options["tol"])
+        lam_max = quantized_bound(gershgorin_bound(diag, off))
+        coefficients = self.series(span, lam_max)
         degree = len(coefficients[0]) - 1
         self.count(len(w), 2 * degree)
         self.work["degree_max"] = max(self.work["degree_max"], degree)
@@ -155,7 +173,7 @@ class Chebyshev(Solver):
         if ghost is not None and (ghost[0] or ghost[1]):
             f0, f1 = ghost
             n = degree + 41
-            phi, psi = ghost_coefficients(span, lam_max, n)
+            phi, psi = self.series(span, lam_max, ghost=n)
             sinc = np.zeros(n)
             sinc[: degree + 1] = coefficients[1]
             reach = min(len(w), n + 1)

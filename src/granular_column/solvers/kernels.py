@@ -291,3 +291,33 @@ def chebyshev_top(diag, off, lam_max, a, b, m):
             out_b[i] += b[k] * x
         prev, cur = cur, prev
     return out_a, out_b
+
+
+@njit(cache=True)
+def bessel_sequence(a, n):
+    """J_0(a) .. J_(n-1)(a) by Miller's backward recurrence J_(k-1) = (2k/a) J_k - J_(k+1),
+    started far above both n and a and normalised by J_0 + 2 sum_k J_2k = 1. Values below
+    1e-250 of the largest come out as 0 (they are rescaled away on the way down)."""
+    start = n + int(a + 12.0 * a ** (1.0 / 3.0) + 60.0)
+    start += start % 2
+    out = np.zeros(n)
+    above, here = 0.0, 1e-300
+    norm = 0.0
+    for k in range(start, 0, -1):  # here = J_k (unnormalised); compute J_(k-1)
+        below = (2.0 * k / a) * here - above
+        if k < n:
+            out[k] = here
+        if k % 2 == 0:
+            norm += 2.0 * here
+        above, here = here, below
+        if abs(here) > 1e250:
+            above *= 1e-250
+            here *= 1e-250
+            norm *= 1e-250
+            for j in range(k, n):
+                out[j] *= 1e-250
+    out[0] = here
+    norm += here
+    for j in range(n):
+        out[j] /= norm
+    return out

@@ -60,6 +60,11 @@ PEAK_SPAN = 3
 AHEAD_AIRY = 8.0
 
 
+# The later outputs at which the rule is evaluated, counted from the next one: all of the next
+# 32, then geometrically spaced (the bound is smooth in t), plus the last and every snapshot.
+_OFFSETS = np.unique(np.concatenate([np.arange(32), np.geomspace(32, 1e8, 160).astype(np.int64)]))
+
+
 class MovingWindowError(RuntimeError):
     """A moving-window run failed its own check: its error may exceed what it promises."""
 
@@ -150,9 +155,8 @@ class Cone:
         """Deepest z_b (1-based depth of the first computed grain) allowed from time t_c, when
         the next output is i. The worst error of a cut is the one made first, at t_c."""
         n_out = len(self.times)
-        near = np.arange(i, min(n_out, i + 32))
-        far = i + np.unique(np.geomspace(32, max(n_out - i, 33), 64).astype(int))
-        idx = np.unique(np.concatenate([near, far[far < n_out], [n_out - 1], self.snapshots[self.snapshots >= i]]))
+        idx = i + _OFFSETS
+        idx = np.concatenate([idx[idx < n_out], [n_out - 1], self.snapshots[self.snapshots >= i]])
         tau = self.times[idx] - t_c
         target = self.protected(idx)
         p = self.p
@@ -319,8 +323,7 @@ class MovingRun:
 
 
 def _peaks(win):
-    (z_w,), (w_max,) = analysis.peaks(win.w[None, :])
-    (z_v,), (v_max,) = analysis.peaks(win.v[None, :])
+    (z_w, z_v), (w_max, v_max) = analysis.peaks(np.vstack([win.w, win.v]))
     return z_w + win.lo, w_max, z_v + win.lo, v_max
 
 
