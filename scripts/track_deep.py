@@ -3,9 +3,9 @@
 import time
 
 from granular_column import Column
-from granular_column.growing_track import track_peaks
 from granular_column.io import logger_to, write_csv
 from granular_column.scenes import scene_times
+from granular_column.tracking import track_peaks
 
 log = logger_to(snakemake.log[0])
 p = snakemake.params
@@ -33,5 +33,4 @@ def progress(t, t_end):
 
 run = track_peaks(column, times, method_options=dict(p.options), progress=progress, log=log)
 log.info("done in %.1f s, work %s", run.wall_time, run.work)
-log.info("self-check: %s", run.self_check)
 write_csv(run.track, snakemake.output[0])

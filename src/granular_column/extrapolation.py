@@ -107,15 +107,15 @@ def summarize(fits):
 def deep_exponents(track, lag, models, z_mins, z_max=np.inf, bounds=P_BOUNDS):
     """beta1 (w) and beta2 (v) of one peak track: a summary row (beta1, beta1_err, beta2,
     beta2_err and, per field and model, the spread over z_min) and the table of every fit."""
-    summary, tables = {}, []
+    summary, per_model, tables = {}, {}, []
     for field, beta in (("w", "beta1"), ("v", "beta2")):
         fits = extrapolation_table(local_exponents(track, field, lag), models, z_mins, z_max, bounds)
         summary[beta], summary[f"{beta}_err"] = summarize(fits)
         for name, group in fits.groupby("model", sort=False):
             key = name.replace("/", "_")
-            summary[f"{beta}_p{key}"], summary[f"{beta}_p{key}_err"] = summarize(group)
+            per_model[f"{beta}_p{key}"], per_model[f"{beta}_p{key}_err"] = summarize(group)
         tables.append(fits.assign(field=field))
-    return summary, pd.concat(tables, ignore_index=True)
+    return {**summary, **per_model}, pd.concat(tables, ignore_index=True)
 
 
 def _check(z, beta, need):

@@ -1,6 +1,4 @@
 # The deep scene (Fig 8): does the decay reach the long-wave theory? snakemake all only.
-from granular_column import growing_track
-
 DEEP = config["deep"]
 DEEP_FIT = DEEP["fit"]
 
@@ -10,8 +8,8 @@ def deep_times(wildcards):
 
 
 def deep_resources(wildcards):
-    column = Column(float(wildcards.alpha), DEEP["n_grains"])
-    return growing_track.estimate_resources(column, deep_times(wildcards))
+    alpha = float(wildcards.alpha)
+    return scenes.deep_resources(alpha, DEEP["n_grains"], deep_times(wildcards))
 
 
 rule track_deep:
