@@ -181,9 +181,10 @@ def table_one_deep(table, deep):
 def table_one_deep_markdown(table, n_shallow, n_deep):
     """The deep Table I rendered: the decay scene's beta (N = ``n_shallow``) with its total ±,
     beta_inf from the deep scene (N = ``n_deep``), the paper's and the theory's."""
-    a, b = f"N = {_count(n_shallow)}", f"N = {_count(n_deep)}"
+    shallow, deep = f"N = {_count(n_shallow)}", f"N = {_count(n_deep)}"
     lines = [
-        f"| α | β1 ({a}) | β1∞ ({b}) | β1 paper | β1 theory | β2 ({a}) | β2∞ ({b}) | β2 paper | β2 theory |",
+        f"| α | β1 ({shallow}) | β1∞ ({deep}) | β1 paper | β1 theory | β2 ({shallow}) | β2∞ ({deep}) "
+        "| β2 paper | β2 theory |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
     for r in table.itertuples():
@@ -202,10 +203,10 @@ def table_one_deep_markdown(table, n_shallow, n_deep):
         lines.append("| " + " | ".join(cells) + " |")
     lines += [
         "",
-        f"β∞ ({b}): the midpoint of the extrapolations β_eff(z) = β∞ + c z^(-p) with p free, 1/3 and "
+        f"β∞ ({deep}): the midpoint of the extrapolations β_eff(z) = β∞ + c z^(-p) with p free, 1/3 and "
         "2/3 over every lower fit depth, ± their half-range. The ± of the N = 10⁴ value adds in quadrature "
         "its spread over fit choices, its distance from β∞ and β∞'s own ±: the range in which the "
-        f"asymptotic exponent lies, as far as the exact solution of a column of {b} can tell.",
+        f"asymptotic exponent lies, as far as the exact solution of a column of {deep} can tell.",
     ]
     return "\n".join(lines) + "\n"
 
