@@ -2,12 +2,13 @@
 
 import pandas as pd
 
-from granular_column import studies
 from granular_column.io import logger_to, write_csv
+from granular_column.studies.pareto import fastest, mark_pareto
+from granular_column.studies.work_precision import COLUMNS
 
 log = logger_to(snakemake.log[0])
-table = studies.mark_pareto(pd.concat([pd.read_csv(path) for path in snakemake.input], ignore_index=True))
-best = studies.fastest(table, target=snakemake.params.beta_target)
+table = mark_pareto(pd.concat([pd.read_csv(path) for path in snakemake.input], ignore_index=True))
+best = fastest(table, snakemake.params.beta_target)
 for row in best.itertuples():
     log.info(
         "alpha=%g %s: fastest with |dbeta| <= %g at %s=%.3g in %.3f s",
@@ -18,4 +19,4 @@ for row in best.itertuples():
         row.setting,
         row.wall_s,
     )
-write_csv(table[studies.COLUMNS], snakemake.output[0])
+write_csv(table[COLUMNS], snakemake.output[0])

@@ -3,12 +3,13 @@
 import pandas as pd
 
 from granular_column import theory
-from granular_column.analysis import fit_exponent
+from granular_column.analysis import check_inside, fit_exponent
 from granular_column.io import logger_to, write_csv
 
 log = logger_to(snakemake.log[0])
 p = snakemake.params
 track = pd.read_csv(snakemake.input[0])
+check_inside(track, p.n_grains, p.alpha)
 summary = {"alpha": p.alpha}
 fits = []
 for field, beta in (("w", "beta1"), ("v", "beta2")):

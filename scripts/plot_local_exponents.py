@@ -1,11 +1,13 @@
 """Rules plot_fig3 and plot_fig4: local exponents against z^(-1/3) and their extrapolation."""
 
+import matplotlib
 import pandas as pd
 
-from granular_column import plotting
 from granular_column.analysis import local_exponents
 from granular_column.io import logger_to
+from granular_column.plotting import paper, style
 
+matplotlib.use("Agg")  # the script writes files: no display
 log = logger_to(snakemake.log[0])
 field = snakemake.params.field
 fits = pd.read_csv(snakemake.input.fits)
@@ -13,4 +15,4 @@ central = fits[fits["field"] == field].iloc[0]  # the first lag and z_min: the q
 local = local_exponents(pd.read_csv(snakemake.input.peaks), field, central["lag"])
 label = {"w": r"$\beta_1$", "v": r"$\beta_2$"}[field]
 log.info("%s: intercept %.4f from lag %g, z >= %g", field, central["beta"], central["lag"], central["z_min"])
-plotting.save(plotting.local_exponents(local, central, label, central["z_min"]), snakemake.output.png)
+style.save(paper.local_exponents(local, central, label, central["z_min"]), snakemake.output.png)

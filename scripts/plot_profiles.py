@@ -1,10 +1,12 @@
 """Rules plot_fig1 and plot_fig2: displacement or velocity profiles at the scene's times."""
 
+import matplotlib
 import numpy as np
 
-from granular_column import plotting
 from granular_column.io import load_fields, logger_to
+from granular_column.plotting import paper, style
 
+matplotlib.use("Agg")  # the script writes files: no display
 log = logger_to(snakemake.log[0])
 p = snakemake.params
 times, w, v, meta = load_fields(snakemake.input[0])
@@ -17,10 +19,10 @@ if reflected:
         f"the profiles at t = {', '.join(f'{t:g}' for t in reflected)} include the reflected wave."
     )
     log.warning(note)
-fig = plotting.profiles(
+fig = paper.profiles(
     np.arange(1, field.shape[1] + 1),
     dict(zip(times, field, strict=True)),
     {"w": "displacement $w_n$", "v": "velocity $w_n'$"}[p.field],
     note,
 )
-plotting.save(fig, snakemake.output.png)
+style.save(fig, snakemake.output.png)

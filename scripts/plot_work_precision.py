@@ -1,11 +1,14 @@
 """Rule plot_work_precision: field and exponent errors against wall time."""
 
+import matplotlib
 import pandas as pd
 
-from granular_column import plotting
 from granular_column.io import logger_to
+from granular_column.plotting import studies as study_figures
+from granular_column.plotting import style
 
+matplotlib.use("Agg")  # the script writes files: no display
 log = logger_to(snakemake.log[0])
 table = pd.read_csv(snakemake.input[0], keep_default_na=False, na_values=[""])
 log.info("%d points for alpha %s", len(table), sorted(table["alpha"].unique()))
-plotting.save(plotting.work_precision(table, snakemake.params.beta_target), snakemake.output.png)
+style.save(study_figures.work_precision(table, snakemake.params.beta_target), snakemake.output.png)

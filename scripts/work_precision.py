@@ -1,12 +1,12 @@
 """Rule work_precision: every method swept over its accuracy setting at one alpha, timed."""
 
-from granular_column import studies
 from granular_column.io import logger_to, write_csv
+from granular_column.studies.work_precision import work_precision
 
 log = logger_to(snakemake.log[0])
 p = snakemake.params
 reference = {"method": p.reference["method"], **p.reference.get("options", {})}
-table = studies.work_precision(p.decay, p.alpha, p.methods, reference_options=reference, log=log, **p.sweep)
+table = work_precision(p.task, p.alpha, p.methods, reference_options=reference, log=log, **p.sweep)
 log.info(
     "%d points, %d unstable, %.0f s of runs",
     len(table),

@@ -112,7 +112,7 @@ def test_table_one_needs_every_alpha_of_the_paper():
 
 
 def test_saved_figures_carry_no_volatile_metadata(tmp_path, monkeypatch):
-    from granular_column import plotting
+    from granular_column.plotting import style as plotting
 
     monkeypatch.delenv("SOURCE_DATE_EPOCH", raising=False)
     for name in ("a", "b"):
@@ -128,3 +128,36 @@ def test_saved_figures_carry_no_volatile_metadata(tmp_path, monkeypatch):
     fig, ax = plotting.figure()
     plotting.save(fig, tmp_path / "dated.png")
     assert b"D:20000101" in (tmp_path / "dated.pdf").read_bytes()
+
+
+def test_a_peak_that_jumps_to_another_feature_is_refused():
+    z = np.arange(1, 301)
+    times = np.array([10.0, 20.0, 30.0, 40.0])
+    centres = [50.0, 100.0, 150.0, 200.0]
+    w = np.array([np.exp(-(((z - c) / 5.0) ** 2)) for c in centres])
+    track = analysis.peak_track(times, w, w)
+    assert np.allclose(track["z_w"], centres, atol=1e-2)
+    # at t = 40 a bump behind the pulse (a reflection, a tail feature) is the largest value
+    w[3] += 2 * np.exp(-(((z - 120.0) / 5.0) ** 2))
+    with pytest.raises(ValueError, match=r"peak of w does not advance: .* at t = 30, then .* at t = 40"):
+        analysis.peak_track(times, w, w)
+
+
+def test_a_peak_ahead_of_the_front_is_refused():
+    alpha = 2.0
+    times = np.array([100.0, 110.0])
+    z0 = theory.front_position(times, alpha)  # about 370 and 420
+    z = np.arange(1, 2001)
+    w = np.array([np.exp(-(((z - (c - 10)) / 5.0) ** 2)) for c in z0])
+    analysis.peak_track(times, w, w, alpha=alpha)
+    w[1] = np.exp(-(((z - 1500) / 5.0) ** 2))
+    with pytest.raises(ValueError, match=r"at t = 110 lies at z = 1500.*ahead of the front"):
+        analysis.peak_track(times, w, w, alpha=alpha)
+
+
+def test_a_track_that_reaches_the_bottom_is_not_fitted():
+    times = np.arange(10.0, 1250.0, 10.0)  # alpha = 2: the front reaches 9000 at t = 1231.5
+    track = pd.DataFrame({"t": times})
+    analysis.check_inside(track, 10_000, 2.0)
+    with pytest.raises(ValueError, match=r"at t = 1240 the front is at z0 = 9\d+.*n_grains = 9100"):
+        analysis.check_inside(track, 9100, 2.0)

@@ -39,7 +39,8 @@ def test_the_shipped_config_is_valid(config):
         ("profiles", "n_grains", 2, "['profiles']['n_grains']"),
         ("profiles", "times", [-1, 2], "['profiles']['times'][0]"),
         ("decay", "interval", 0, "['decay']['interval']"),
-        ("decay", "method", "euler", "['decay']['method']"),
+        ("decay", "alpha", [2.0, 2.0, 3.0], "['decay']['alpha']"),
+        ("collapse", "alpha", [1.5, 3.0, 1.5], "['collapse']['alpha']"),
         ("collapse", "dephts", [1000], "'dephts'"),
     ],
 )
@@ -56,7 +57,12 @@ def test_schema_rejects_bad_values_naming_the_key(config, scene, key, value, nam
         ("decay", "stop_depth", 10000, r"\['stop_depth'\]=10000 must be < n_grains=10000"),
         ("collapse", "depths", [1000, 20000], r"\['depths'\] must all be < n_grains=10000"),
         ("decay", "figure_alpha", 2.1, r"\['figure_alpha'\]=2.1 is not in"),
-        ("decay", "options", {"tol": 1e-10, "dt": 0.1}, r"has \['dt'\], which method 'chebyshev' does not"),
+        (
+            "decay",
+            "options",
+            {"tol": 1e-10, "dt": 0.1},
+            r"\['options'\]: method 'chebyshev' got unknown option\(s\) \['dt'\]",
+        ),
         ("profiles", "method", "euler", r"'euler' is unknown; known methods: \["),
     ],
 )
@@ -74,6 +80,31 @@ def test_scene_times():
     collapse = scenes.scene_times({"depths": [1000, 9000]}, 2.0)
     np.testing.assert_allclose(collapse, [4 / 3 * 1000**0.75, 4 / 3 * 9000**0.75])
     assert scenes.alpha_label(2.0) == "2" and scenes.alpha_label(1.75) == "1.75"
+
+
+@pytest.mark.parametrize("alpha", [2.0, 1.75, 1.23456789, 3.0000001, 4.999999999999999, 1 + 2**-40])
+def test_alpha_labels_read_back_exactly(alpha):
+    assert float(scenes.alpha_label(alpha)) == alpha  # ":g" made 1.23457 of 1.23456789
+
+
+@pytest.mark.parametrize(
+    ("scene", "key", "value", "largest"),
+    [
+        ("decay", "stop_depth", 9990, 9658),  # alpha = 5: the last output has z0 = 10054 > N
+        ("collapse", "depths", [1000, 9900], 9841),  # x_range reaches 4 pulse lengths ahead
+    ],
+)
+def test_the_front_and_its_pulse_must_stay_inside_the_column(config, scene, key, value, largest):
+    with pytest.raises(ValueError, match=rf"\['{key}'\]=.*largest allowed {key.rstrip('s')} is {largest}"):
+        scenes.check_config(changed(config, scene, key, value))
+    # the largest allowed value itself passes; the reflection reaches no measurement
+    scenes.check_config(changed(config, scene, key, largest if key == "stop_depth" else [1000, largest]))
+
+
+def test_the_front_check_follows_the_collapse_window(config):
+    wide = changed(config, "collapse", "x_range", [-12, 30])
+    with pytest.raises(ValueError, match=r"30 pulse lengths"):
+        scenes.check_config(wide)
 
 
 def test_atomic_write_leaves_nothing_when_the_writer_fails(tmp_path):

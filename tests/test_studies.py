@@ -11,7 +11,8 @@ import pandas as pd
 import pytest
 import yaml
 
-from granular_column import Column, UnstableIntegrationError, scenes, simulate, stable_dt, studies
+from granular_column import Column, UnstableIntegrationError, scenes, simulate, stable_dt
+from granular_column.studies import pareto, stability, step_matrix, variants, work_precision
 
 ROOT = Path(__file__).resolve().parents[1]
 EXPLICIT = [
@@ -38,7 +39,7 @@ def test_pareto_front_of_a_handmade_table():
         },
         index=list("ABCDEFG"),
     )
-    front = studies.pareto_front(table, "wall_s", "field_err")
+    front = pareto.pareto_front(table, "wall_s", "field_err")
     # C is beaten by B; E ties B and comes later; F has no error; G is slow but best
     assert list(front[front].index) == ["A", "B", "D", "G"]
 
@@ -55,10 +56,10 @@ def test_only_stable_runs_within_the_bound_are_on_the_front():
             "beta2_err": [2e-4, np.nan, 1e-8, 1e-7],
         }
     )
-    marked = studies.mark_pareto(table)
+    marked = pareto.mark_pareto(table)
     assert list(marked["pareto_field"]) == [True, False, False, True]
     assert list(marked["beta_err"].iloc[[0, 3]]) == [2e-4, 1e-6]
-    best = studies.fastest(marked, target=5e-4)
+    best = pareto.fastest(marked, target=5e-4)
     assert list(best["method"]) == ["a", "b"] and best["wall_s"].iloc[0] == 1.0
 
 
@@ -68,7 +69,7 @@ TINY_DECAY = {"n_grains": 200, "interval": 5, "stop_depth": 150, "fit": {"lags":
 
 def test_sweep_keeps_unstable_runs_and_verlet_converges_at_second_order():
     variants = [{"method": "verlet"}, {"method": "chebyshev", "values": [1e-3, 1e-6, 1e-9]}]
-    table = studies.work_precision(
+    table = work_precision.work_precision(
         TINY_DECAY, 2.0, variants, repeats=1, probe=1.5, target_error=1e-8, max_points=5, max_run_s=5.0
     )
     verlet = table[table["method"] == "verlet"]
@@ -80,14 +81,14 @@ def test_sweep_keeps_unstable_runs_and_verlet_converges_at_second_order():
     assert np.all((ratios > 3) & (ratios < 5)), ratios  # halving dt: 4x smaller error
     cheb = table[table["method"] == "chebyshev"]
     assert (np.diff(cheb["field_err"]) < 0).all() and cheb["field_err"].iloc[-1] < 1e-8
-    assert set(studies.COLUMNS) <= set(table.columns)
+    assert set(work_precision.COLUMNS) <= set(table.columns)
 
 
 # --- stability -------------------------------------------------------------------------------
 def test_bisection_finds_the_verlet_and_rk4_limits():
     column = Column(2.0, 50)
     for method, bound in (("verlet", 2.0), ("rk4", 2 * np.sqrt(2))):
-        limit = studies.stability_limit(column, method, **TEST)
+        limit = stability.stability_limit(column, method, test=TEST)
         assert abs(limit["h_max"] / bound - 1) < 0.02, (method, limit)
         assert limit["dt_max"] < limit["dt_fail"] <= limit["dt_max"] * 1.006
 
@@ -95,12 +96,12 @@ def test_bisection_finds_the_verlet_and_rk4_limits():
 @pytest.mark.parametrize(("method", "options"), EXPLICIT, ids=lambda x: str(x) if x else "")
 def test_each_method_fails_just_above_its_measured_limit(method, options):
     column = Column(5.0, 10_000)
-    limit = studies.stability_limit(column, method, options, **TEST)
+    limit = stability.stability_limit(column, method, options, TEST)
     # the measured limit is never below the bound that stable_dt and the config use
     assert limit["h_max"] >= 0.99 * limit["h_bound"]
     # a run of the same length at 1.05 x the measured limit, checked at other times, fails early;
     # the checks fall on whole steps (a stepper shortens dt to fit each output interval)
-    state = studies.high_mode_state(column)
+    state = stability.high_mode_state(column)
     dt = 1.05 * limit["dt_max"]
     per_check = int(np.ceil(TEST["periods"] * 2 * np.pi / column.omega_max / dt / 50))
     times = dt * per_check * np.arange(1, 51)
@@ -124,9 +125,9 @@ def test_each_method_fails_just_above_its_measured_limit(method, options):
 
 def test_predicted_limits_from_the_step_matrix():
     periods = [10, 1e3, 1e6]
-    assert np.allclose(studies.predicted_limit("verlet", periods), 2.0, atol=2e-3)
-    strong = studies.predicted_limit("gear5", periods, {"corrector": "3/16"}, h_max=1.3)
-    weak = studies.predicted_limit("gear5", periods, {"corrector": "3/20"}, h_max=1.3)
+    assert np.allclose(step_matrix.predicted_limit("verlet", periods, 10.0), 2.0, atol=2e-3)
+    strong = step_matrix.predicted_limit("gear5", periods, 10.0, {"corrector": "3/16"}, h_max=1.3)
+    weak = step_matrix.predicted_limit("gear5", periods, 10.0, {"corrector": "3/20"}, h_max=1.3)
     assert np.all(np.diff(weak) < 0) and np.all(np.diff(strong) < 0)
     assert strong[-1] > 0.3  # 3/16 levels off at its principal root's crossing, h = 0.313
     assert weak[-1] < 0.2  # 3/20 is weakly unstable at every dt: long runs need ever smaller ones
@@ -180,15 +181,15 @@ def test_dry_run_refuses_a_dt_above_the_bound(config, tmp_path):
 
 
 def test_check_studies_names_bad_entries(config):
-    studies.check_studies(config)
+    variants.check_studies(config)
     bad = copy.deepcopy(config)
     bad["studies"]["work_precision"]["methods"].append({"method": "rk4", "options": {"tol": 1e-3}})
     with pytest.raises(ValueError, match=r"\['work_precision'\]\['methods'\]\[\d+\].*'tol'"):
-        studies.check_studies(bad)
+        variants.check_studies(bad)
     bad = copy.deepcopy(config)
     bad["studies"]["stability"]["methods"].append({"method": "chebyshev", "values": [1e-3]})
     with pytest.raises(ValueError, match="explicit methods only"):
-        studies.check_studies(bad)
+        variants.check_studies(bad)
 
 
 # --- the exact methods refuse what double precision cannot give -------------------------------
@@ -204,4 +205,4 @@ def test_exact_methods_refuse_a_tolerance_below_double_precision(method, tol):
     with pytest.raises(ValueError, match="double precision"):
         simulate(Column(2.0, 50), [1.0, 2.0], method, tol=tol)
     with pytest.raises(ValueError, match="double precision"):
-        studies.reference(Column(2.0, 50), [1.0, 2.0], [1.0], [1.0], method=method, tol=tol)
+        work_precision.reference(Column(2.0, 50), [1.0, 2.0], [1.0], [1.0], method=method, tol=tol)

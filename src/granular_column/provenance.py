@@ -17,12 +17,12 @@ PACKAGE = "granular_column"
 PACKAGE_DIR = Path(__file__).resolve().parent
 
 
-def module_file(name: str) -> Path | None:
-    """The source file of module ``name`` of this package, or None if it has none."""
+def module_file(name: str, package_dir: Path = PACKAGE_DIR) -> Path | None:
+    """The source file of module ``name`` of the package in ``package_dir``, or None."""
     parts = name.split(".")
     if parts[0] != PACKAGE:
         return None
-    base = PACKAGE_DIR.joinpath(*parts[1:])
+    base = Path(package_dir).joinpath(*parts[1:])
     for candidate in (base.with_suffix(".py"), base / "__init__.py"):
         if candidate.is_file():
             return candidate
@@ -37,7 +37,7 @@ def _lazy_exports(init: Path) -> dict[str, str]:
     return {}
 
 
-def imported_modules(path: Path, name: str | None = None) -> set[str]:
+def imported_modules(path: Path, name: str | None = None, package_dir: Path = PACKAGE_DIR) -> set[str]:
     """Modules of this package that the file at ``path`` (module ``name``, if it is one) imports.
 
     Importing ``a.b.c`` runs ``a`` and ``a.b`` too, so parent packages are included; a name
@@ -63,33 +63,36 @@ def imported_modules(path: Path, name: str | None = None) -> set[str]:
         parts = module.split(".")
         for i in range(1, len(parts) + 1):
             prefix = ".".join(parts[:i])
-            if module_file(prefix) is not None:
+            if module_file(prefix, package_dir) is not None:
                 modules.add(prefix)
     for module in list(modules):
-        init = module_file(module)
+        init = module_file(module, package_dir)
         if init is not None and init.name == "__init__.py":
             for alias in set(found) & {f"{module}.{n}" for n in _lazy_exports(init)}:
                 modules.add(_lazy_exports(init)[alias.rpartition(".")[2]])
     return modules
 
 
-def library_closure(script) -> list[Path]:
-    """Every source file of this package that running ``script`` can execute, sorted."""
-    todo = list(imported_modules(Path(script)))
+def library_closure(script, package_dir: Path = PACKAGE_DIR) -> list[Path]:
+    """Every source file of the package in ``package_dir`` (by default this installed one)
+    that running ``script`` can execute, sorted."""
+    todo = list(imported_modules(Path(script), package_dir=package_dir))
     seen = {}
     while todo:
         name = todo.pop()
         if name in seen:
             continue
-        seen[name] = module_file(name)
-        todo.extend(imported_modules(seen[name], name) - set(seen))
+        seen[name] = module_file(name, package_dir)
+        todo.extend(imported_modules(seen[name], name, package_dir) - set(seen))
     return sorted(set(seen.values()))
 
 
-def code_hash(script) -> str:
-    """SHA-256 of ``script`` and of every library module in its :func:`library_closure`."""
+def code_hash(script, package_dir: Path = PACKAGE_DIR) -> str:
+    """SHA-256 of ``script`` and of every module in its :func:`library_closure`."""
+    package_dir = Path(package_dir)
     digest = hashlib.sha256()
-    for path in [Path(script), *library_closure(script)]:
-        label = path.relative_to(PACKAGE_DIR.parent) if path.is_relative_to(PACKAGE_DIR) else path.name
+    for path in [Path(script), *library_closure(script, package_dir)]:
+        inside = path.is_relative_to(package_dir)
+        label = path.relative_to(package_dir.parent) if inside else path.name
         digest.update(str(label).encode() + b"\0" + path.read_bytes() + b"\0")
     return digest.hexdigest()[:16]

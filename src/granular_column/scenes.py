@@ -7,12 +7,21 @@ A scene (``profiles``, ``decay``, ``collapse``) is a dict with ``alpha``, ``n_gr
 """
 
 import numpy as np
+from scipy.optimize import brentq
 
 from granular_column import theory
+from granular_column.analysis import PULSE_MARGIN
 from granular_column.model import Column
 from granular_column.solvers import METHODS, stable_dt
 
-SCENES = ("profiles", "decay", "collapse")
+
+def scene_names(config: dict) -> list[str]:
+    """The scenes of a configuration: its blocks that give ``alpha``, ``n_grains`` and ``method``."""
+    return [
+        name
+        for name, block in config.items()
+        if isinstance(block, dict) and {"alpha", "n_grains", "method"} <= set(block)
+    ]
 
 
 def scene_times(scene: dict, alpha: float) -> np.ndarray:
@@ -32,13 +41,49 @@ def alphas(scene: dict) -> list[float]:
 
 
 def alpha_label(alpha: float) -> str:
-    """The label of an alpha in file names: 2.0 -> '2', 1.75 -> '1.75'."""
-    return f"{float(alpha):g}"
+    """The label of an alpha in file names: 2.0 -> '2', 1.75 -> '1.75'. It is the shortest
+    decimal that reads back as the same float, so ``float(alpha_label(a)) == a`` exactly."""
+    label = np.format_float_positional(float(alpha), trim="-")
+    if float(label) != float(alpha):
+        raise ValueError(f"alpha={alpha!r} has no exact file label (got {label!r})")
+    return label
+
+
+def largest_front_depth(n_grains: int, alpha: float, margin: float) -> float:
+    """The deepest front z0 whose pulse, ``margin`` pulse lengths ahead of it, stays inside."""
+    return brentq(lambda z: z + margin * theory.pulse_length(z, alpha) - n_grains, 1.0, n_grains)
+
+
+def check_front_inside(scene: dict, where: str, margin: float = PULSE_MARGIN):
+    """Refuse a scene whose last output has the front z0, plus ``margin`` pulse lengths
+    ahead of it, beyond the bottom of the column: what it measures would include the wave
+    reflected there. The error names the key and its largest allowed value."""
+    n = scene["n_grains"]
+    key = "stop_depth" if "stop_depth" in scene else "depths"
+    allowed = []
+    for alpha in alphas(scene):
+        deepest = largest_front_depth(n, alpha, margin)
+        if key == "stop_depth":  # the last output falls on the interval grid past stop_depth
+            interval = float(scene["interval"])
+            t_last = interval * np.floor(theory.front_arrival_time(deepest, alpha) / interval)
+            deepest = float(theory.front_position(t_last, alpha))
+        allowed.append(deepest)
+    largest = min(allowed)
+    value = scene[key] if key == "stop_depth" else max(scene[key])
+    if value > largest:
+        times = scene_times(scene, alphas(scene)[int(np.argmin(allowed))])
+        z0 = float(theory.front_position(times[-1], alphas(scene)[int(np.argmin(allowed))]))
+        raise ValueError(
+            f"{where}[{key!r}]={scene[key]}: at alpha={alphas(scene)[int(np.argmin(allowed))]:g} the last "
+            f"output (t={times[-1]:g}) has the front at z0={z0:.0f}, and the pulse reaches "
+            f"{margin:g} pulse lengths further, beyond the bottom (n_grains={n}); the largest "
+            f"allowed {key.rstrip('s')} is {np.floor(largest):.0f}"
+        )
 
 
 def check_config(config: dict):
     """Checks that a JSON schema cannot express; raise ValueError naming the key."""
-    for name in SCENES:
+    for name in scene_names(config):
         scene = config[name]
         where = f"config[{name!r}]"
         for key in ("times", "depths"):
@@ -52,6 +97,9 @@ def check_config(config: dict):
             raise ValueError(
                 f"{where}['depths'] must all be < n_grains={scene['n_grains']}, got {max(scene['depths'])}"
             )
+        margin = max(PULSE_MARGIN, scene["x_range"][1]) if "x_range" in scene else PULSE_MARGIN
+        if "times" not in scene:  # the profiles keep the paper's times, reflection and all
+            check_front_inside(scene, where, margin)
         if name == "decay" and float(scene["figure_alpha"]) not in alphas(scene):
             raise ValueError(f"{where}['figure_alpha']={scene['figure_alpha']} is not in {where}['alpha']")
         method = scene["method"]
@@ -59,13 +107,7 @@ def check_config(config: dict):
             raise ValueError(f"{where}['method']={method!r} is unknown; known methods: {sorted(METHODS)}")
         options = scene.get("options", {})
         solver = METHODS[method]
-        allowed = {**solver.common_defaults, **solver.defaults}
-        unknown = sorted(set(options) - set(allowed))
-        if unknown:
-            raise ValueError(
-                f"{where}['options'] has {unknown}, which method {method!r} does not take; "
-                f"it takes {sorted(allowed)}"
-            )
+        solver.check_option_names(options, f"{where}['options']")
         if solver.explicit:
             for alpha in alphas(scene):
                 column = Column(alpha, scene["n_grains"])

@@ -48,3 +48,16 @@ def rescale_pulse(z, field, z0, alpha, kind):
         raise ValueError(f"kind must be 'displacement' or 'velocity', got kind={kind!r}")
     scale = amplitude_scales(z0, alpha)[kind == "velocity"]
     return (np.asarray(z) - z0) / pulse_length(z0, alpha), np.asarray(field) * scale
+
+
+def exponent_branches(beta: str) -> list[tuple[str, tuple[float, float], object]]:
+    """The long-wave theory of ``beta`` ('beta1' or 'beta2') as (label, alpha range, function)
+    branches: beta1 has one, beta2 switches from the dispersive branch to beta1 at alpha = 3."""
+    if beta == "beta1":
+        return [(r"$(\alpha-1)/4\alpha$", (1, 6), beta1)]
+    if beta == "beta2":
+        return [
+            (r"$(\alpha+3)/12\alpha$, $\alpha<3$", (1, 3), beta2_dispersive),
+            (r"$(\alpha-1)/4\alpha$, $\alpha>3$", (3, 6), beta1),
+        ]
+    raise ValueError(f"beta must be 'beta1' or 'beta2', got beta={beta!r}")

@@ -19,7 +19,7 @@ FIGURE_ALPHA = scenes.alpha_label(DECAY["figure_alpha"])
 
 
 wildcard_constraints:
-    scene="|".join(scenes.SCENES),
+    scene="|".join(scenes.scene_names(config)),
     alpha=r"[0-9]+(\.[0-9]+)?",
 
 
@@ -48,7 +48,11 @@ def figure(number):
 
 
 def library_code(script):
-    """Content hash of scripts/<script>.py and of the library modules it imports: as a
-    param, it makes a change to that code rerun the rule (granular_column.provenance).
+    """Content hash of scripts/<script>.py and of the modules of this workflow's library
+    (src/granular_column) that it imports: as a param, it makes a change to that code rerun
+    the rule (see granular_column.provenance).
     """
-    return code_hash(Path(workflow.basedir) / "scripts" / f"{script}.py")
+    root = Path(workflow.basedir)
+    return code_hash(
+        root / "scripts" / f"{script}.py", root / "src" / "granular_column"
+    )

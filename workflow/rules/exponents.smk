@@ -10,6 +10,7 @@ rule fit_exponents:
     params:
         code=library_code("fit_exponents"),
         alpha=lambda w: float(w.alpha),
+        n_grains=DECAY["n_grains"],
         lags=DECAY["fit"]["lags"],
         z_min=DECAY["fit"]["z_min"],
     script:

@@ -1,14 +1,17 @@
-from granular_column import studies
+from granular_column.studies.variants import check_studies
 
 WORK_PRECISION = config["studies"]["work_precision"]
 STABILITY = config["studies"]["stability"]
-studies.check_studies(config)
+check_studies(config)
+# The decay scene's task as the studies read it: its column, output times and fit, not its
+# alphas, method or figure settings (a change to those reruns no study).
+DECAY_TASK = {key: DECAY[key] for key in ("n_grains", "interval", "stop_depth", "fit")}
 
 
 rule work_precision:
     """Every method swept over its accuracy setting on the decay task at one alpha, timed."""
     output:
-        temp(f"{RESULTS}/work_precision/alpha_{{alpha}}.csv"),
+        f"{RESULTS}/work_precision/alpha_{{alpha}}.csv",
     log:
         f"{RESULTS}/logs/work_precision/alpha_{{alpha}}.log",
     benchmark:
@@ -17,7 +20,7 @@ rule work_precision:
     params:
         code=library_code("work_precision"),
         alpha=lambda w: float(w.alpha),
-        decay=DECAY,
+        task=DECAY_TASK,
         methods=WORK_PRECISION["methods"],
         reference=WORK_PRECISION["reference"],
         sweep=WORK_PRECISION["sweep"],
@@ -66,7 +69,7 @@ rule plot_work_precision:
 rule stability_map:
     """The largest stable dt of every explicit method, for every column size, at one alpha."""
     output:
-        temp(f"{RESULTS}/stability/alpha_{{alpha}}.csv"),
+        f"{RESULTS}/stability/alpha_{{alpha}}.csv",
     log:
         f"{RESULTS}/logs/stability_map/alpha_{{alpha}}.log",
     benchmark:
@@ -84,7 +87,7 @@ rule stability_map:
 rule stability_run_length:
     """The largest stable dt against the length of the test run, on one column."""
     output:
-        temp(f"{RESULTS}/stability/run_length.csv"),
+        f"{RESULTS}/stability/run_length.csv",
     log:
         f"{RESULTS}/logs/stability_run_length.log",
     benchmark:
@@ -133,7 +136,7 @@ rule plot_stability:
         code=library_code("plot_stability"),
         methods=STABILITY["methods"],
         test=STABILITY["test"],
-        decay=DECAY,
-        decay_alpha=WORK_PRECISION["alpha"],
+        task=DECAY_TASK,
+        task_alpha=WORK_PRECISION["alpha"],
     script:
         "../../scripts/plot_stability.py"

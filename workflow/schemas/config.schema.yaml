@@ -10,10 +10,11 @@ definitions:
   alphas:
     type: array
     minItems: 1
+    uniqueItems: true
     items: {$ref: "#/definitions/alpha"}
   method:
     type: string
-    enum: [chebyshev, modal, dop853, verlet, rkn4, rk4, gear5]
+    description: a key of granular_column.METHODS (checked by granular_column.scenes.check_config)
   n_grains:
     type: integer
     minimum: 3

@@ -6,8 +6,17 @@ from granular_column.solvers.base import (
     SimulationResult,
     Solver,
     UnstableIntegrationError,
+    get_method,
     simulate,
     stable_dt,
 )
 
-__all__ = ["METHODS", "SimulationResult", "Solver", "UnstableIntegrationError", "simulate", "stable_dt"]
+__all__ = [
+    "METHODS",
+    "SimulationResult",
+    "Solver",
+    "UnstableIntegrationError",
+    "get_method",
+    "simulate",
+    "stable_dt",
+]

@@ -44,15 +44,25 @@ class Solver:
     explicit: ClassVar[bool] = False
     guard: ClassVar[int] = 16  # grains at the window's end that must stay at rest
 
-    def __init__(self, column: Column, **options):
-        allowed = {**self.common_defaults, **self.defaults}
-        unknown = sorted(set(options) - set(allowed))
+    @classmethod
+    def allowed_options(cls) -> dict:
+        """Every option the method takes, with its default."""
+        return {**cls.common_defaults, **cls.defaults}
+
+    @classmethod
+    def check_option_names(cls, names, where="options"):
+        """Raise ValueError naming ``where`` and the options in ``names`` the method does not take."""
+        unknown = sorted(set(names) - set(cls.allowed_options()))
         if unknown:
             raise ValueError(
-                f"method {self.name!r} got unknown option(s) {unknown}; it takes {sorted(allowed)}"
+                f"{where}: method {cls.name!r} got unknown option(s) {unknown}; "
+                f"it takes {sorted(cls.allowed_options())}"
             )
+
+    def __init__(self, column: Column, **options):
+        self.check_option_names(options)
         self.column = column
-        self.options = {**allowed, **options}
+        self.options = {**self.allowed_options(), **options}
         if not self.options["window_tol"] > 0:
             raise ValueError(f"window_tol must be > 0, got window_tol={self.options['window_tol']!r}")
         self.work = {"matvecs": 0, "grain_matvecs": 0}

@@ -63,7 +63,6 @@ class Stepper(Solver):
 
     explicit: ClassVar[bool] = True
     matvecs_per_step: ClassVar[int] = 1
-    order: ClassVar[int]  # global order of accuracy
     defaults: ClassVar[dict] = {"dt": 0.01, "max_energy_growth": 0.05}
     shape_options: ClassVar[tuple] = ()  # options that change the step matrix
 
@@ -148,7 +147,6 @@ class Verlet(_KickDrift):
     """Velocity Verlet: second order, symplectic, stable for omega_max*dt < 2."""
 
     name = "verlet"
-    order = 2
     kicks, drifts = VERLET_KICKS, VERLET_DRIFTS
 
 
@@ -158,7 +156,6 @@ class RKN4(_KickDrift):
     stable for omega_max*dt < 3.1635 (see the module docstring)."""
 
     name = "rkn4"
-    order = 4
     matvecs_per_step = len(SRKN6B_DRIFTS)
     kicks, drifts = SRKN6B_KICKS, SRKN6B_DRIFTS
 
@@ -169,7 +166,6 @@ class RK4(Stepper):
     omega_max*dt < 2*sqrt(2)."""
 
     name = "rk4"
-    order = 4
     matvecs_per_step = 4
 
     def step(self, state, k, dt, n_steps):
@@ -194,7 +190,6 @@ class Gear5(Stepper):
     """
 
     name = "gear5"
-    order = 5  # with the default corrector; 6 with "3/20"
     defaults = {**Stepper.defaults, "corrector": "3/16"}
     shape_options = ("corrector",)
 

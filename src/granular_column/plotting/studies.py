@@ -1,180 +1,10 @@
-"""The house style and the paper's figures. Every function takes data, not files."""
+"""Figures of the method studies: the work-precision chart and the stability map."""
 
-import os
-from pathlib import Path
+import numpy as np
+from matplotlib.lines import Line2D
 
-import matplotlib
+from granular_column.plotting.style import COLORS, figure, log_ticks, styled
 
-matplotlib.use("Agg")
-
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.lines import Line2D  # noqa: E402
-
-from granular_column import theory  # noqa: E402
-from granular_column.io import atomic_write  # noqa: E402
-
-STYLE = {
-    "backend": "Agg",
-    "font.family": "DejaVu Sans",
-    "font.size": 9,
-    "axes.labelsize": 10,
-    "legend.fontsize": 8,
-    "legend.frameon": False,
-    "lines.linewidth": 1.2,
-    "axes.grid": False,
-    "figure.dpi": 100,
-    "savefig.dpi": 150,
-    "figure.figsize": (6.0, 4.0),
-    "svg.hashsalt": "granular-column",
-    "pdf.fonttype": 42,
-    "path.simplify": False,
-}
-COLORS = ["#1b4f72", "#c0392b", "#1e8449", "#7d3c98", "#b9770e", "#117a65", "#5d6d7e", "#a04000", "#2e4053"]
-
-# Matplotlib otherwise stamps the version and the creation date into every file.
-PNG_METADATA = {"Software": None}
-PDF_METADATA = {"Creator": None, "Producer": None, "CreationDate": None}
-
-
-def figure(**kwargs):
-    """A new figure in the house style."""
-    plt.rcParams.update(STYLE)
-    plt.rcParams["axes.prop_cycle"] = matplotlib.cycler(color=COLORS)
-    return plt.subplots(layout="constrained", **kwargs)
-
-
-def save(fig, png_path):
-    """Save ``fig`` as PNG and as PDF beside it, atomically and without volatile metadata.
-
-    The PDF has no creation date, unless SOURCE_DATE_EPOCH is set: matplotlib then dates it
-    from that variable, as reproducible builds expect.
-    """
-    png_path = Path(png_path)
-    pdf_metadata = dict(PDF_METADATA)
-    if "SOURCE_DATE_EPOCH" in os.environ:
-        del pdf_metadata["CreationDate"]
-    for path, fmt, metadata in (
-        (png_path, "png", PNG_METADATA),
-        (png_path.with_suffix(".pdf"), "pdf", pdf_metadata),
-    ):
-        with atomic_write(path) as handle:
-            fig.savefig(handle, format=fmt, metadata=metadata)
-    plt.close(fig)
-
-
-def profiles(n, snapshots, ylabel, note=None):
-    """Figs 1-2: one field against grain number at several times, ``snapshots`` {t: field}."""
-    fig, ax = figure()
-    for t, field in snapshots.items():
-        ax.plot(n, field, label=f"t = {t:g}")
-    ax.set_xlim(0, n[-1])
-    ax.set_xlabel("n")
-    ax.set_ylabel(ylabel)
-    ax.legend(loc="upper right")
-    if note:
-        fig.text(0.5, 0.0, note, ha="center", va="bottom", fontsize=7, color="#555555", wrap=True)
-        fig.get_layout_engine().set(rect=(0, 0.06, 1, 0.94))
-    return fig
-
-
-def local_exponents(local, fit, label, z_min):
-    """Figs 3-4: local exponents (paper's sign: negative) against z^(-1/3), and the line
-    fitted for z >= z_min extended to the axis, where its intercept is the exponent."""
-    fig, ax = figure()
-    x = local["z"] ** (-1 / 3)
-    deep = local["z"] >= z_min
-    ax.plot(x[deep], -local["exponent"][deep], "+", ms=4, color=COLORS[0], label="local exponent (fitted)")
-    ax.plot(
-        x[~deep],
-        -local["exponent"][~deep],
-        "+",
-        ms=4,
-        color="#aab7b8",
-        label=f"local exponent, z < {z_min:g}",
-    )
-    line_x = np.array([0.0, 0.25])
-    ax.plot(line_x, -(fit["beta"] + fit["slope"] * line_x), "--", color=COLORS[1], label="extrapolated line")
-    ax.plot([0], [-fit["beta"]], "o", color=COLORS[1], ms=5)
-    ax.annotate(
-        f"{label} = {fit['beta']:.3f}",
-        (0, -fit["beta"]),
-        xytext=(12, 0),
-        textcoords="offset points",
-        va="center",
-        color=COLORS[1],
-    )
-    ax.set_xlim(0, 0.25)
-    ax.set_xlabel(r"$z_{\max}^{-1/3}$")
-    ax.set_ylabel(r"local exponent $\ln(A_2/A_1)/\ln(z_2/z_1)$")
-    ax.legend(loc="lower right")
-    return fig
-
-
-def exponent_against_alpha(table, column, label, branches):
-    """Figs 5-6: numerical exponents (crosses, with error bars), the paper's table and
-    the analytic branches ``branches`` [(label, alpha range, function)]."""
-    fig, ax = figure()
-    alpha = np.linspace(1.05, 5.5, 400)
-    for i, (name, (lo, hi), func) in enumerate(branches):
-        inside = (alpha >= lo) & (alpha <= hi)
-        ax.plot(alpha[inside], func(alpha[inside]), "--", color=COLORS[1 + i], label=name)
-        ax.plot(alpha[~inside], func(alpha[~inside]), ":", color=COLORS[1 + i], lw=0.8)
-    ax.errorbar(
-        table["alpha"],
-        table[column],
-        yerr=table[f"{column}_err"],
-        fmt="x",
-        ms=6,
-        color=COLORS[0],
-        capsize=2,
-        label="this pipeline",
-    )
-    paper = table.dropna(subset=[f"{column}_paper"]) if f"{column}_paper" in table else None
-    if paper is not None and len(paper):
-        ax.plot(
-            paper["alpha"], paper[f"{column}_paper"], "o", mfc="none", color="#555555", label="paper, Table I"
-        )
-    ax.set_xlim(1, 5.5)
-    ax.set_xlabel(r"$\alpha$")
-    ax.set_ylabel(label)
-    ax.legend(loc="lower right")
-    return fig
-
-
-def collapse(pulses):
-    """Fig 7: rescaled pulses overlaid; ``pulses`` is a table with columns alpha, depth,
-    x, displacement, velocity (already rescaled). Rows: alpha; columns: w and v."""
-    alphas = sorted(pulses["alpha"].unique())
-    fig, axes = figure(nrows=len(alphas), ncols=2, figsize=(7.0, 2.3 * len(alphas)), squeeze=False)
-    for row, alpha in zip(axes, alphas, strict=True):
-        sub = pulses[pulses["alpha"] == alpha]
-        for i, (depth, pulse) in enumerate(sub.groupby("depth")):
-            color = plt.cm.viridis(i / max(1, sub["depth"].nunique() - 1))
-            row[0].plot(pulse["x"], pulse["displacement"], color=color, lw=0.8, label=f"{depth:g}")
-            row[1].plot(pulse["x"], pulse["velocity"], color=color, lw=0.8)
-        small = alpha <= 3
-        row[0].set_ylabel(rf"$w\,z_0^{{{float(theory.beta1(alpha)):.3f}}}$")
-        row[1].set_ylabel(rf"$w'\,z_0^{{{float(theory.beta2(alpha)):.3f}}}$")
-        length = r"z_0^{1/3}" if small else rf"z_0^{{{(alpha - 1) / (2 * alpha):.3f}}}"
-        for ax in row:
-            ax.set_title(rf"$\alpha = {alpha:g}$", fontsize=9)
-            ax.set_xlabel(rf"$(z - z_0)/{length}$")
-            ax.set_xlim(pulses["x"].min(), pulses["x"].max())
-    handles, labels = axes[0, 0].get_legend_handles_labels()
-    fig.legend(
-        handles,
-        labels,
-        title="front depth z0",
-        ncol=len(labels),
-        loc="outside upper center",
-        fontsize=7,
-        title_fontsize=7,
-    )
-    return fig
-
-
-# --- studies --------------------------------------------------------------------------------
 METHOD_MARKERS = {
     "verlet": "o",
     "rkn4": "s",
@@ -197,16 +27,7 @@ def _method_styles(methods):
     return styles
 
 
-def _log_ticks(ax, axis="y", step=2):
-    """Decade ticks every ``step`` decades, labelled 1e-n."""
-    lo, hi = ax.get_ylim() if axis == "y" else ax.get_xlim()
-    exps = np.arange(np.ceil(np.log10(lo)), np.floor(np.log10(hi)) + 1)
-    exps = exps[(exps % step) == 0]
-    ticks = 10.0**exps
-    labels = [f"$10^{{{int(e)}}}$" for e in exps]
-    (ax.set_yticks if axis == "y" else ax.set_xticks)(ticks, labels)
-
-
+@styled
 def work_precision(table, beta_target, floor=1e-13, fail_level=10.0):
     """Work-precision chart: per alpha (rows), field error and exponent error (columns)
     against wall time. Filled markers: runs within the stability bound; open markers: runs
@@ -291,7 +112,7 @@ def work_precision(table, beta_target, floor=1e-13, fail_level=10.0):
             ax.set_yscale("log")
             ax.set_xlim(x_lo, x_hi)
             ax.set_ylim(floor / 2, 40.0)
-            _log_ticks(ax, "y", 2)
+            log_ticks(ax, "y", 2)
             ax.set_ylabel(ylabel, fontsize=8)
             ax.set_title(rf"$\alpha = {alpha:g}$, N = {int(sub['n_grains'].iloc[0])}", fontsize=9)
         for ax in row:
@@ -310,6 +131,7 @@ def work_precision(table, beta_target, floor=1e-13, fail_level=10.0):
     return fig
 
 
+@styled
 def stability(table, theory, map_periods, task_periods=None):
     """Stability map. Left: measured omega_max*dt_max against N (markers: alpha) with each
     method's bound (dashed) and what a test of ``map_periods`` periods can detect (dotted).
@@ -398,12 +220,8 @@ def stability(table, theory, map_periods, task_periods=None):
         lo, hi = min(task_periods.values()), max(task_periods.values())
         right.axvspan(lo / 1.1, hi * 1.1, color="#f2f3f4", zorder=0)
         right.text(hi * 1.3, 6.5, "decay runs", fontsize=7, color="#7b7d7d")
-    for method, text, y in (
-        ("gear5 3/16", "3/16: levels off at 0.313", 0.37),
-        ("gear5 3/20", "3/20: weakly unstable\nat every dt", 0.15),
-    ):
-        if method in styles:
-            right.text(3e5, y, text, color=styles[method][0], fontsize=7, ha="left", va="bottom")
+    for method, text, x, y in run_length_notes(theory):
+        right.text(x, y, text, color=styles[method][0], fontsize=7, ha="left", va="bottom")
     right.set_xlabel(r"length of the test run  [periods of $\omega_{\max}$]")
     if len(scan):
         alpha, n = scan["alpha"].iloc[0], int(scan["n_grains"].iloc[0])
@@ -417,3 +235,22 @@ def stability(table, theory, map_periods, task_periods=None):
     ]
     fig.legend(handles=handles, loc="outside upper center", ncol=len(methods), fontsize=7.5)
     return fig
+
+
+def run_length_notes(theory, at=3e5, settled=0.01):
+    """Notes for the methods whose detectable limit falls below their bound in long runs:
+    (method, text, x, y). The text says where the limit levels off (it changes by less than
+    ``settled`` over the last two decades of ``theory``'s periods) or that it keeps falling."""
+    notes = []
+    for method, th in theory.groupby("method", sort=False):
+        th = th.sort_values("periods")
+        periods, h = th["periods"].to_numpy(), th["h_predicted"].to_numpy()
+        if not h[-1] < 0.95 * th["h_bound"].iloc[0]:
+            continue
+        before = np.interp(np.log(periods[-1] / 100), np.log(periods), h)
+        if abs(before / h[-1] - 1) < settled:
+            text = f"{method}: levels off at {h[-1]:.3g}"
+        else:
+            text = f"{method}: still falling at {periods[-1]:.0e} periods\n(weakly unstable at every dt)"
+        notes.append((method, text, at, 1.12 * np.interp(np.log(at), np.log(periods), h)))
+    return notes

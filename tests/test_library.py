@@ -1,0 +1,87 @@
+"""The library behaves in a notebook (no import side effects), and each rule's code hash
+covers exactly the library code its script runs."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+from granular_column import provenance
+
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGE = ROOT / "src" / "granular_column"
+
+
+def test_importing_every_module_changes_no_global_state():
+    probe = """
+import os, pkgutil, importlib, matplotlib
+import matplotlib.pyplot as plt
+matplotlib.use("svg")
+os.umask(0o027)
+before = (dict(matplotlib.rcParams), matplotlib.get_backend(), 0o027)
+import granular_column
+names = [m.name for m in pkgutil.walk_packages(granular_column.__path__, "granular_column.")]
+for name in names:
+    importlib.import_module(name)
+with plt.rc_context({"lines.linewidth": 7.0}):
+    from granular_column.plotting import style
+    fig, ax = style.figure()
+    assert len(ax.lines) == 0 and plt.rcParams["lines.linewidth"] == 7.0
+after = (dict(matplotlib.rcParams), matplotlib.get_backend(), os.umask(0o027))
+changed = sorted(k for k in before[0] if before[0][k] != after[0][k])
+assert changed == [], changed
+assert before[1:] == after[1:], (before[1:], after[1:])
+print(len(names), "modules")
+"""
+    run = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    assert int(run.stdout.split()[0]) > 15
+
+
+def test_the_style_applies_to_the_figure_only():
+    import matplotlib.pyplot as plt
+
+    from granular_column.plotting import style
+
+    before = dict(plt.rcParams)
+    fig, ax = style.figure()
+    assert ax.xaxis.label.get_fontsize() == style.STYLE["axes.labelsize"]
+    with style.house_style():
+        line = ax.plot([0, 1])[0]
+    assert line.get_linewidth() == style.STYLE["lines.linewidth"] != before["lines.linewidth"]
+    assert dict(plt.rcParams) == before
+    plt.close(fig)
+
+
+def closure(script):
+    return {
+        str(p.relative_to(PACKAGE)) for p in provenance.library_closure(ROOT / "scripts" / script, PACKAGE)
+    }
+
+
+def test_each_script_reaches_the_code_it_runs_and_no_more():
+    simulate = closure("simulate.py")
+    assert {"solvers/kernels.py", "solvers/exact.py", "solvers/steppers.py", "model.py", "io.py"} <= simulate
+    assert not {p for p in simulate if p.startswith("plotting") or p == "analysis.py"}
+    peaks = closure("extract_peaks.py")
+    assert "analysis.py" in peaks and not {p for p in peaks if p.startswith(("solvers", "plotting"))}
+    figure = closure("plot_local_exponents.py")
+    assert {"plotting/style.py", "plotting/paper.py", "analysis.py"} <= figure
+    assert not {p for p in figure if p.startswith("solvers")}
+    # names loaded lazily from the package's __init__ count as the modules they come from
+    assert "solvers/base.py" in closure("simulate.py")
+
+
+def test_the_hash_follows_content_not_files(tmp_path):
+    import shutil
+
+    copy = tmp_path / "granular_column"
+    shutil.copytree(PACKAGE, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    script = ROOT / "scripts" / "simulate.py"
+    original = provenance.code_hash(script, copy)
+    assert original == provenance.code_hash(script, PACKAGE)
+    kernels = copy / "solvers" / "kernels.py"
+    kernels.write_text(kernels.read_text() + "\n# a kernel fix\n")
+    assert provenance.code_hash(script, copy) != original
+    assert provenance.code_hash(ROOT / "scripts" / "extract_peaks.py", copy) == provenance.code_hash(
+        ROOT / "scripts" / "extract_peaks.py", PACKAGE
+    )
