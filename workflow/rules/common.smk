@@ -8,6 +8,20 @@ from granular_column.provenance import code_hash
 
 scenes.check_config(config)
 
+
+def key_sorted(value):
+    """``value`` with the keys of every dict in it sorted."""
+    if isinstance(value, dict):
+        return {key: key_sorted(value[key]) for key in sorted(value)}
+    if isinstance(value, list):
+        return [key_sorted(item) for item in value]
+    return value
+
+
+# Params are compared as text: with sorted keys, reordering a config block reruns nothing.
+for block in list(config):
+    config[block] = key_sorted(config[block])
+
 RESULTS = config["results_dir"]
 DECAY = config["decay"]
 COLLAPSE = config["collapse"]

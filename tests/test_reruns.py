@@ -1,0 +1,154 @@
+"""What a change reruns: library code and config, on the `all` target, by dry runs.
+
+A scratch copy of the workflow (its Snakefile, rules, scripts, config and library) is brought
+to a finished state without computing anything: every output of `all` is created empty, and
+`snakemake --touch --forceall` records each job's params and code as if it had run. Each
+test then edits one library module or one config key, asks Snakemake for a dry run, and
+asserts the jobs it would run.
+"""
+
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+COPIED = ("Snakefile", "config.yaml", "workflow", "scripts", "src")
+PAPER_FIGURES = {f"plot_fig{i}" for i in range(1, 8)}
+STUDY_FIGURES = {"plot_work_precision", "plot_stability"}
+
+
+def snakemake(workdir, *args):
+    run = subprocess.run(
+        [sys.executable, "-m", "snakemake", "--cores", "1", *args],
+        cwd=workdir,
+        capture_output=True,
+        text=True,
+    )
+    assert run.returncode == 0, (
+        f"snakemake {' '.join(args)} failed:\n{run.stdout[-3000:]}\n{run.stderr[-3000:]}"
+    )
+    return run.stdout
+
+
+def scheduled(workdir, *args):
+    """{rule: jobs} of a dry run of `all` (empty if nothing is to be done)."""
+    out = snakemake(workdir, "-n", "all", *args)
+    if "Job stats:" not in out:
+        assert "Nothing to be done" in out, out[-2000:]
+        return {}
+    table = out.split("Job stats:")[1].split("total")[0]
+    counts = {name: int(n) for name, n in re.findall(r"^(\w+)\s+(\d+)\s*$", table, flags=re.M)}
+    counts.pop("all", None)
+    return counts
+
+
+@pytest.fixture(scope="module")
+def workflow(tmp_path_factory):
+    """A finished copy of the workflow: every output of `all` present and recorded."""
+    workdir = tmp_path_factory.mktemp("workflow")
+    for name in COPIED:
+        source = ROOT / name
+        if source.is_dir():
+            shutil.copytree(
+                source, workdir / name, ignore=shutil.ignore_patterns("__pycache__", "*.egg-info")
+            )
+        else:
+            shutil.copy(source, workdir / name)
+    plan = snakemake(workdir, "-n", "all", "--forceall", "--config", "results_dir=results")
+    outputs = [
+        path.strip()
+        for line in re.findall(r"^\s+output: (.+)$", plan, flags=re.M)
+        for path in line.split(",")
+    ]
+    assert len(outputs) > 80
+    for path in outputs:
+        (workdir / path).parent.mkdir(parents=True, exist_ok=True)
+        (workdir / path).touch()
+    snakemake(workdir, "all", "--touch", "--forceall", "--config", "results_dir=results")
+    assert scheduled(workdir, "--config", "results_dir=results") == {}
+    return workdir
+
+
+@pytest.fixture
+def edit(workflow):
+    """Append a comment to a library module of the copy for one test, then restore it."""
+    saved = {}
+
+    def append(module):
+        path = workflow / "src" / "granular_column" / module
+        saved.setdefault(path, path.read_text())
+        path.write_text(saved[path] + "\n# an edit\n")
+
+    yield append
+    for path, text in saved.items():
+        path.write_text(text)
+
+
+def with_config(workflow, tmp_path, change):
+    config = yaml.safe_load((workflow / "config.yaml").read_text())
+    config["results_dir"] = "results"
+    change(config)
+    path = tmp_path / "override.yaml"
+    path.write_text(yaml.safe_dump(config))
+    return scheduled(workflow, "--configfile", str(path))
+
+
+def test_a_kernel_fix_reruns_the_simulations_and_everything_downstream(workflow, edit):
+    edit("solvers/kernels.py")
+    counts = scheduled(workflow, "--config", "results_dir=results")
+    assert counts["simulate"] == 19  # profiles 1, decay 15, collapse 3
+    assert {"extract_peaks", "fit_exponents", "make_table", "extract_pulses"} <= set(counts)
+    assert PAPER_FIGURES | STUDY_FIGURES <= set(counts)
+    assert {"work_precision", "stability_map", "stability_run_length"} <= set(counts)
+
+
+def test_a_plotting_change_reruns_the_figures_only(workflow, edit):
+    edit("plotting/paper.py")
+    assert set(scheduled(workflow, "--config", "results_dir=results")) == PAPER_FIGURES
+    edit("plotting/style.py")
+    assert set(scheduled(workflow, "--config", "results_dir=results")) == PAPER_FIGURES | STUDY_FIGURES
+
+
+def test_an_analysis_change_reruns_the_measurements_not_the_simulations(workflow, edit):
+    edit("analysis.py")
+    counts = scheduled(workflow, "--config", "results_dir=results")
+    assert "simulate" not in counts
+    assert counts["extract_peaks"] == 15 and counts["fit_exponents"] == 15 and counts["extract_pulses"] == 3
+    assert {"collect_exponents", "make_table", "plot_fig3", "plot_fig5", "plot_fig7"} <= set(counts)
+    # the work-precision study fits exponents too: its errors of beta depend on the analysis
+    assert "work_precision" in counts and "stability_map" not in counts
+
+
+def test_an_alpha_of_the_decay_scene_reruns_no_study(workflow, tmp_path):
+    counts = with_config(workflow, tmp_path, lambda c: c["decay"]["alpha"].append(2.6))
+    assert counts == {
+        "simulate": 1,
+        "extract_peaks": 1,
+        "fit_exponents": 1,
+        "collect_exponents": 1,
+        "make_table": 1,
+        "plot_fig5": 1,
+        "plot_fig6": 1,
+    }
+    assert with_config(workflow, tmp_path, lambda c: c["decay"].update(figure_alpha=3.0)) == {
+        "plot_fig3": 1,
+        "plot_fig4": 1,
+    }
+
+
+def test_an_alpha_added_to_a_study_runs_only_that_alpha(workflow, tmp_path):
+    counts = with_config(workflow, tmp_path, lambda c: c["studies"]["work_precision"]["alpha"].append(3.0))
+    # plot_stability marks the length of the work-precision task at each of its alphas
+    assert counts == {
+        "work_precision": 1,
+        "collect_work_precision": 1,
+        "plot_work_precision": 1,
+        "plot_stability": 1,
+    }
+    counts = with_config(workflow, tmp_path, lambda c: c["studies"]["stability"]["alpha"].append(2.0))
+    assert counts == {"stability_map": 1, "collect_stability": 1, "plot_stability": 1}
