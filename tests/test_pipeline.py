@@ -52,7 +52,7 @@ def test_pipeline_reproduces_the_committed_baselines(paper_run):
     differences = compare_dirs(
         ROOT / "results",
         paper_run,
-        diff_dir=paper_run.parent / "diff",
+        diff_dir=ROOT / "compare-diff",  # old | new | diff panels, uploaded by CI on failure
         ignore=TIMING_OUTPUTS + ("stability.csv", "figures/stability.png"),
     )
     assert differences == [], "\n".join(map(str, differences))
