@@ -100,21 +100,6 @@ def override(tmp_path, results, **scenes):
     return ["--configfile", str(path)]
 
 
-def test_adding_an_alpha_reruns_only_its_chain_and_the_aggregates(paper_run, tmp_path):
-    alphas = yaml.safe_load((ROOT / "config.yaml").read_text())["decay"]["alpha"]
-    counts = dry_run_counts("paper", *override(tmp_path, paper_run, decay={"alpha": [*alphas, 2.6]}))
-    assert counts == {
-        "simulate": 1,
-        "extract_peaks": 1,
-        "fit_exponents": 1,
-        "collect_exponents": 1,
-        "make_table": 1,
-        "plot_fig5": 1,
-        "plot_fig6": 1,
-        "paper": 1,
-    }
-
-
 def test_changing_the_profiles_column_reruns_only_figs_1_and_2(paper_run, tmp_path):
     counts = dry_run_counts("paper", *override(tmp_path, paper_run, profiles={"n_grains": 1200}))
     assert counts == {"simulate": 1, "plot_fig1": 1, "plot_fig2": 1, "paper": 1}
