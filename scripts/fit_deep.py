@@ -4,12 +4,14 @@ depth with every correction model and lower fit depth."""
 import pandas as pd
 
 from granular_column import theory
+from granular_column.analysis import check_inside
 from granular_column.extrapolation import deep_exponents
 from granular_column.io import logger_to, write_csv
 
 log = logger_to(snakemake.log[0])
 p = snakemake.params
 track = pd.read_csv(snakemake.input[0])
+check_inside(track, p.n_grains, p.alpha, p.ahead)
 summary, fits = deep_exponents(track, p.lag, p.models, p.z_min, bounds=tuple(p.p_bounds))
 summary = {"alpha": p.alpha, **summary}
 summary["beta1_theory"] = float(theory.beta1(p.alpha))

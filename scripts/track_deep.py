@@ -3,6 +3,7 @@
 import time
 
 from granular_column import Column
+from granular_column.analysis import check_advancing
 from granular_column.io import logger_to, write_csv
 from granular_column.scenes import scene_times
 from granular_column.tracking import track_peaks
@@ -33,4 +34,5 @@ def progress(t, t_end):
 
 run = track_peaks(column, times, method_options=dict(p.options), progress=progress, log=log)
 log.info("done in %.1f s, work %s", run.wall_time, run.work)
+check_advancing(run.track, p.alpha)
 write_csv(run.track, snakemake.output[0])

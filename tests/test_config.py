@@ -39,7 +39,8 @@ def test_the_shipped_config_is_valid(config):
         ("profiles", "n_grains", 2, "['profiles']['n_grains']"),
         ("profiles", "times", [-1, 2], "['profiles']['times'][0]"),
         ("decay", "interval", 0, "['decay']['interval']"),
-        ("decay", "method", "euler", "['decay']['method']"),
+        ("decay", "alpha", [2.0, 2.0, 3.0], "['decay']['alpha']"),
+        ("collapse", "alpha", [1.5, 3.0, 1.5], "['collapse']['alpha']"),
         ("collapse", "dephts", [1000], "'dephts'"),
     ],
 )
@@ -56,7 +57,12 @@ def test_schema_rejects_bad_values_naming_the_key(config, scene, key, value, nam
         ("decay", "stop_depth", 10000, r"\['stop_depth'\]=10000 must be < n_grains=10000"),
         ("collapse", "depths", [1000, 20000], r"\['depths'\] must all be < n_grains=10000"),
         ("decay", "figure_alpha", 2.1, r"\['figure_alpha'\]=2.1 is not in"),
-        ("decay", "options", {"tol": 1e-10, "dt": 0.1}, r"has \['dt'\], which method 'chebyshev' does not"),
+        (
+            "decay",
+            "options",
+            {"tol": 1e-10, "dt": 0.1},
+            r"\['options'\]: method 'chebyshev' got unknown option\(s\) \['dt'\]",
+        ),
         ("profiles", "method", "euler", r"'euler' is unknown; known methods: \["),
     ],
 )
@@ -74,6 +80,31 @@ def test_scene_times():
     collapse = scenes.scene_times({"depths": [1000, 9000]}, 2.0)
     np.testing.assert_allclose(collapse, [4 / 3 * 1000**0.75, 4 / 3 * 9000**0.75])
     assert scenes.alpha_label(2.0) == "2" and scenes.alpha_label(1.75) == "1.75"
+
+
+@pytest.mark.parametrize("alpha", [2.0, 1.75, 1.23456789, 3.0000001, 4.999999999999999, 1 + 2**-40])
+def test_alpha_labels_read_back_exactly(alpha):
+    assert float(scenes.alpha_label(alpha)) == alpha  # ":g" made 1.23457 of 1.23456789
+
+
+@pytest.mark.parametrize(
+    ("scene", "key", "value", "largest"),
+    [
+        ("decay", "stop_depth", 9990, 9658),  # alpha = 5: the last output has z0 = 10054 > N
+        ("collapse", "depths", [1000, 9900], 9841),  # x_range reaches 4 pulse lengths ahead
+    ],
+)
+def test_the_front_and_its_pulse_must_stay_inside_the_column(config, scene, key, value, largest):
+    with pytest.raises(ValueError, match=rf"\['{key}'\]=.*largest allowed {key.rstrip('s')} is {largest}"):
+        scenes.check_config(changed(config, scene, key, value))
+    # the largest allowed value itself passes; the reflection reaches no measurement
+    scenes.check_config(changed(config, scene, key, largest if key == "stop_depth" else [1000, largest]))
+
+
+def test_the_front_check_follows_the_collapse_window(config):
+    wide = changed(config, "collapse", "x_range", [-12, 30])
+    with pytest.raises(ValueError, match=r"30 pulse lengths"):
+        scenes.check_config(wide)
 
 
 def test_atomic_write_leaves_nothing_when_the_writer_fails(tmp_path):
@@ -131,13 +162,20 @@ def test_schema_rejects_bad_deep_values(config, changes, named):
 @pytest.mark.parametrize(
     ("changes", "message"),
     [
-        # alpha = 5: L(z0) = z0^0.4, so z0 + 10 L(z0) <= 10^6 allows z0 up to 997490
-        ({"stop_depth": 998_000}, r"=998000: at alpha=5 .* largest allowed stop_depth is 997490"),
-        ({"stop_depth": 1_000_000}, r"at alpha=1.5 .* largest allowed stop_depth is 999000"),
+        # alpha = 5: L(z0) = z0^0.4, so z0 + 10 L(z0) <= 10^6 allows z0 up to 997490, and the last
+        # output on the grid of interval 10 (the front moves ~2500 grains per interval) at 996205
+        ({"stop_depth": 998_000}, r"\['deep'\]\['stop_depth'\]=998000: at alpha=5 .* stop_depth is 996205"),
+        (
+            {"stop_depth": 1_000_000},
+            r"\['stop_depth'\]=1000000: at alpha=.* the largest allowed stop_depth is",
+        ),
         ({"z_min": [1000, 950_000]}, r"\['fit'\]\['z_min'\] must all be < stop_depth=900000"),
         ({"lag": 15}, r"\['fit'\]\['lag'\]=15 must be a multiple of interval=10"),
         ({"p_bounds": [1.0, 0.5]}, r"\['p_bounds'\]=\[1.0, 0.5\] must be increasing"),
-        ({"options": {"dt": 0.1}}, r"\['deep'\]\['options'\] has \['dt'\]"),
+        (
+            {"options": {"dt": 0.1}},
+            r"\['deep'\]\['options'\]: method 'chebyshev' got unknown option\(s\) \['dt'\]",
+        ),
     ],
 )
 def test_check_config_rejects_bad_deep_scenes(config, changes, message):
@@ -145,9 +183,9 @@ def test_check_config_rejects_bad_deep_scenes(config, changes, message):
         scenes.check_config(deep_changed(config, **changes))
 
 
-def test_max_stop_depth_keeps_the_front_and_its_span_inside():
-    for alpha in (1.5, 3.0, 5.0, float("inf")):
-        z = scenes.max_stop_depth(10**6, alpha, 10)
+def test_largest_front_depth_keeps_the_front_and_its_span_inside():
+    for alpha in (1.0, 1.5, 3.0, 5.0, float("inf")):
+        z = scenes.largest_front_depth(10**6, alpha, 10)
         assert z + 10 * theory.pulse_length(z, alpha) == pytest.approx(10**6, rel=1e-9)
     infinity = float("inf")
     assert scenes.alpha_label(infinity) == "inf" and float(scenes.alpha_label(infinity)) == infinity

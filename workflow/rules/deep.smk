@@ -46,6 +46,8 @@ rule fit_deep:
     params:
         code=library_code("fit_deep"),
         alpha=lambda w: float(w.alpha),
+        n_grains=DEEP["n_grains"],
+        ahead=DEEP["ahead"],
         lag=DEEP_FIT["lag"],
         models=DEEP_FIT["models"],
         p_bounds=DEEP_FIT.get("p_bounds", [0.05, 2.0]),

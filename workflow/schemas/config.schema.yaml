@@ -14,7 +14,7 @@ definitions:
     items: {$ref: "#/definitions/alpha"}
   method:
     type: string
-    enum: [chebyshev, modal, dop853, verlet, rkn4, rk4, gear5]
+    description: a key of granular_column.METHODS (checked by granular_column.scenes.check_config)
   n_grains:
     type: integer
     minimum: 3

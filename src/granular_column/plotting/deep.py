@@ -5,11 +5,16 @@ import numpy as np
 from matplotlib.lines import Line2D
 
 from granular_column import theory
-from granular_column.plotting import COLORS, figure
+from granular_column.plotting.style import COLORS, figure, styled
+
+# One colour per alpha of the deep scene, distinct in print (the house colours 2.5 and 5 of
+# the default cycle are two greens).
+ALPHA_COLORS = [COLORS[i] for i in (0, 1, 2, 3, 4, 6, 7, 8, 5)]
 
 FIELDS = (("w", "beta1", r"$\beta_1$ (displacement)"), ("v", "beta2", r"$\beta_2$ (velocity)"))
 
 
+@styled
 def deep_exponents(locals_by_alpha, deep, shallow, fits, z_range):
     """Fig 8. ``locals_by_alpha`` {alpha: {"w": local, "v": local}} (tables z, exponent);
     ``deep`` and ``shallow`` the exponent tables of the deep scene and of the decay scene
@@ -18,7 +23,7 @@ def deep_exponents(locals_by_alpha, deep, shallow, fits, z_range):
     x_max = z_range[0] ** (-1 / 3)
     for ax, (field, beta, label) in zip(axes, FIELDS, strict=True):
         for i, alpha in enumerate(sorted(locals_by_alpha)):
-            color = COLORS[i % len(COLORS)]
+            color = ALPHA_COLORS[i % len(ALPHA_COLORS)]
             local = locals_by_alpha[alpha][field]
             keep = (local["z"] >= z_range[0]) & (local["z"] <= z_range[1])
             x = local["z"][keep] ** (-1 / 3)
@@ -43,6 +48,12 @@ def deep_exponents(locals_by_alpha, deep, shallow, fits, z_range):
         ax.set_ylabel(f"local exponent, {label}")
         secondary = ax.secondary_xaxis("top", functions=(_depth, _inverse_depth))
         decades = np.arange(np.ceil(np.log10(z_range[0])), np.floor(np.log10(z_range[1])) + 1)
+        # the deepest decades crowd near z^(-1/3) = 0: keep those at least 0.02 apart
+        kept = [decades[0]]
+        for d in decades[1:]:
+            if 10 ** (-kept[-1] / 3) - 10 ** (-d / 3) >= 0.02:
+                kept.append(d)
+        decades = np.array(kept)
         secondary.set_xticks(10.0**decades, [rf"$10^{{{d:.0f}}}$" for d in decades])
         secondary.set_xlabel("z", fontsize=8)
     handles, labels = axes[0].get_legend_handles_labels()
