@@ -20,6 +20,9 @@ ROOT = Path(__file__).resolve().parents[1]
 COPIED = ("Snakefile", "config.yaml", "workflow", "scripts", "src")
 PAPER_FIGURES = {f"plot_fig{i}" for i in range(1, 8)}
 STUDY_FIGURES = {"plot_work_precision", "plot_stability"}
+DEEP_FIGURES = {"plot_fig8"}
+# the deep scene compares with the decay scene's exponents (Fig 8) and Table I (table1_deep)
+DEEP_COMPARISONS = {"plot_fig8": 1, "make_table_deep": 1}
 
 
 def snakemake(workdir, *args):
@@ -110,8 +113,13 @@ def test_a_kernel_fix_reruns_the_simulations_and_everything_downstream(workflow,
 def test_a_plotting_change_reruns_the_figures_only(workflow, edit):
     edit("plotting/paper.py")
     assert set(scheduled(workflow, "--config", "results_dir=results")) == PAPER_FIGURES
+    edit("plotting/deep.py")
+    assert set(scheduled(workflow, "--config", "results_dir=results")) == PAPER_FIGURES | DEEP_FIGURES
     edit("plotting/style.py")
-    assert set(scheduled(workflow, "--config", "results_dir=results")) == PAPER_FIGURES | STUDY_FIGURES
+    assert (
+        set(scheduled(workflow, "--config", "results_dir=results"))
+        == PAPER_FIGURES | STUDY_FIGURES | DEEP_FIGURES
+    )
 
 
 def test_an_analysis_change_reruns_the_measurements_not_the_simulations(workflow, edit):
@@ -134,11 +142,19 @@ def test_an_alpha_of_the_decay_scene_reruns_no_study(workflow, tmp_path):
         "make_table": 1,
         "plot_fig5": 1,
         "plot_fig6": 1,
+        **DEEP_COMPARISONS,
     }
     assert with_config(workflow, tmp_path, lambda c: c["decay"].update(figure_alpha=3.0)) == {
         "plot_fig3": 1,
         "plot_fig4": 1,
     }
+
+
+def test_an_alpha_of_the_deep_scene_runs_only_its_chain(workflow, tmp_path):
+    counts = with_config(workflow, tmp_path, lambda c: c["deep"]["alpha"].append(3.5))
+    assert counts == {"track_deep": 1, "fit_deep": 1, "collect_deep": 1, **DEEP_COMPARISONS}
+    counts = with_config(workflow, tmp_path, lambda c: c["deep"]["fit"].update(z_min=[1000, 10000]))
+    assert counts == {"fit_deep": 6, "collect_deep": 1, **DEEP_COMPARISONS}
 
 
 def test_an_alpha_added_to_a_study_runs_only_that_alpha(workflow, tmp_path):

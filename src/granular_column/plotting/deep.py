@@ -48,12 +48,13 @@ def deep_exponents(locals_by_alpha, deep, shallow, fits, z_range):
         ax.set_ylabel(f"local exponent, {label}")
         secondary = ax.secondary_xaxis("top", functions=(_depth, _inverse_depth))
         decades = np.arange(np.ceil(np.log10(z_range[0])), np.floor(np.log10(z_range[1])) + 1)
-        # the deepest decades crowd near z^(-1/3) = 0: keep those at least 0.02 apart
-        kept = [decades[0]]
-        for d in decades[1:]:
-            if 10 ** (-kept[-1] / 3) - 10 ** (-d / 3) >= 0.02:
+        # the deepest decades crowd near z^(-1/3) = 0: from the deepest up, keep those at
+        # least 0.02 apart
+        kept = [decades[-1]]
+        for d in decades[-2::-1]:
+            if 10 ** (-d / 3) - 10 ** (-kept[-1] / 3) >= 0.02:
                 kept.append(d)
-        decades = np.array(kept)
+        decades = np.array(kept[::-1])
         secondary.set_xticks(10.0**decades, [rf"$10^{{{d:.0f}}}$" for d in decades])
         secondary.set_xlabel("z", fontsize=8)
     handles, labels = axes[0].get_legend_handles_labels()
