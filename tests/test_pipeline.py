@@ -23,6 +23,9 @@ ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake", "--cores", "2"]
 # Timing studies measure wall times, which differ from run to run: they are not diffed.
 TIMING_OUTPUTS = ("work_precision.csv", "figures/work_precision.png")
+# The deep scene (snakemake all, N = 10^6) is too slow for CI: tests/test_deep_pipeline.py
+# diffs the same rules at N = 10^5 against tests/baselines/deep_small.
+DEEP_OUTPUTS = ("deep/*", "figures/fig8.png", "table1_deep.csv")
 
 
 def snakemake(*args, check=True, **kwargs):
@@ -53,7 +56,7 @@ def test_pipeline_reproduces_the_committed_baselines(paper_run):
         ROOT / "results",
         paper_run,
         diff_dir=ROOT / "compare-diff",  # old | new | diff panels, uploaded by CI on failure
-        ignore=TIMING_OUTPUTS + ("stability.csv", "figures/stability.png"),
+        ignore=TIMING_OUTPUTS + DEEP_OUTPUTS + ("stability.csv", "figures/stability.png"),
     )
     assert differences == [], "\n".join(map(str, differences))
 
