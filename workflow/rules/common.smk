@@ -30,6 +30,8 @@ PROFILE_FIELDS = (
     f"{RESULTS}/fields/profiles/alpha_{scenes.alpha_label(PROFILES['alpha'])}.npz"
 )
 FIGURE_ALPHA = scenes.alpha_label(DECAY["figure_alpha"])
+DEEP = config["deep"]
+DEEP_FIT = DEEP["fit"]
 
 
 wildcard_constraints:
@@ -70,3 +72,10 @@ def library_code(script):
     return code_hash(
         root / "scripts" / f"{script}.py", root / "src" / "granular_column"
     )
+
+
+def deep_resources(wildcards):
+    """mem_mb and runtime of one deep run, from the work model in granular_column.scenes."""
+    alpha = float(wildcards.alpha)
+    times = scenes.scene_times(DEEP, alpha)
+    return scenes.deep_resources(alpha, DEEP["n_grains"], times)

@@ -1,15 +1,5 @@
 # The deep scene (Fig 8): does the decay reach the long-wave theory? snakemake all only.
-DEEP = config["deep"]
-DEEP_FIT = DEEP["fit"]
-
-
-def deep_times(wildcards):
-    return scenes.scene_times(DEEP, float(wildcards.alpha))
-
-
-def deep_resources(wildcards):
-    alpha = float(wildcards.alpha)
-    return scenes.deep_resources(alpha, DEEP["n_grains"], deep_times(wildcards))
+# DEEP, DEEP_FIT and deep_resources are in common.smk.
 
 
 rule track_deep:
