@@ -385,7 +385,7 @@ def test_result_and_determinism():
 # --- bad arguments --------------------------------------------------------------------------
 COLUMN = Column(2.0, 10)
 BAD_CALLS = [
-    (lambda: Column(1.0, 10), "alpha"),
+    (lambda: Column(0.999, 10), "alpha"),  # alpha = 1 (the uniform chain) is allowed
     (lambda: Column(0.5, 10), "alpha"),
     (lambda: Column(float("nan"), 10), "alpha"),
     (lambda: Column(2.0, 1), "n_grains"),
