@@ -34,7 +34,9 @@ class PeakRun:
     options: dict = field(default_factory=dict)
 
 
-def track_peaks(column: Column, times, *, snapshot_times=(), trail=None, method_options=None, progress=None, log=None):
+def track_peaks(
+    column: Column, times, *, snapshot_times=(), trail=None, method_options=None, progress=None, log=None
+):
     """Run ``chebyshev`` from the paper's kick and measure the peaks at every entry of ``times``.
 
     ``snapshot_times``: a subset of ``times`` at which the computed fields are kept.

@@ -177,7 +177,8 @@ class Chebyshev(Solver):
             sinc = np.zeros(n)
             sinc[: degree + 1] = coefficients[1]
             reach = min(len(w), n + 1)
-            dw, dv = kernels.chebyshev_top(diag, off, lam_max, f0 * phi + f1 * psi, f0 * sinc + f1 * phi, reach)
+            series_w, series_v = f0 * phi + f1 * psi, f0 * sinc + f1 * phi
+            dw, dv = kernels.chebyshev_top(diag, off, lam_max, series_w, series_v, reach)
             self.count(reach // 2, n)
             w[:reach] += dw
             v[:reach] += dv

@@ -100,7 +100,8 @@ def trail_lengths(trail, z0):
     else:
         out = np.full_like(z0, float(trail))
     if not np.all(np.isfinite(out) & (out >= 0)):
-        raise ValueError(f"trail must give finite lengths >= 0, got {out[~(np.isfinite(out) & (out >= 0))][:3]}")
+        bad = out[~(np.isfinite(out) & (out >= 0))][:3]
+        raise ValueError(f"trail must give finite lengths >= 0, got {bad}")
     return out
 
 
@@ -117,7 +118,8 @@ class Window:
     cuts: list = field(default_factory=list)  # (z_b, t_c): first computed depth, from when
 
     def copy(self):
-        return Window(self.lo, self.w.copy(), self.v.copy(), self.ghost_w, self.ghost_v, self.t_ghost, list(self.cuts))
+        ghost = (self.ghost_w, self.ghost_v, self.t_ghost)
+        return Window(self.lo, self.w.copy(), self.v.copy(), *ghost, list(self.cuts))
 
 
 class Cone:
@@ -196,9 +198,8 @@ class MovingRun:
             mask = np.isin(self.times, np.asarray(trail_times, dtype=float))
         args = (self.column, self.times, opts["back_margin"], opts["lag_safety"], opts["trail"], mask)
         self.cone = Cone(*args)
-        self.shadow_cone = Cone(
-            self.column, self.times, 2 * opts["back_margin"], opts["lag_safety"], opts["trail"], mask, stretch=2.0
-        )
+        doubled = (self.column, self.times, 2 * opts["back_margin"], opts["lag_safety"], opts["trail"], mask)
+        self.shadow_cone = Cone(*doubled, stretch=2.0)
         self.trail_z = np.where(mask, trail_lengths(opts["trail"], self.cone.z0), 0.0)
         n_check = int(np.ceil(opts["check_fraction"] * len(self.times)))
         enough = n_check and len(self.times) >= 3
@@ -301,7 +302,9 @@ class MovingRun:
     def _check_cone(self, j, win, z_peak):
         self.cone.observe(j, z_peak)
         self.shadow_cone.observe(j, z_peak)
-        needed = min(z_peak - PEAK_SPAN, self.cone.z0[j] - self.trail_z[j]) if self.trail_z[j] else z_peak - PEAK_SPAN
+        needed = z_peak - PEAK_SPAN
+        if self.trail_z[j]:
+            needed = min(needed, self.cone.z0[j] - self.trail_z[j])
         gap = -self.cone.violation(j, win.cuts, needed)
         worst = self.report["cone_worst_gap"]
         self.report["cone_worst_gap"] = gap if worst is None else min(worst, gap)
