@@ -172,13 +172,14 @@ class Cone:
         return float(z_b.min())
 
     def violation(self, j, cuts, z_measured):
-        """Grains by which the cone of a past cut reaches beyond what is measured at output j."""
+        """Grains by which the cone of a past cut reaches beyond what is measured at output j
+        (None before the first cut)."""
         if not cuts:
-            return 0.0
+            return None
         z_b, t_c = np.array(cuts, dtype=float).T
         keep = t_c < self.times[j]
         if not keep.any():
-            return 0.0
+            return None
         return float(np.max(self.reach(z_b[keep], self.times[j] - t_c[keep])) - z_measured)
 
 
@@ -305,7 +306,10 @@ class MovingRun:
         needed = z_peak - PEAK_SPAN
         if self.trail_z[j]:
             needed = min(needed, self.cone.z0[j] - self.trail_z[j])
-        gap = -self.cone.violation(j, win.cuts, needed)
+        reach = self.cone.violation(j, win.cuts, needed)
+        if reach is None:
+            return
+        gap = -reach
         worst = self.report["cone_worst_gap"]
         self.report["cone_worst_gap"] = gap if worst is None else min(worst, gap)
         if gap < 0:

@@ -1,0 +1,107 @@
+"""Benchmark the moving window against the growing window on the deep decay task.
+
+The task: the paper's kick on a column of N grains, the peaks (``tracking.track_peaks``)
+every 10 time units from t = 10 until the k=0 front reaches 0.9 N. It runs twice, with the
+growing window (every grain behind the front is computed) and with ``window="moving"``,
+and ends with the line
+
+    speedup moving/growing = X.Xx, max peak deviation = Y
+
+(the deviation: max over outputs of the relative difference of z and amplitude of the peaks
+of w and v). ``--moving-only`` skips the growing run (N = 10^6, 10^7). Wall times: the
+kernels are compiled by a small run first; every run pays its own Bessel evaluations (the
+series are cached per run only). The moving run is repeated ``--repeats`` times (median)
+when it takes under 10 s. Everything is pinned to one core.
+
+    python benchmarks/bench_deep.py --n-grains 100000 --alpha 2
+    python benchmarks/bench_deep.py --n-grains 1000000 --alpha 2 --moving-only
+"""
+
+import os
+
+for _var in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ[_var] = "1"
+
+import argparse  # noqa: E402
+import platform  # noqa: E402
+import resource  # noqa: E402
+import statistics  # noqa: E402
+import subprocess  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+from granular_column import Column, theory  # noqa: E402
+from granular_column.tracking import peak_deviation, track_peaks  # noqa: E402
+
+
+def machine():
+    try:
+        lscpu = subprocess.run(["lscpu"], capture_output=True, text=True, check=True).stdout
+        lines = lscpu.splitlines()
+        return next(line.split(":", 1)[1].strip() for line in lines if line.startswith("Model name"))
+    except (OSError, subprocess.CalledProcessError, StopIteration):
+        return platform.processor() or "unknown"
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--n-grains", type=int, default=100_000)
+    parser.add_argument("--alpha", type=float, default=2.0)
+    parser.add_argument("--depth", type=float, default=0.9, help="last front depth, a fraction of N")
+    parser.add_argument("--interval", type=float, default=10.0)
+    parser.add_argument("--moving-only", action="store_true", help="skip the growing-window run")
+    parser.add_argument("--repeats", type=int, default=3, help="moving runs (median) when under 10 s")
+    parser.add_argument("--cpu", type=int, default=None, help="core to pin to (default: the first allowed)")
+    args = parser.parse_args()
+    if hasattr(os, "sched_setaffinity"):
+        cpu = args.cpu if args.cpu is not None else min(os.sched_getaffinity(0))
+        os.sched_setaffinity(0, {cpu})
+
+    column = Column(args.alpha, args.n_grains)
+    depth = args.depth * args.n_grains
+    t_end = float(theory.front_arrival_time(depth, args.alpha))
+    times = np.arange(args.interval, t_end + 1e-9, args.interval)
+    track_peaks(Column(args.alpha, 2000), np.arange(10.0, 200.0, 10.0))  # compile the kernels
+    print(
+        f"# Deep decay task: alpha={args.alpha:g}, N={args.n_grains}, {len(times)} outputs every "
+        f"{args.interval:g} to t={times[-1]:g} (front at {depth:.0f})"
+    )
+    print(
+        f"machine: {machine()}; pinned to core {sorted(os.sched_getaffinity(0))}, NUMBA_NUM_THREADS=1; "
+        f"load average {os.getloadavg()[0]:.2f} at start"
+    )
+    runs = [track_peaks(column, times)]
+    while runs[0].wall_time < 10.0 and len(runs) < args.repeats:
+        runs.append(track_peaks(column, times))
+    moving = runs[0]
+    wall_moving = statistics.median(r.wall_time for r in runs)
+    check = moving.self_check
+    print(
+        f"moving:  {wall_moving:8.2f} s (median of {len(runs)}), window max {check['window_max']} grains, "
+        f"at the end {check['window_at_end']} (grains {check['first_grain_at_end'] + 1}..), "
+        f"grain-matvecs {moving.work['grain_matvecs']:.3e}, degree max {moving.work['degree_max']}"
+    )
+    gap = "none" if check["cone_worst_gap"] is None else format(check["cone_worst_gap"], ".1f")
+    print(
+        f"         self-check: rerun with twice the trail from t={check['check_from_t']}: peak deviation "
+        f"{check['check_max_dev']:.2e} (tol {check['check_tol']:g}); "
+        f"cone gap {gap} grains"
+    )
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    print(f"         peak memory (max RSS) so far {rss:.0f} MB")
+    if args.moving_only:
+        print(f"moving only: wall = {wall_moving:.2f} s")
+        return
+    growing = track_peaks(column, times, method_options={"window": True})
+    print(
+        f"growing: {growing.wall_time:8.2f} s (one run), grain-matvecs {growing.work['grain_matvecs']:.3e}, "
+        f"degree max {growing.work['degree_max']}"
+    )
+    deviation = peak_deviation(moving.track, growing.track)
+    print(f"load average {os.getloadavg()[0]:.2f} at the end")
+    speedup = growing.wall_time / wall_moving
+    print(f"speedup moving/growing = {speedup:.1f}x, max peak deviation = {deviation:.2e}")
+
+
+if __name__ == "__main__":
+    main()
