@@ -9,6 +9,10 @@ from scipy.linalg import eigh_tridiagonal
 from granular_column.solvers import kernels, moving
 from granular_column.solvers.base import Solver, register
 
+# Errors made in v grow in w on the way to later outputs (sin(sqrt(l) t)/sqrt(l) <= t): with
+# the budget tol * S / n per interval alone, the decay task's error came out at 1.6-1.9 tol
+# (alpha = 2); this factor leaves it at about 0.2 tol, for about 2 % more degree.
+TOL_SAFETY = 10.0
 # Double precision cannot resolve a truncation below this, whatever the degree.
 _TOL_FLOOR = 1e-15
 
@@ -34,9 +38,10 @@ def quantized_bound(lam_max):
     return float(2.0 ** (np.ceil(64 * np.log2(lam_max)) / 64))
 
 
-def propagator_coefficients(span, lam_max, tol):
+def propagator_coefficients(span, lam_max, cut):
     """Chebyshev coefficients on [0, lam_max] of cos(sqrt(l) t), sin(sqrt(l) t)/sqrt(l) and
-    sqrt(l) sin(sqrt(l) t), t = ``span``, cut where each tail sum drops below tol/100.
+    sqrt(l) sin(sqrt(l) t), t = ``span``, cut where each tail sum drops below ``cut``: the
+    error of each series applied to a vector x is then below cut * |x|_2.
 
     They are Bessel functions of a = sqrt(lam_max) t (Jacobi-Anger, with x = cos(theta) and
     sqrt(l) = sqrt(lam_max) cos(theta/2)): cos -> 2 (-1)^k J_2k(a); sqrt(l) sin ->
@@ -60,7 +65,6 @@ def propagator_coefficients(span, lam_max, tol):
     for c in series:
         c[0] *= 0.5
     series[2][0] = omega * bessel[1]
-    cut = 0.01 * tol  # the margin keeps the error accumulated over many intervals below tol
     tails = [np.cumsum(np.abs(c[::-1]))[::-1] for c in series]
     keep = max(int(np.argmax(t < cut)) if t[-1] < cut else len(t) for t in tails)
     return tuple(c[: max(keep, 1)] for c in series)
@@ -103,6 +107,14 @@ class Chebyshev(Solver):
     series of the propagator in A. The degree follows from the Gershgorin bound on the
     active window's spectrum and from ``tol``; the cost is two products with A per degree.
 
+    What ``tol`` means: the series of each interval are cut so that the truncation error
+    of the interval, in the 2-norm (a bound on every grain), is at most tol * S / (10 n), with n
+    the number of output intervals of the run and S the largest |w| seen so far (at the
+    outputs and the current state; from w = 0, 1e-3 max |v| for the first interval). The
+    run's max over outputs and grains of |w - w_exact| / max |w_exact| is then below tol
+    (tested at tol = 1e-4 .. 1e-12 on the decay task, N = 10^4, alpha = 2 and 5; 10 is
+    ``TOL_SAFETY``, see there). Below tol = 1e-12 the rounding errors (5e-13 on that task)
+    take over, and the promise does not hold.
     ``window="moving"`` also drops the grains behind the pulse that can no longer change the
     measured peaks (nor the span ``trail`` behind the front at ``trail_times``, default every
     output): see :mod:`granular_column.solvers.moving` for the rule, its boundary condition
@@ -132,31 +144,45 @@ class Chebyshev(Solver):
         self._series = {}
 
     def stream(self, w0, v0, times):
-        if self.options["window"] != "moving":
-            yield from super().stream(w0, v0, times)
-            return
-        self._start_run(w0, v0)
-        run = moving.MovingRun(self, times)
-        self.self_check = run.report
-        for out in run.stream(w0, v0):
+        self._n_intervals = max(1, int(np.count_nonzero(np.diff(np.concatenate([[0.0], times])) > 0)))
+        self._w_scale = 0.0
+        if self.options["window"] == "moving":
+            self._start_run(w0, v0)
+            run = moving.MovingRun(self, times)
+            self.self_check = run.report
+            outputs = run.stream(w0, v0)
+        else:
+            outputs = super().stream(w0, v0, times)
+        for out in outputs:
+            self._w_scale = max(self._w_scale, float(np.abs(out[2]).max()))
             yield out
-            self.progress(out[0], times[-1])
+            if self.options["window"] == "moving":
+                self.progress(out[0], times[-1])
 
     def advance(self, state, span):
         w, v = state
         diag, off = self.blocks(len(w))
         return self.propagate(w, v, diag, off, span)
 
-    def series(self, span, lam_max, ghost=0):
-        """The run's Chebyshev coefficients for (span, lam_max): the propagator's, or with
-        ``ghost`` = n those of :func:`ghost_coefficients`."""
-        key = (span, lam_max, ghost)
+    def series(self, span, lam_max, cut=0.0, ghost=0):
+        """The run's Chebyshev coefficients for (span, lam_max): the propagator's cut at
+        ``cut``, or with ``ghost`` = n those of :func:`ghost_coefficients`."""
+        key = (span, lam_max, cut, ghost)
         if key not in self._series:
             if ghost:
                 self._series[key] = ghost_coefficients(span, lam_max, ghost)
             else:
-                self._series[key] = propagator_coefficients(span, lam_max, self.options["tol"])
+                self._series[key] = propagator_coefficients(span, lam_max, cut)
         return self._series[key]
+
+    def truncation(self, w, v):
+        """The tail-sum cut of the next interval (see the class docstring), on a grid 10^(j/4)."""
+        norm = float(np.linalg.norm(w) + np.linalg.norm(v))
+        scale = max(self._w_scale, float(np.abs(w).max()) if len(w) else 0.0)
+        if scale == 0.0:
+            scale = 1e-3 * float(np.abs(v).max())
+        cut = self.options["tol"] * scale / (TOL_SAFETY * self._n_intervals * max(norm, 1e-300))
+        return float(10.0 ** (np.floor(4 * np.log10(max(cut, 1e-300))) / 4))
 
     def propagate(self, w, v, diag, off, span, ghost=None):
         """(w, v) after ``span`` under w'' = -A w + f, A the tridiagonal (diag, off).
@@ -165,7 +191,7 @@ class Chebyshev(Solver):
         above, see :mod:`granular_column.solvers.moving`); None: no force.
         """
         lam_max = quantized_bound(gershgorin_bound(diag, off))
-        coefficients = self.series(span, lam_max)
+        coefficients = self.series(span, lam_max, self.truncation(w, v))
         degree = len(coefficients[0]) - 1
         self.count(len(w), 2 * degree)
         self.work["degree_max"] = max(self.work["degree_max"], degree)
