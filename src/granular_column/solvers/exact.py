@@ -142,6 +142,7 @@ class Chebyshev(Solver):
         self.self_check = {}
         # the series of this run, by (span, lam_max): computed once per run (and timed with it)
         self._series = {}
+        self._n_intervals, self._w_scale = 1, 0.0  # set by each run (see ``truncation``)
 
     def stream(self, w0, v0, times):
         self._n_intervals = max(1, int(np.count_nonzero(np.diff(np.concatenate([[0.0], times])) > 0)))
