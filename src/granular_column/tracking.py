@@ -69,8 +69,11 @@ def track_peaks(
     keep = set(snapshot_times.tolist())
     start = time.perf_counter()
     for i, (t, first, w, v) in enumerate(solver.stream(w0, v0, times)):
-        (z_w, z_v), (w_max, v_max) = analysis.peaks(np.vstack([w, v]))
-        rows[i] = (t, z_w + first, w_max, z_v + first, v_max)
+        if solver.moving_run is not None:  # it measured them already, with analysis.peaks
+            rows[i] = (t, *solver.moving_run.peaks)
+        else:
+            (z_w, z_v), (w_max, v_max) = analysis.peaks(np.vstack([w, v]))
+            rows[i] = (t, z_w + first, w_max, z_v + first, v_max)
         if t in keep:
             snapshots.append((float(t), int(first), w.copy(), v.copy()))
     wall = time.perf_counter() - start
@@ -100,3 +103,48 @@ def peak_deviation(track, reference):
     cols = TRACK_COLUMNS[1:]
     a, b = track[cols].to_numpy(), reference[cols].to_numpy()
     return float(np.max(np.abs(a - b) / np.abs(b)))
+
+
+# Fitted to benchmarks/bench_deep.py runs (see moving_run_resources): the window behind the
+# front, in units of z_end^(e - gamma/2) z^(gamma/2), e = max(1/3, gamma/2); seconds per
+# grain-matvec and per output interval on one core; resident memory.
+WINDOW_COEFFICIENT = 40.0
+SECONDS_PER_GRAIN_MATVEC = 2.5e-9
+SECONDS_PER_INTERVAL = 1.5e-3
+MB_BASE = 250.0
+MB_PER_GRAIN = 40e-6  # springs, the tridiagonal, their copies: about 5 arrays of N doubles
+
+
+def moving_run_resources(alpha, n_grains, depth, interval=10.0, safety=2.0):
+    """Estimated (runtime in minutes, memory in MB) of ``track_peaks`` with the moving
+    window, from t = interval to the time the front reaches ``depth``, outputs every
+    ``interval``: for the workflow's resource requests (``safety`` times the fitted cost).
+
+    The work model: per interval, the window (see :mod:`granular_column.solvers.moving`:
+    ``WINDOW_COEFFICIENT`` z_end^(e - gamma/2) z^(gamma/2) behind the front, the long-wave
+    reach of one interval and 8 z^(1/3) ahead, at most the depth) times twice the degree
+    sqrt(lam_max) span / 2 + 10 a^(1/3) + 40 (a = sqrt(lam_max) span, lam_max ~ 4 z^gamma),
+    plus the self-check's second window (twice the width) over the last tenth; then
+    ``SECONDS_PER_GRAIN_MATVEC`` per grain-matvec and ``SECONDS_PER_INTERVAL`` per interval.
+    """
+    for key, value, low in (("alpha", alpha, 1.0), ("n_grains", n_grains, 2), ("interval", interval, 0.0)):
+        if not (np.isfinite(value) and value > low):
+            raise ValueError(f"{key} must be > {low}, got {key}={value!r}")
+    if not 0 < depth <= n_grains:
+        raise ValueError(f"depth must be in (0, n_grains={n_grains}], got depth={depth!r}")
+    from granular_column import theory
+
+    gamma = (alpha - 1) / alpha
+    times = np.arange(interval, float(theory.front_arrival_time(depth, alpha)) + 1e-9, interval)
+    z = np.maximum(theory.front_position(times, alpha), 1.0)
+    exponent = max(1 / 3, gamma / 2)
+    behind = WINDOW_COEFFICIENT * float(depth) ** (exponent - gamma / 2) * z ** (gamma / 2)
+    ahead = z ** (gamma / 2) * interval + 8 * np.cbrt(z) + 32
+    window = np.minimum(behind, z) + ahead
+    a = 2 * z ** (gamma / 2) * interval
+    degree = a / 2 + 10 * np.cbrt(a) + 40
+    work = 2 * window * degree
+    work[int(0.9 * len(work)) :] *= 3  # the self-check's window beside the run's
+    seconds = SECONDS_PER_GRAIN_MATVEC * work.sum() + SECONDS_PER_INTERVAL * len(times)
+    memory = MB_BASE + MB_PER_GRAIN * n_grains
+    return safety * seconds / 60, safety * memory

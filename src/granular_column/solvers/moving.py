@@ -45,7 +45,7 @@ G linear in t over each interval, which the propagator takes exactly (Duhamel: s
 (1 - cos)/A and (t - sin/sqrt(A))/A applied to the top grain, see ``exact.ghost_coefficients``).
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -115,11 +115,10 @@ class Window:
     ghost_w: float = 0.0
     ghost_v: float = 0.0
     t_ghost: float = 0.0
-    cuts: list = field(default_factory=list)  # (z_b, t_c): first computed depth, from when
 
     def copy(self):
         ghost = (self.ghost_w, self.ghost_v, self.t_ghost)
-        return Window(self.lo, self.w.copy(), self.v.copy(), *ghost, list(self.cuts))
+        return Window(self.lo, self.w.copy(), self.v.copy(), *ghost)
 
 
 class Cone:
@@ -171,12 +170,11 @@ class Cone:
         z_b = np.where((base > 1.0) & (edge > 1.0), np.maximum(base, 1.0) ** (1 / p), 0.0)
         return float(z_b.min())
 
-    def violation(self, j, cuts, z_measured):
-        """Grains by which the cone of a past cut reaches beyond what is measured at output j
-        (None before the first cut)."""
-        if not cuts:
+    def violation(self, j, z_b, t_c, z_measured):
+        """Grains by which the cone of a past cut (first computed depth z_b from time t_c)
+        reaches beyond what is measured at output j (None before the first cut)."""
+        if not len(z_b):
             return None
-        z_b, t_c = np.array(cuts, dtype=float).T
         keep = t_c < self.times[j]
         if not keep.any():
             return None
@@ -203,6 +201,8 @@ class MovingRun:
         self.shadow_cone = Cone(*doubled, stretch=2.0)
         self.trail_z = np.where(mask, trail_lengths(opts["trail"], self.cone.z0), 0.0)
         n_check = int(np.ceil(opts["check_fraction"] * len(self.times)))
+        self._cuts = np.empty((2, len(self.times)))  # (z_b, t_c) of the run's cuts, in order
+        self._n_cuts = 0
         enough = n_check and len(self.times) >= 3
         self.fork = len(self.times) - max(n_check, 2) if enough else len(self.times)
         self.report = {
@@ -256,14 +256,14 @@ class MovingRun:
         lo = max(win.lo, int(np.floor(z_b)) - 1)
         lo = min(lo, win.lo + len(win.w) - 2 * self.solver.guard)
         if lo <= win.lo:
-            return
+            return None
         drop = lo - win.lo
         win.ghost_w = float(win.w[drop - 1])
         win.ghost_v = float(win.v[drop - 1]) if self.bc == "coast" else 0.0
         win.t_ghost = t_c
         win.w, win.v = win.w[drop:].copy(), win.v[drop:].copy()
         win.lo = lo
-        win.cuts.append((lo + 1, t_c))
+        return lo + 1
 
     # --- the run -----------------------------------------------------------------------
     def stream(self, w0, v0):
@@ -277,13 +277,16 @@ class MovingRun:
             if i == self.fork + 1 and self.fork < len(times) - 1:
                 shadow = win.copy()
             if span > 0:
-                self._cut(win, self.cone, i, t_now)
+                z_b = self._cut(win, self.cone, i, t_now)
+                if z_b is not None:
+                    self._cuts[:, self._n_cuts] = z_b, t_now
+                    self._n_cuts += 1
                 self._advance(win, t_now, span)
                 if shadow is not None:
                     self._cut(shadow, self.shadow_cone, i, t_now)
                     self._advance(shadow, t_now, span)
                 t_now = t
-            z_w, w_max, z_v, v_max = _peaks(win)
+            z_w, w_max, z_v, v_max = self.peaks = _peaks(win)
             self._check_cone(i, win, min(z_w, z_v))
             if shadow is not None:
                 self._compare(t, (z_w, w_max, z_v, v_max), _peaks(shadow))
@@ -306,7 +309,8 @@ class MovingRun:
         needed = z_peak - PEAK_SPAN
         if self.trail_z[j]:
             needed = min(needed, self.cone.z0[j] - self.trail_z[j])
-        reach = self.cone.violation(j, win.cuts, needed)
+        cuts = self._cuts[:, : self._n_cuts]
+        reach = self.cone.violation(j, cuts[0], cuts[1], needed)
         if reach is None:
             return
         gap = -reach
