@@ -9,7 +9,7 @@ from granular_column import Column, analysis, simulate, theory
 from granular_column.solvers import kernels
 from granular_column.solvers.exact import Chebyshev
 from granular_column.solvers.moving import MovingWindowError
-from granular_column.tracking import peak_deviation, track_peaks
+from granular_column.tracking import moving_run_resources, moving_run_work, peak_deviation, track_peaks
 
 N_DEEP = 100_000
 DEPTH = 30_000  # the front's depth at the last output (0.9 N in benchmarks/bench_deep.py)
@@ -156,3 +156,22 @@ def test_other_methods_refuse_the_moving_window():
 def test_snapshot_times_must_be_output_times():
     with pytest.raises(ValueError, match="snapshot_times"):
         track_peaks(Column(2.0, 100), [1.0, 2.0], snapshot_times=[1.5])
+
+
+@pytest.mark.parametrize("alpha", [1.5, 3.0, 5.0])
+def test_the_work_model_predicts_the_counted_work(alpha):
+    n = 20_000
+    run = track_peaks(Column(alpha, n), decay_times(alpha, 0.9 * n))
+    predicted, intervals = moving_run_work(alpha, n, 0.9 * n)
+    assert intervals == len(run.track)
+    assert 0.5 <= predicted / run.work["grain_matvecs"] <= 2.0
+
+
+def test_resource_estimate_grows_with_the_column_and_refuses_bad_input():
+    small = moving_run_resources(2.0, 100_000, 90_000)
+    big = moving_run_resources(2.0, 1_000_000, 900_000)
+    assert big[0] > 5 * small[0] and big[1] > small[1] > 0
+    with pytest.raises(ValueError, match="depth"):
+        moving_run_resources(2.0, 1000, 2000)
+    with pytest.raises(ValueError, match="alpha"):
+        moving_run_resources(1.0, 1000, 900)

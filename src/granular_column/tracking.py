@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from granular_column import analysis
+from granular_column import analysis, theory
 from granular_column.model import Column
 from granular_column.solvers import base
 
@@ -105,35 +105,35 @@ def peak_deviation(track, reference):
     return float(np.max(np.abs(a - b) / np.abs(b)))
 
 
-# Fitted to benchmarks/bench_deep.py runs (see moving_run_resources): the window behind the
-# front, in units of z_end^(e - gamma/2) z^(gamma/2), e = max(1/3, gamma/2); seconds per
-# grain-matvec and per output interval on one core; resident memory.
-WINDOW_COEFFICIENT = 40.0
-SECONDS_PER_GRAIN_MATVEC = 2.5e-9
-SECONDS_PER_INTERVAL = 1.5e-3
+# The cost model of moving_run_resources, fitted to runs of benchmarks/bench_deep.py (front to
+# 0.9 N, outputs every 10): the window behind the front is WINDOW_COEFFICIENT z_end^(e -
+# gamma/2) z^(gamma/2), e = max(1/3, gamma/2), which reproduces the counted grain-matvecs of
+# alpha = 1.5 .. 5 at N = 1e5 and 3e5 and of alpha = 2 at N = 1e6 within 0.94 .. 1.41
+# (1.5 is the high one). Seconds per grain-matvec and per output interval (the Python
+# around the kernel): from alpha = 2 at N = 1e5 and 1e6 on the 2-core development machine,
+# shared at the time (load 6), so both are on the high side. Memory: max RSS of the same runs.
+WINDOW_COEFFICIENT = 10.0
+SECONDS_PER_GRAIN_MATVEC = 1.5e-9
+SECONDS_PER_INTERVAL = 2.5e-3
 MB_BASE = 250.0
-MB_PER_GRAIN = 40e-6  # springs, the tridiagonal, their copies: about 5 arrays of N doubles
+MB_PER_GRAIN = 40e-6  # springs, the tridiagonal and their copies: about 5 arrays of N doubles
 
 
-def moving_run_resources(alpha, n_grains, depth, interval=10.0, safety=2.0):
-    """Estimated (runtime in minutes, memory in MB) of ``track_peaks`` with the moving
-    window, from t = interval to the time the front reaches ``depth``, outputs every
-    ``interval``: for the workflow's resource requests (``safety`` times the fitted cost).
+def moving_run_work(alpha, n_grains, depth, interval=10.0):
+    """Predicted (grain-matvecs, output intervals) of a moving-window ``track_peaks`` run
+    from t = interval until the front reaches ``depth``, outputs every ``interval``.
 
-    The work model: per interval, the window (see :mod:`granular_column.solvers.moving`:
-    ``WINDOW_COEFFICIENT`` z_end^(e - gamma/2) z^(gamma/2) behind the front, the long-wave
-    reach of one interval and 8 z^(1/3) ahead, at most the depth) times twice the degree
-    sqrt(lam_max) span / 2 + 10 a^(1/3) + 40 (a = sqrt(lam_max) span, lam_max ~ 4 z^gamma),
-    plus the self-check's second window (twice the width) over the last tenth; then
-    ``SECONDS_PER_GRAIN_MATVEC`` per grain-matvec and ``SECONDS_PER_INTERVAL`` per interval.
+    Per interval: the window (``WINDOW_COEFFICIENT`` z_end^(e - gamma/2) z^(gamma/2) behind
+    the front, at most the depth, plus the long-wave reach of one interval and 8 z^(1/3)
+    ahead) times twice the degree, sqrt(lam_max) span / 2 + 10 a^(1/3) + 40 with a =
+    sqrt(lam_max) span and lam_max ~ 4 z^gamma; over the last tenth the self-check's second
+    window (twice as wide) triples it.
     """
     for key, value, low in (("alpha", alpha, 1.0), ("n_grains", n_grains, 2), ("interval", interval, 0.0)):
         if not (np.isfinite(value) and value > low):
             raise ValueError(f"{key} must be > {low}, got {key}={value!r}")
     if not 0 < depth <= n_grains:
         raise ValueError(f"depth must be in (0, n_grains={n_grains}], got depth={depth!r}")
-    from granular_column import theory
-
     gamma = (alpha - 1) / alpha
     times = np.arange(interval, float(theory.front_arrival_time(depth, alpha)) + 1e-9, interval)
     z = np.maximum(theory.front_position(times, alpha), 1.0)
@@ -144,7 +144,17 @@ def moving_run_resources(alpha, n_grains, depth, interval=10.0, safety=2.0):
     a = 2 * z ** (gamma / 2) * interval
     degree = a / 2 + 10 * np.cbrt(a) + 40
     work = 2 * window * degree
-    work[int(0.9 * len(work)) :] *= 3  # the self-check's window beside the run's
-    seconds = SECONDS_PER_GRAIN_MATVEC * work.sum() + SECONDS_PER_INTERVAL * len(times)
+    work[int(0.9 * len(work)) :] *= 3
+    return float(work.sum()), len(times)
+
+
+def moving_run_resources(alpha, n_grains, depth, interval=10.0, safety=2.0):
+    """Estimated (runtime in minutes, memory in MB) of a moving-window ``track_peaks`` run
+    (see :func:`moving_run_work`), ``safety`` times the fitted cost, for the workflow's
+    resource requests: ``SECONDS_PER_GRAIN_MATVEC`` per grain-matvec plus
+    ``SECONDS_PER_INTERVAL`` per interval, on one core; ``MB_BASE + MB_PER_GRAIN * N``.
+    """
+    work, intervals = moving_run_work(alpha, n_grains, depth, interval)
+    seconds = SECONDS_PER_GRAIN_MATVEC * work + SECONDS_PER_INTERVAL * intervals
     memory = MB_BASE + MB_PER_GRAIN * n_grains
     return safety * seconds / 60, safety * memory
