@@ -15,6 +15,10 @@ when it takes under 10 s. Everything is pinned to one core.
 
     python benchmarks/bench_deep.py --n-grains 100000 --alpha 2
     python benchmarks/bench_deep.py --n-grains 1000000 --alpha 2 --moving-only
+    python benchmarks/bench_deep.py --n-grains 20000 --alpha 2 --scan   # back edge: bc x margin
+
+``--scan``: the growing run once, then the moving window for every back-edge boundary
+condition and margin (self-check off), each with its peak deviation from the growing run.
 """
 
 import os
@@ -31,6 +35,7 @@ import subprocess  # noqa: E402
 import numpy as np  # noqa: E402
 
 from granular_column import Column, theory  # noqa: E402
+from granular_column.solvers.moving import BACK_BCS, MovingWindowError  # noqa: E402
 from granular_column.tracking import peak_deviation, track_peaks  # noqa: E402
 
 
@@ -43,6 +48,25 @@ def machine():
         return platform.processor() or "unknown"
 
 
+def scan(column, times):
+    """The reflected error of each boundary condition at the back edge, against the margin."""
+    growing = track_peaks(column, times, method_options={"window": True})
+    print(f"growing: {growing.wall_time:.2f} s\n")
+    print("| back_bc | back_margin | max peak deviation | window max | wall (s) |")
+    print("|---|---:|---:|---:|---:|")
+    for bc in BACK_BCS:
+        for margin in (0.25, 0.5, 1.0, 2.0, 4.0, 8.0):
+            options = {"back_bc": bc, "back_margin": margin, "check_fraction": 0}
+            try:
+                run = track_peaks(column, times, method_options=options)
+            except MovingWindowError as error:
+                print(f"| {bc} | {margin:g} | failed: {str(error)[:60]}... | | |", flush=True)
+                continue
+            deviation = peak_deviation(run.track, growing.track)
+            window = run.self_check["window_max"]
+            print(f"| {bc} | {margin:g} | {deviation:.2e} | {window} | {run.wall_time:.2f} |", flush=True)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--n-grains", type=int, default=100_000)
@@ -51,6 +75,7 @@ def main():
     parser.add_argument("--interval", type=float, default=10.0)
     parser.add_argument("--moving-only", action="store_true", help="skip the growing-window run")
     parser.add_argument("--repeats", type=int, default=3, help="moving runs (median) when under 10 s")
+    parser.add_argument("--scan", action="store_true", help="deviation for each back_bc and back_margin")
     parser.add_argument("--cpu", type=int, default=None, help="core to pin to (default: the first allowed)")
     args = parser.parse_args()
     if hasattr(os, "sched_setaffinity"):
@@ -70,6 +95,9 @@ def main():
         f"machine: {machine()}; pinned to core {sorted(os.sched_getaffinity(0))}, NUMBA_NUM_THREADS=1; "
         f"load average {os.getloadavg()[0]:.2f} at start"
     )
+    if args.scan:
+        scan(column, times)
+        return
     runs = [track_peaks(column, times)]
     while runs[0].wall_time < 10.0 and len(runs) < args.repeats:
         runs.append(track_peaks(column, times))
