@@ -9,5 +9,14 @@ from granular_column.solvers.base import (
     simulate,
     stable_dt,
 )
+from granular_column.solvers.moving import MovingWindowError
 
-__all__ = ["METHODS", "SimulationResult", "Solver", "UnstableIntegrationError", "simulate", "stable_dt"]
+__all__ = [
+    "METHODS",
+    "MovingWindowError",
+    "SimulationResult",
+    "Solver",
+    "UnstableIntegrationError",
+    "simulate",
+    "stable_dt",
+]

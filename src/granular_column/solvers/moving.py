@@ -8,21 +8,25 @@ anything measured before the run ends. The rule is causal:
 * Long waves travel at most at the local sound speed z^(gamma/2) (``Column.front_reach``);
   in u = z^p / p, p = 1 - gamma/2, every characteristic moves at speed 1. Dispersion
   spreads a disturbance ahead of its characteristic by an Airy tail whose width grows as
-  the cube root of the distance travelled. An error made at depth z_b at time t_c is thus
-  below ``margin * tol`` beyond
+  the cube root of the distance travelled. An error made at depth z_b at time t_c is
+  taken to be negligible beyond
 
-      R(z_b, tau) = F + K (F - z_b)^(1/3) + C,   F = front_reach(z_b, tau),  tau = t - t_c,
+      R(z_b, tau) = F + K (F - z_b)^(1/3) + 2 K,   F = front_reach(z_b, tau),  tau = t - t_c,
 
-  with K = ``back_margin`` and C = 2 K grains (K = 8 leaves below 1e-12 of the source,
-  measured in ``tests/test_moving_window.py``).
+  with K = ``back_margin`` (default 8). Measured (``benchmarks/bench_deep.py --scan``,
+  N = 2e4, alpha = 2, front to 0.9 N): the largest relative peak deviation from the full
+  column falls from 2.5e-4 at K = 0.25 through 1e-5 (K = 1), 3e-7 (K = 2), 4e-11 (K = 4)
+  to 3e-13 (K = 8, rounding level), while the window grows by 13 % only (681 -> 772 grains).
 * What is measured at output t_j lies ahead of P_j = min(z0(t_j) - trail_j, z_peak(t_j)) - 3:
   the two peaks (of w and v) with the grains the parabola uses, and the span ``trail``
   behind the k=0 front z0 that a snapshot needs. The future peak positions are predicted
   as z0 - c L(z0), with L the pulse length of ``theory.pulse_length`` and c ``lag_safety``
   times the largest lag ratio (z0 - z_peak) / L seen so far.
 * Before each output interval the back edge moves to the deepest z_b with R(z_b, t_j - t_c)
-  <= P_j for every later output j (for 1 < alpha < 3 the last output decides: the window
-  is then constant in u, about K z_end^(1/3 - gamma/2) wide, a few tens of z^(1/3) in z).
+  <= P_j for every later output j (for 1 < alpha < 3 the last output decides: the window is
+  then constant in u). Measured at the last output, front at 0.9 N: 24, 28, 38 z^(1/3)
+  grains at alpha = 1.5, 2, 3 and 28 z^(gamma/2) at alpha = 5 (N = 1e5), 27 z^(1/3) at
+  alpha = 2, N = 1e6: a few tens of z^(1/3), not z.
 
 Two checks run with every run; a failure raises :class:`MovingWindowError`:
 
@@ -36,13 +40,20 @@ Two checks run with every run; a failure raises :class:`MovingWindowError`:
 The boundary condition at the back edge (``back_bc``): the grain above the window is a
 ghost that is
 
+* ``"free"`` (the default): absent, the window's top grain is a free end;
 * ``"frozen"``: held at its displacement when it was dropped, with v = 0;
-* ``"coast"``: moving on at its velocity when it was dropped (w = w_b + v_b (t - t_b));
-* ``"free"``: absent (the window's top grain is a free end).
+* ``"coast"``: moving on at its velocity when it was dropped (w = w_b + v_b (t - t_b)).
 
 Frozen and coast add the spring to the ghost as a force k_b G(t) on the window's top grain,
 G linear in t over each interval, which the propagator takes exactly (Duhamel: series of
 (1 - cos)/A and (t - sin/sqrt(A))/A applied to the top grain, see ``exact.ghost_coefficients``).
+Which reflects least: behind the pulse the displacement is a smooth tail (0.16 .. 0.24 at
+alpha = 2) with a small, oscillating velocity, so the free end's error (the strain force
+k (w_b - w_lo)) and the frozen ghost's (k times the drift of w_b) are alike: measured, frozen
+is 5-20 % smaller at every margin but costs twice the time (the source series); the
+coasting ghost extrapolates the oscillating velocity over many intervals (until the next
+cut) and its error grows until a spurious peak trips the cone check at every margin at
+alpha = 2. So "free" is the default; what decides the error is the margin, not the ghost.
 """
 
 from dataclasses import dataclass
