@@ -86,7 +86,8 @@ def main():
     depth = args.depth * args.n_grains
     t_end = float(theory.front_arrival_time(depth, args.alpha))
     times = np.arange(args.interval, t_end + 1e-9, args.interval)
-    track_peaks(Column(args.alpha, 2000), np.arange(10.0, 200.0, 10.0))  # compile the kernels
+    warm = np.arange(10.0, float(theory.front_arrival_time(1000, args.alpha)), 10.0)
+    track_peaks(Column(args.alpha, 2000), warm)  # compile the kernels
     print(
         f"# Deep decay task: alpha={args.alpha:g}, N={args.n_grains}, {len(times)} outputs every "
         f"{args.interval:g} to t={times[-1]:g} (front at {depth:.0f})"

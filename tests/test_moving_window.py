@@ -148,6 +148,12 @@ def test_bad_moving_options_are_refused(options, key):
         simulate(Column(2.0, 100), [1.0], "chebyshev", **options)
 
 
+def test_the_moving_window_refuses_a_front_beyond_the_bottom():
+    column = Column(5.0, 2000)
+    with pytest.raises(ValueError, match="n_grains=2000"):
+        track_peaks(column, np.arange(10.0, 200.0, 10.0))
+
+
 def test_other_methods_refuse_the_moving_window():
     with pytest.raises(ValueError, match="window"):
         simulate(Column(2.0, 100), [1.0], "verlet", dt=0.1, window="moving")

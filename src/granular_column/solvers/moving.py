@@ -200,6 +200,14 @@ class MovingRun:
         self.column = solver.column
         self.times = np.asarray(times, dtype=float)
         opts = solver.options
+        n = self.column.n_grains
+        arrival = float(theory.front_arrival_time(n, self.column.alpha))
+        if self.times[-1] > arrival:
+            raise ValueError(
+                f"window='moving' follows a pulse inside the column, but at the last time "
+                f"t={self.times[-1]:g} the front is beyond the bottom (n_grains={n}, reached at "
+                f"t={arrival:.6g}); end the times before it or use window=True"
+            )
         self.bc = opts["back_bc"]
         trail_times = opts["trail_times"]
         if trail_times is None:
