@@ -31,6 +31,7 @@ import platform  # noqa: E402
 import resource  # noqa: E402
 import statistics  # noqa: E402
 import subprocess  # noqa: E402
+import time  # noqa: E402
 
 import numpy as np  # noqa: E402
 
@@ -99,14 +100,16 @@ def main():
     if args.scan:
         scan(column, times)
         return
+    cpu0 = time.process_time()
     runs = [track_peaks(column, times)]
+    cpu_moving = time.process_time() - cpu0
     while runs[0].wall_time < 10.0 and len(runs) < args.repeats:
         runs.append(track_peaks(column, times))
     moving = runs[0]
     wall_moving = statistics.median(r.wall_time for r in runs)
     check = moving.self_check
     print(
-        f"moving:  {wall_moving:8.2f} s (median of {len(runs)}), window max {check['window_max']} grains, "
+        f"moving:  {wall_moving:8.2f} s (median of {len(runs)}; first run {cpu_moving:.2f} s of CPU), window max {check['window_max']} grains, "
         f"at the end {check['window_at_end']} (grains {check['first_grain_at_end'] + 1}..), "
         f"grain-matvecs {moving.work['grain_matvecs']:.3e}, degree max {moving.work['degree_max']}"
     )
@@ -119,15 +122,18 @@ def main():
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"         peak memory (max RSS) so far {rss:.0f} MB")
     if args.moving_only:
-        print(f"moving only: wall = {wall_moving:.2f} s")
+        print(f"moving only: wall = {wall_moving:.2f} s, CPU = {cpu_moving:.2f} s (first run)")
         return
+    cpu0 = time.process_time()
     growing = track_peaks(column, times, method_options={"window": True})
+    cpu_growing = time.process_time() - cpu0
     print(
-        f"growing: {growing.wall_time:8.2f} s (one run), grain-matvecs {growing.work['grain_matvecs']:.3e}, "
+        f"growing: {growing.wall_time:8.2f} s (one run; {cpu_growing:.2f} s of CPU), grain-matvecs {growing.work['grain_matvecs']:.3e}, "
         f"degree max {growing.work['degree_max']}"
     )
     deviation = peak_deviation(moving.track, growing.track)
     print(f"load average {os.getloadavg()[0]:.2f} at the end")
+    print(f"CPU-time ratio growing/moving = {cpu_growing / cpu_moving:.1f}")
     speedup = growing.wall_time / wall_moving
     print(f"speedup moving/growing = {speedup:.1f}x, max peak deviation = {deviation:.2e}")
 
