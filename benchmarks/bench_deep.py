@@ -109,7 +109,8 @@ def main():
     wall_moving = statistics.median(r.wall_time for r in runs)
     check = moving.self_check
     print(
-        f"moving:  {wall_moving:8.2f} s (median of {len(runs)}; first run {cpu_moving:.2f} s of CPU), window max {check['window_max']} grains, "
+        f"moving:  {wall_moving:8.2f} s (median of {len(runs)}; first run {cpu_moving:.2f} s of CPU), "
+        f"window max {check['window_max']} grains, "
         f"at the end {check['window_at_end']} (grains {check['first_grain_at_end'] + 1}..), "
         f"grain-matvecs {moving.work['grain_matvecs']:.3e}, degree max {moving.work['degree_max']}"
     )
@@ -128,7 +129,8 @@ def main():
     growing = track_peaks(column, times, method_options={"window": True})
     cpu_growing = time.process_time() - cpu0
     print(
-        f"growing: {growing.wall_time:8.2f} s (one run; {cpu_growing:.2f} s of CPU), grain-matvecs {growing.work['grain_matvecs']:.3e}, "
+        f"growing: {growing.wall_time:8.2f} s (one run; {cpu_growing:.2f} s of CPU), "
+        f"grain-matvecs {growing.work['grain_matvecs']:.3e}, "
         f"degree max {growing.work['degree_max']}"
     )
     deviation = peak_deviation(moving.track, growing.track)
