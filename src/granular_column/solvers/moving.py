@@ -53,7 +53,9 @@ k (w_b - w_lo)) and the frozen ghost's (k times the drift of w_b) are alike: mea
 is 5-20 % smaller at every margin but costs twice the time (the source series); the
 coasting ghost extrapolates the oscillating velocity over many intervals (until the next
 cut) and its error grows until a spurious peak trips the cone check at every margin at
-alpha = 2. So "free" is the default; what decides the error is the margin, not the ghost.
+alpha = 2; at alpha = 5, whose tail is smoother, it is the best (5-70x below the others at
+K <= 2). At K = 8 all three are at the rounding level (7.5e-13 at alpha = 5). So "free" is
+the default: what decides the error is the margin, not the ghost.
 """
 
 from dataclasses import dataclass
