@@ -6,6 +6,7 @@ from granular_column.solvers.base import (
     SimulationResult,
     Solver,
     UnstableIntegrationError,
+    get_method,
     simulate,
     stable_dt,
 )
@@ -17,6 +18,7 @@ __all__ = [
     "SimulationResult",
     "Solver",
     "UnstableIntegrationError",
+    "get_method",
     "simulate",
     "stable_dt",
 ]
