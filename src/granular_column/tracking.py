@@ -1,5 +1,15 @@
 """Peaks measured while simulating: the deep scene's runs keep the peak track and a few
-snapshots, never the fields of every output (memory O(window), not O(N x outputs))."""
+snapshots, never the fields of every output (memory O(window), not O(N x outputs)).
+
+* :func:`track_peaks` runs chebyshev (by default with ``window="moving"``) and returns a
+  :class:`PeakRun`: the track (the columns of ``analysis.peak_track``), the snapshots, the
+  work, the wall time and the moving window's self-check (log it; a failed check raises
+  ``solvers.MovingWindowError``).
+* :func:`peak_deviation` compares two tracks (max relative difference of the peaks).
+* :func:`moving_run_resources` ``(alpha, n_grains, depth, interval=10.0, safety=2.0) ->
+  (minutes, MB)``: the estimate for a rule's ``resources: runtime=..., mem_mb=...``, from
+  the work model :func:`moving_run_work`.
+"""
 
 import time
 from dataclasses import dataclass, field
