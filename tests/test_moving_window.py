@@ -1,6 +1,8 @@
 """The moving window of chebyshev against the growing window (which keeps every grain behind
 the front), its self-checks, its boundary force, and track_peaks."""
 
+import os
+
 import numpy as np
 import pytest
 from scipy.linalg import eigh
@@ -12,7 +14,9 @@ from granular_column.solvers.moving import MovingWindowError
 from granular_column.tracking import moving_run_resources, moving_run_work, peak_deviation, track_peaks
 
 N_DEEP = 100_000
-DEPTH = 30_000  # the front's depth at the last output (0.9 N in benchmarks/bench_deep.py)
+# The front's depth at the last output: 3e4 keeps the growing-window references at about 2 s
+# each; GC_DEEP_FULL=1 takes it to 0.9 N, the task of benchmarks/bench_deep.py (~25 s each).
+DEPTH = 0.9 * N_DEEP if os.environ.get("GC_DEEP_FULL") else 30_000
 
 
 def decay_times(alpha, depth, interval=10.0):
