@@ -120,11 +120,13 @@ def peak_deviation(track, reference):
 # gamma/2) z^(gamma/2), e = max(1/3, gamma/2), which reproduces the counted grain-matvecs of
 # alpha = 1.5 .. 5 at N = 1e5 and 3e5 and of alpha = 2 at N = 1e6 within 0.94 .. 1.41
 # (1.5 is the high one). Seconds per grain-matvec and per output interval (the Python
-# around the kernel): from alpha = 2 at N = 1e5 and 1e6 on the 2-core development machine,
-# shared at the time (load 6), so both are on the high side. Memory: max RSS of the same runs.
+# around the kernel): CPU seconds of alpha = 2 at N = 1e5 (0.69 s, 2.94e8 grain-matvecs, 692
+# intervals) and N = 1e6 (8.30 s, 5.63e9, 3896), on one core of the development machine (an
+# Intel Xeon; shared, so wall times were up to 6x longer). Memory: max RSS of the same runs
+# (223 and 260 MB).
 WINDOW_COEFFICIENT = 10.0
-SECONDS_PER_GRAIN_MATVEC = 1.5e-9
-SECONDS_PER_INTERVAL = 2.5e-3
+SECONDS_PER_GRAIN_MATVEC = 1.1e-9
+SECONDS_PER_INTERVAL = 5e-4
 MB_BASE = 250.0
 MB_PER_GRAIN = 40e-6  # springs, the tridiagonal and their copies: about 5 arrays of N doubles
 
