@@ -185,3 +185,13 @@ def test_resource_estimate_grows_with_the_column_and_refuses_bad_input():
         moving_run_resources(2.0, 1000, 2000)
     with pytest.raises(ValueError, match="alpha"):
         moving_run_resources(1.0, 1000, 900)
+
+
+def test_the_drivers_peaks_are_those_of_the_analysis():
+    from granular_column.solvers.moving import Window, _peaks
+
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        w, v = rng.normal(size=50), rng.normal(size=50)
+        (z_w, z_v), (w_max, v_max) = analysis.peaks(np.vstack([w, v]))
+        assert _peaks(Window(7, w, v)) == (z_w + 7, w_max, z_v + 7, v_max)

@@ -79,11 +79,8 @@ def track_peaks(
     keep = set(snapshot_times.tolist())
     start = time.perf_counter()
     for i, (t, first, w, v) in enumerate(solver.stream(w0, v0, times)):
-        if solver.moving_run is not None:  # it measured them already, with analysis.peaks
-            rows[i] = (t, *solver.moving_run.peaks)
-        else:
-            (z_w, z_v), (w_max, v_max) = analysis.peaks(np.vstack([w, v]))
-            rows[i] = (t, z_w + first, w_max, z_v + first, v_max)
+        (z_w, z_v), (w_max, v_max) = analysis.peaks(np.vstack([w, v]))
+        rows[i] = (t, z_w + first, w_max, z_v + first, v_max)
         if t in keep:
             snapshots.append((float(t), int(first), w.copy(), v.copy()))
     wall = time.perf_counter() - start

@@ -143,14 +143,13 @@ class Chebyshev(Solver):
         # the series of this run, by (span, lam_max): computed once per run (and timed with it)
         self._series = {}
         self._n_intervals, self._w_scale = 1, 0.0  # set by each run (see ``truncation``)
-        self.moving_run = None  # the driver of a moving-window run, with the last peaks
 
     def stream(self, w0, v0, times):
         self._n_intervals = max(1, int(np.count_nonzero(np.diff(np.concatenate([[0.0], times])) > 0)))
         self._w_scale = 0.0
         if self.options["window"] == "moving":
             self._start_run(w0, v0)
-            run = self.moving_run = moving.MovingRun(self, times)
+            run = moving.MovingRun(self, times)
             self.self_check = run.report
             outputs = run.stream(w0, v0)
         else:

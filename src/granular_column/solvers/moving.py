@@ -62,7 +62,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from granular_column import analysis, theory
+from granular_column import theory
 
 BACK_BCS = ("frozen", "coast", "free")
 # Grains the measurement needs beside the peak grain: the parabola's two neighbours and one
@@ -307,7 +307,7 @@ class MovingRun:
                     self._cut(shadow, self.shadow_cone, i, t_now)
                     self._advance(shadow, t_now, span)
                 t_now = t
-            z_w, w_max, z_v, v_max = self.peaks = _peaks(win)
+            z_w, w_max, z_v, v_max = _peaks(win)
             self._check_cone(i, win, min(z_w, z_v))
             if shadow is not None:
                 self._compare(t, (z_w, w_max, z_v, v_max), _peaks(shadow))
@@ -355,8 +355,21 @@ class MovingRun:
 
 
 def _peaks(win):
-    (z_w, z_v), (w_max, v_max) = analysis.peaks(np.vstack([win.w, win.v]))
-    return z_w + win.lo, w_max, z_v + win.lo, v_max
+    """(z_w, w_max, z_v, v_max) of the window: the largest grain and the parabola through it and
+    its neighbours, the interpolation of ``analysis.peaks`` (kept here so that the solvers do
+    not import the analysis; ``tracking.track_peaks`` measures with ``analysis.peaks``)."""
+    out = []
+    for x in (win.w, win.v):
+        i = int(np.argmax(x))
+        z, value = float(i + 1), float(x[i])
+        if 0 < i < len(x) - 1:
+            left, right = x[i - 1], x[i + 1]
+            curvature = left - 2 * x[i] + right
+            if curvature < 0:
+                shift = 0.5 * (left - right) / curvature
+                z, value = i + 1 + shift, x[i] - 0.25 * (left - right) * shift
+        out += [z + win.lo, value]
+    return tuple(out)
 
 
 def _pad(x, m):
