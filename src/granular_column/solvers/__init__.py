@@ -10,9 +10,11 @@ from granular_column.solvers.base import (
     simulate,
     stable_dt,
 )
+from granular_column.solvers.moving import MovingWindowError
 
 __all__ = [
     "METHODS",
+    "MovingWindowError",
     "SimulationResult",
     "Solver",
     "UnstableIntegrationError",

@@ -8,21 +8,25 @@ anything measured before the run ends. The rule is causal:
 * Long waves travel at most at the local sound speed z^(gamma/2) (``Column.front_reach``);
   in u = z^p / p, p = 1 - gamma/2, every characteristic moves at speed 1. Dispersion
   spreads a disturbance ahead of its characteristic by an Airy tail whose width grows as
-  the cube root of the distance travelled. An error made at depth z_b at time t_c is thus
-  below ``margin * tol`` beyond
+  the cube root of the distance travelled. An error made at depth z_b at time t_c is
+  taken to be negligible beyond
 
-      R(z_b, tau) = F + K (F - z_b)^(1/3) + C,   F = front_reach(z_b, tau),  tau = t - t_c,
+      R(z_b, tau) = F + K (F - z_b)^(1/3) + 2 K,   F = front_reach(z_b, tau),  tau = t - t_c,
 
-  with K = ``back_margin`` and C = 2 K grains (K = 8 leaves below 1e-12 of the source,
-  measured in ``tests/test_moving_window.py``).
+  with K = ``back_margin`` (default 8). Measured (``benchmarks/bench_deep.py --scan``,
+  N = 2e4, alpha = 2, front to 0.9 N): the largest relative peak deviation from the full
+  column falls from 2.5e-4 at K = 0.25 through 1e-5 (K = 1), 3e-7 (K = 2), 4e-11 (K = 4)
+  to 3e-13 (K = 8, rounding level), while the window grows by 13 % only (681 -> 772 grains).
 * What is measured at output t_j lies ahead of P_j = min(z0(t_j) - trail_j, z_peak(t_j)) - 3:
   the two peaks (of w and v) with the grains the parabola uses, and the span ``trail``
   behind the k=0 front z0 that a snapshot needs. The future peak positions are predicted
   as z0 - c L(z0), with L the pulse length of ``theory.pulse_length`` and c ``lag_safety``
   times the largest lag ratio (z0 - z_peak) / L seen so far.
 * Before each output interval the back edge moves to the deepest z_b with R(z_b, t_j - t_c)
-  <= P_j for every later output j (for 1 < alpha < 3 the last output decides: the window
-  is then constant in u, about K z_end^(1/3 - gamma/2) wide, a few tens of z^(1/3) in z).
+  <= P_j for every later output j (for 1 < alpha < 3 the last output decides: the window is
+  then constant in u). Measured at the last output, front at 0.9 N: 24, 28, 38 z^(1/3)
+  grains at alpha = 1.5, 2, 3 and 28 z^(gamma/2) at alpha = 5 (N = 1e5), 27 z^(1/3) at
+  alpha = 2, N = 1e6: a few tens of z^(1/3), not z.
 
 Two checks run with every run; a failure raises :class:`MovingWindowError`:
 
@@ -36,20 +40,29 @@ Two checks run with every run; a failure raises :class:`MovingWindowError`:
 The boundary condition at the back edge (``back_bc``): the grain above the window is a
 ghost that is
 
+* ``"free"`` (the default): absent, the window's top grain is a free end;
 * ``"frozen"``: held at its displacement when it was dropped, with v = 0;
-* ``"coast"``: moving on at its velocity when it was dropped (w = w_b + v_b (t - t_b));
-* ``"free"``: absent (the window's top grain is a free end).
+* ``"coast"``: moving on at its velocity when it was dropped (w = w_b + v_b (t - t_b)).
 
 Frozen and coast add the spring to the ghost as a force k_b G(t) on the window's top grain,
 G linear in t over each interval, which the propagator takes exactly (Duhamel: series of
 (1 - cos)/A and (t - sin/sqrt(A))/A applied to the top grain, see ``exact.ghost_coefficients``).
+Which reflects least: behind the pulse the displacement is a smooth tail (0.16 .. 0.24 at
+alpha = 2) with a small, oscillating velocity, so the free end's error (the strain force
+k (w_b - w_lo)) and the frozen ghost's (k times the drift of w_b) are alike: measured, frozen
+is 5-20 % smaller at every margin but costs twice the time (the source series); the
+coasting ghost extrapolates the oscillating velocity over many intervals (until the next
+cut) and its error grows until a spurious peak trips the cone check at every margin at
+alpha = 2; at alpha = 5, whose tail is smoother, it is the best (5-70x below the others at
+K <= 2). At K = 8 all three are at the rounding level (7.5e-13 at alpha = 5). So "free" is
+the default: what decides the error is the margin, not the ghost.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
-from granular_column import analysis, theory
+from granular_column import theory
 
 BACK_BCS = ("frozen", "coast", "free")
 # Grains the measurement needs beside the peak grain: the parabola's two neighbours and one
@@ -100,7 +113,8 @@ def trail_lengths(trail, z0):
     else:
         out = np.full_like(z0, float(trail))
     if not np.all(np.isfinite(out) & (out >= 0)):
-        raise ValueError(f"trail must give finite lengths >= 0, got {out[~(np.isfinite(out) & (out >= 0))][:3]}")
+        bad = out[~(np.isfinite(out) & (out >= 0))][:3]
+        raise ValueError(f"trail must give finite lengths >= 0, got {bad}")
     return out
 
 
@@ -114,10 +128,10 @@ class Window:
     ghost_w: float = 0.0
     ghost_v: float = 0.0
     t_ghost: float = 0.0
-    cuts: list = field(default_factory=list)  # (z_b, t_c): first computed depth, from when
 
     def copy(self):
-        return Window(self.lo, self.w.copy(), self.v.copy(), self.ghost_w, self.ghost_v, self.t_ghost, list(self.cuts))
+        ghost = (self.ghost_w, self.ghost_v, self.t_ghost)
+        return Window(self.lo, self.w.copy(), self.v.copy(), *ghost)
 
 
 class Cone:
@@ -169,14 +183,14 @@ class Cone:
         z_b = np.where((base > 1.0) & (edge > 1.0), np.maximum(base, 1.0) ** (1 / p), 0.0)
         return float(z_b.min())
 
-    def violation(self, j, cuts, z_measured):
-        """Grains by which the cone of a past cut reaches beyond what is measured at output j."""
-        if not cuts:
-            return 0.0
-        z_b, t_c = np.array(cuts, dtype=float).T
+    def violation(self, j, z_b, t_c, z_measured):
+        """Grains by which the cone of a past cut (first computed depth z_b from time t_c)
+        reaches beyond what is measured at output j (None before the first cut)."""
+        if not len(z_b):
+            return None
         keep = t_c < self.times[j]
         if not keep.any():
-            return 0.0
+            return None
         return float(np.max(self.reach(z_b[keep], self.times[j] - t_c[keep])) - z_measured)
 
 
@@ -188,6 +202,14 @@ class MovingRun:
         self.column = solver.column
         self.times = np.asarray(times, dtype=float)
         opts = solver.options
+        n = self.column.n_grains
+        arrival = float(theory.front_arrival_time(n, self.column.alpha))
+        if self.times[-1] > arrival:
+            raise ValueError(
+                f"window='moving' follows a pulse inside the column, but at the last time "
+                f"t={self.times[-1]:g} the front is beyond the bottom (n_grains={n}, reached at "
+                f"t={arrival:.6g}); end the times before it or use window=True"
+            )
         self.bc = opts["back_bc"]
         trail_times = opts["trail_times"]
         if trail_times is None:
@@ -196,11 +218,12 @@ class MovingRun:
             mask = np.isin(self.times, np.asarray(trail_times, dtype=float))
         args = (self.column, self.times, opts["back_margin"], opts["lag_safety"], opts["trail"], mask)
         self.cone = Cone(*args)
-        self.shadow_cone = Cone(
-            self.column, self.times, 2 * opts["back_margin"], opts["lag_safety"], opts["trail"], mask, stretch=2.0
-        )
+        doubled = (self.column, self.times, 2 * opts["back_margin"], opts["lag_safety"], opts["trail"], mask)
+        self.shadow_cone = Cone(*doubled, stretch=2.0)
         self.trail_z = np.where(mask, trail_lengths(opts["trail"], self.cone.z0), 0.0)
         n_check = int(np.ceil(opts["check_fraction"] * len(self.times)))
+        self._cuts = np.empty((2, len(self.times)))  # (z_b, t_c) of the run's cuts, in order
+        self._n_cuts = 0
         enough = n_check and len(self.times) >= 3
         self.fork = len(self.times) - max(n_check, 2) if enough else len(self.times)
         self.report = {
@@ -254,14 +277,14 @@ class MovingRun:
         lo = max(win.lo, int(np.floor(z_b)) - 1)
         lo = min(lo, win.lo + len(win.w) - 2 * self.solver.guard)
         if lo <= win.lo:
-            return
+            return None
         drop = lo - win.lo
         win.ghost_w = float(win.w[drop - 1])
         win.ghost_v = float(win.v[drop - 1]) if self.bc == "coast" else 0.0
         win.t_ghost = t_c
         win.w, win.v = win.w[drop:].copy(), win.v[drop:].copy()
         win.lo = lo
-        win.cuts.append((lo + 1, t_c))
+        return lo + 1
 
     # --- the run -----------------------------------------------------------------------
     def stream(self, w0, v0):
@@ -275,7 +298,10 @@ class MovingRun:
             if i == self.fork + 1 and self.fork < len(times) - 1:
                 shadow = win.copy()
             if span > 0:
-                self._cut(win, self.cone, i, t_now)
+                z_b = self._cut(win, self.cone, i, t_now)
+                if z_b is not None:
+                    self._cuts[:, self._n_cuts] = z_b, t_now
+                    self._n_cuts += 1
                 self._advance(win, t_now, span)
                 if shadow is not None:
                     self._cut(shadow, self.shadow_cone, i, t_now)
@@ -301,8 +327,14 @@ class MovingRun:
     def _check_cone(self, j, win, z_peak):
         self.cone.observe(j, z_peak)
         self.shadow_cone.observe(j, z_peak)
-        needed = min(z_peak - PEAK_SPAN, self.cone.z0[j] - self.trail_z[j]) if self.trail_z[j] else z_peak - PEAK_SPAN
-        gap = -self.cone.violation(j, win.cuts, needed)
+        needed = z_peak - PEAK_SPAN
+        if self.trail_z[j]:
+            needed = min(needed, self.cone.z0[j] - self.trail_z[j])
+        cuts = self._cuts[:, : self._n_cuts]
+        reach = self.cone.violation(j, cuts[0], cuts[1], needed)
+        if reach is None:
+            return
+        gap = -reach
         worst = self.report["cone_worst_gap"]
         self.report["cone_worst_gap"] = gap if worst is None else min(worst, gap)
         if gap < 0:
@@ -323,8 +355,21 @@ class MovingRun:
 
 
 def _peaks(win):
-    (z_w, z_v), (w_max, v_max) = analysis.peaks(np.vstack([win.w, win.v]))
-    return z_w + win.lo, w_max, z_v + win.lo, v_max
+    """(z_w, w_max, z_v, v_max) of the window: the largest grain and the parabola through it and
+    its neighbours, the interpolation of ``analysis.peaks`` (kept here so that the solvers do
+    not import the analysis; ``tracking.track_peaks`` measures with ``analysis.peaks``)."""
+    out = []
+    for x in (win.w, win.v):
+        i = int(np.argmax(x))
+        z, value = float(i + 1), float(x[i])
+        if 0 < i < len(x) - 1:
+            left, right = x[i - 1], x[i + 1]
+            curvature = left - 2 * x[i] + right
+            if curvature < 0:
+                shift = 0.5 * (left - right) / curvature
+                z, value = i + 1 + shift, x[i] - 0.25 * (left - right) * shift
+        out += [z + win.lo, value]
+    return tuple(out)
 
 
 def _pad(x, m):
