@@ -84,29 +84,6 @@ def check_front_inside(scene: dict, where: str, margin: float = PULSE_MARGIN):
         )
 
 
-# The work model of a deep run (chebyshev, moving window), measured on the 2-core machine at
-# N = 10^6 (alpha = 1.5, 2, 2.5, 3: 67-137 s per run, 3.4-4.6e6 products with A on windows
-# of 1500-2200 grains on average): a fixed cost per output, plus one per grain and product.
-SECONDS_PER_OUTPUT = 0.010
-SECONDS_PER_GRAIN_MATVEC = 5e-9
-WINDOW_PER_PULSE_LENGTH = 25.0  # the moving window's mean width, in pulse lengths L(z0)
-
-
-def deep_resources(alpha: float, n_grains: int, times) -> dict:
-    """mem_mb and runtime (minutes, twice the model) of one deep run: the window holds about
-    WINDOW_PER_PULSE_LENGTH pulse lengths, and each output interval costs about
-    omega_max(z0) * interval + 30 products with A (the Chebyshev degree, twice)."""
-    times = np.asarray(times, dtype=float)
-    z0 = np.minimum(theory.front_position(times, alpha), n_grains)
-    window = np.minimum(
-        WINDOW_PER_PULSE_LENGTH * theory.pulse_length(np.maximum(z0, 1.0), alpha) + 64, n_grains
-    )
-    gamma = Column(alpha, 3).gamma
-    degree = 2 * np.maximum(z0, 1.0) ** (gamma / 2) * np.diff(times, prepend=0.0) / 2 + 30
-    seconds = SECONDS_PER_OUTPUT * len(times) + SECONDS_PER_GRAIN_MATVEC * float(np.sum(window * 2 * degree))
-    return {"mem_mb": 500, "runtime": max(1, int(np.ceil(2 * seconds / 60)))}
-
-
 def check_deep(scene: dict):
     """The deep scene: the front plus the measured span inside the column, fits inside the run."""
     where = "config['deep']"

@@ -1,3 +1,4 @@
+import math
 from pathlib import Path
 
 import numpy as np
@@ -5,6 +6,7 @@ import numpy as np
 from granular_column import analysis, scenes
 from granular_column.model import Column
 from granular_column.provenance import code_hash
+from granular_column.tracking import moving_run_resources
 
 scenes.check_config(config)
 
@@ -75,7 +77,9 @@ def library_code(script):
 
 
 def deep_resources(wildcards):
-    """mem_mb and runtime of one deep run, from the work model in granular_column.scenes."""
-    alpha = float(wildcards.alpha)
-    times = scenes.scene_times(DEEP, alpha)
-    return scenes.deep_resources(alpha, DEEP["n_grains"], times)
+    """mem_mb and runtime (minutes) of one deep run, from the moving window's work model
+    (granular_column.tracking.moving_run_resources)."""
+    minutes, mb = moving_run_resources(
+        float(wildcards.alpha), DEEP["n_grains"], DEEP["stop_depth"], DEEP["interval"]
+    )
+    return {"mem_mb": int(math.ceil(mb)), "runtime": max(1, int(math.ceil(minutes)))}
