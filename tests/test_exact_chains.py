@@ -29,6 +29,19 @@ def test_limits_of_the_column():
     assert 1.99 < Column(1.0, 200).omega_max < 2.0
 
 
+def test_wall_and_stability_code_take_the_limits():
+    from granular_column import analysis, stable_dt
+
+    # the front z0 = t (alpha = 1) and (t/2)^2 (alpha = inf) reaches the bottom at N and 2 sqrt(N)
+    assert analysis.reflection_time(Column(1.0, 400)) == pytest.approx(400.0)
+    assert analysis.reflection_time(Column(float("inf"), 400)) == pytest.approx(40.0)
+    for alpha in (1.0, float("inf")):
+        column = Column(alpha, 200)
+        assert stable_dt(column, "verlet") == pytest.approx(2.0 / column.omega_max)
+    # k_n = n: omega_max^2 is below the Gershgorin bound 4N - 1 and above the largest diagonal
+    assert 2 * 200 - 1 < Column(float("inf"), 200).omega_max ** 2 < 4 * 200
+
+
 def test_theory_takes_the_limits():
     assert theory.beta1(1.0) == 0.0 and theory.beta2(1.0) == pytest.approx(1 / 3)
     assert theory.beta1(np.inf) == 0.25 and theory.beta2(np.inf) == 0.25
