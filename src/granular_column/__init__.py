@@ -8,6 +8,7 @@ from importlib import import_module
 
 _EXPORTS = {
     "Column": "granular_column.model",
+    "HertzColumn": "granular_column.hertz",
     "METHODS": "granular_column.solvers",
     "SimulationResult": "granular_column.solvers",
     "UnstableIntegrationError": "granular_column.solvers",

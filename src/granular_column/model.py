@@ -2,6 +2,7 @@
 
 from dataclasses import dataclass
 from functools import cached_property
+from typing import ClassVar
 
 import numpy as np
 from scipy.linalg import eigvalsh_tridiagonal
@@ -19,6 +20,8 @@ class Column:
 
     alpha: float
     n_grains: int
+
+    force_law: ClassVar[str] = "linear"  # the solvers' kernels for this column (solvers.laws)
 
     def __post_init__(self):
         if not (_is_real(self.alpha) and np.isfinite(self.alpha) and self.alpha > 1):
@@ -56,6 +59,11 @@ class Column:
         lam = eigvalsh_tridiagonal(diag, off, select="i", select_range=(n - 1, n - 1))
         return float(np.sqrt(lam[0]))
 
+    def omega_bound(self, energy=None) -> float:
+        """Highest frequency the column can have: ``omega_max``, whatever the energy (a
+        nonlinear column's bound depends on it, see HertzColumn.omega_bound)."""
+        return self.omega_max
+
     def initial_state(self) -> tuple[np.ndarray, np.ndarray]:
         """The paper's kick: every grain at rest in place, except w_1' = 1."""
         w = np.zeros(self.n_grains)
@@ -80,8 +88,8 @@ class Column:
         out[..., 1:] += off * w[..., :-1]
         return out
 
-    def front_reach(self, z, t):
-        """Depth reached after time ``t`` by a long wave starting at depth ``z``.
+    def front_reach(self, z, t, energy=None):
+        """Depth reached after time ``t`` by a long wave starting at depth ``z`` (at any energy).
 
         Long waves travel at the local sound speed sqrt(k) = z^(gamma/2), the fastest
         group speed of the lattice, so dz/dt = z^(gamma/2).

@@ -7,6 +7,7 @@ from typing import ClassVar
 import numpy as np
 
 from granular_column.model import Column
+from granular_column.solvers.laws import force_law
 
 
 class UnstableIntegrationError(RuntimeError):
@@ -42,6 +43,7 @@ class Solver:
     defaults: ClassVar[dict] = {}
     common_defaults: ClassVar[dict] = {"window": True, "window_tol": 1e-13}
     explicit: ClassVar[bool] = False
+    linear_only: ClassVar[bool] = False  # propagates w'' = -A w: refuses a nonlinear column
     guard: ClassVar[int] = 16  # grains at the window's end that must stay at rest
 
     def __init__(self, column: Column, **options):
@@ -52,13 +54,21 @@ class Solver:
                 f"method {self.name!r} got unknown option(s) {unknown}; it takes {sorted(allowed)}"
             )
         self.column = column
+        self.law = force_law(column)
+        if self.linear_only and not self.law.linear:
+            nonlinear = sorted(k for k, c in METHODS.items() if not c.linear_only)
+            raise ValueError(
+                f"method {self.name!r} propagates the linear system w'' = -A w exactly and cannot "
+                f"integrate the nonlinear {type(column).__name__} (contact forces [d]_+^alpha that "
+                f"open and close); use one of {nonlinear}"
+            )
         self.options = {**allowed, **options}
         if not self.options["window_tol"] > 0:
             raise ValueError(f"window_tol must be > 0, got window_tol={self.options['window_tol']!r}")
         self.work = {"matvecs": 0, "grain_matvecs": 0}
         self.check_options()
-        full_diag, full_off = column.tridiagonal()
-        self._diag, self._off = full_diag, full_off
+        if self.linear_only:
+            self._diag, self._off = column.tridiagonal()
 
     def check_options(self):
         """Validate method options; subclasses raise ValueError naming the option."""
@@ -94,6 +104,7 @@ class Solver:
         scale = max(np.abs(w0).max(), np.abs(v0).max())
         self._rest = self.options["window_tol"] * scale
         self._energy0 = float(self.column.energy(w0, v0))
+        self.prepare()
         windowed = self.options["window"]
         # a margin below the moving grains: a state may hold more than (w, v) (Gear's higher
         # derivatives of the kick reach two grains further down)
@@ -116,6 +127,9 @@ class Solver:
             self.progress(t, times[-1])
         return w_out, v_out, active
 
+    def prepare(self):
+        """Called by :meth:`run` once the initial energy is known (a stepper checks its dt)."""
+
     def progress(self, t, t_end):
         """Called after every output; replaced by :func:`simulate`'s ``progress`` callback."""
 
@@ -131,7 +145,7 @@ class Solver:
     def _advance_windowed(self, state, span):
         n = self.column.n_grains
         edge = self._edge(*self.fields(state))
-        m = min(n, int(np.ceil(1.25 * self.column.front_reach(edge, span))) + 2 * self.guard)
+        m = min(n, int(np.ceil(1.25 * self.column.front_reach(edge, span, self._energy0))) + 2 * self.guard)
         m = max(m, len(self.fields(state)[0]))
         while True:
             new = self.advance(self.resize(self.copy(state), m), span)
@@ -148,7 +162,7 @@ class Solver:
         bound = (1 + self.options["max_energy_growth"]) * self._energy0
         if not np.isfinite(energy) or energy > bound:
             dt = self.options["dt"]
-            omega = self.column.omega_max
+            omega = self.column.omega_bound(bound)
             interval = self.stability_interval(**self.options)
             raise UnstableIntegrationError(
                 f"method {self.name!r} is unstable at t={t:g}: energy {energy:.3g} exceeds "
@@ -207,7 +221,7 @@ def get_method(method: str) -> type[Solver]:
 
 
 def simulate(column: Column, times, method: str = "chebyshev", w0=None, v0=None, progress=None, **options):
-    """Integrate the linearized column from (w0, v0) at t=0 and return the fields at ``times``.
+    """Integrate ``column`` (a linear Column or a nonlinear HertzColumn) from (w0, v0) at t=0 and return the fields at ``times``.
 
     ``w0`` and ``v0`` default to the paper's kick (w = 0, w_1' = 1). ``method`` is a key of
     :data:`METHODS`; ``options`` are the method's own (unknown ones are an error).
@@ -215,9 +229,7 @@ def simulate(column: Column, times, method: str = "chebyshev", w0=None, v0=None,
     """
     cls = get_method(method)
     times = _check_times(times)
-    kick_w, kick_v = column.initial_state()
-    w0 = kick_w if w0 is None else _check_state(column, "w0", w0)
-    v0 = kick_v if v0 is None else _check_state(column, "v0", v0)
+    w0, v0 = _start(column, w0, v0)
     solver = cls(column, **options)
     if progress is not None:
         solver.progress = progress
@@ -227,9 +239,12 @@ def simulate(column: Column, times, method: str = "chebyshev", w0=None, v0=None,
     return SimulationResult(times, w, v, method, dict(solver.options), wall, dict(solver.work), active)
 
 
-def stable_dt(column: Column, method: str, **options) -> float:
+def stable_dt(column: Column, method: str, w0=None, v0=None, **options) -> float:
     """Largest stable time step of an explicit method: its stability interval over the
-    column's highest mode frequency, ``column.omega_max``.
+    column's highest mode frequency, ``column.omega_bound(energy)``: ``omega_max`` for the
+    linear column; for a nonlinear one the bound on every linearised frequency at the energy
+    of (w0, v0) (default: the kick) times 1 + max_energy_growth, the most the run may reach
+    (see :mod:`granular_column.hertz`).
 
     The interval is the largest omega*dt at which the method's one-step matrix for a single
     oscillator has spectral radius at most 1 + ``steppers.STEP_GROWTH``; the module docstring
@@ -245,4 +260,11 @@ def stable_dt(column: Column, method: str, **options) -> float:
             f"{sorted(k for k, c in METHODS.items() if c.explicit)}"
         )
     solver = cls(column, **options)
-    return cls.stability_interval(**solver.options) / column.omega_max
+    return cls.stability_interval(**solver.options) / solver.omega_bound(*_start(column, w0, v0))
+
+
+def _start(column, w0, v0):
+    kick_w, kick_v = column.initial_state()
+    w0 = kick_w if w0 is None else _check_state(column, "w0", w0)
+    v0 = kick_v if v0 is None else _check_state(column, "v0", v0)
+    return w0, v0

@@ -68,6 +68,7 @@ class Chebyshev(Solver):
     """
 
     name = "chebyshev"
+    linear_only = True
     defaults: ClassVar[dict] = {"tol": 1e-12}
 
     def check_options(self):
@@ -95,6 +96,7 @@ class Modal(Solver):
     """
 
     name = "modal"
+    linear_only = True
     defaults: ClassVar[dict] = {"tol": 1e-10, "omega_cut": 6.0}
     # The eigenvectors (stemr) carry errors of ~1e-10 at N = 10^4 (measured against
     # chebyshev in the work-precision study); a smaller tol would be silently missed.

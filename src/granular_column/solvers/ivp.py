@@ -5,7 +5,6 @@ from typing import ClassVar
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from granular_column.solvers import kernels
 from granular_column.solvers.base import Solver, register
 
 
@@ -25,11 +24,10 @@ class DOP853(Solver):
     def advance(self, state, span):
         w, v = state
         m = len(w)
-        k = self.column.springs[:m]
         force = np.empty(m)
 
         def rhs(_t, y):
-            kernels.force(y[:m], k, force)
+            self.law.acceleration(np.ascontiguousarray(y[:m]), force)
             return np.concatenate([y[m:], force])
 
         sol = solve_ivp(

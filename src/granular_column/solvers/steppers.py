@@ -33,7 +33,6 @@ from typing import ClassVar
 import numpy as np
 from scipy.optimize import brentq
 
-from granular_column.solvers import kernels
 from granular_column.solvers.base import Solver, _pad, register
 
 # Largest growth of a mode's amplitude per step that still counts as stable (see above).
@@ -76,21 +75,39 @@ class Stepper(Solver):
             raise ValueError(f"max_energy_growth must be > 0, got max_energy_growth={growth!r}")
         self.work.update(steps=0, grain_steps=0)
 
-    def springs(self, m):
-        """Springs of the top ``m`` grains, the last one standing for the wall below grain m."""
-        return self.column.springs[:m]
+    def omega_bound(self, w0, v0):
+        """The column's frequency bound at the energy of (w0, v0) times 1 + max_energy_growth
+        (the most a run may reach before :meth:`check` stops it)."""
+        energy = float(self.column.energy(w0, v0)) * (1 + self.options["max_energy_growth"])
+        return self.column.omega_bound(energy)
+
+    def prepare(self):
+        """A nonlinear column: refuse a dt above the stability bound at the run's energy."""
+        if self.law.linear:
+            return
+        energy = self._energy0 * (1 + self.options["max_energy_growth"])
+        omega = self.column.omega_bound(energy)
+        interval = self.stability_interval(**self.options)
+        dt = self.options["dt"]
+        if dt > interval / omega:
+            raise ValueError(
+                f"dt={dt:g} is above the stability bound of {self.name!r} for this "
+                f"{type(self.column).__name__}: dt <= {interval / omega:.6g} (interval {interval:.4g} over "
+                f"omega_bound={omega:.6g}, the highest linearised frequency at energy {energy:.4g}); "
+                "see stable_dt"
+            )
 
     def advance(self, state, span):
         n_steps = int(np.ceil(span / self.options["dt"] * (1 - 1e-12)))
         dt = span / n_steps
         m = self.fields(state)[0].shape[-1]
-        state, matvecs = self.step(state, self.springs(m), dt, n_steps)
+        state, matvecs = self.step(state, dt, n_steps)
         self.work["steps"] += n_steps
         self.work["grain_steps"] += m * n_steps
         self.count(m, matvecs)
         return state
 
-    def step(self, state, k, dt, n_steps):
+    def step(self, state, dt, n_steps):
         """Advance ``state`` by ``n_steps`` of ``dt``; return it and the forces it took."""
         raise NotImplementedError
 
@@ -128,8 +145,8 @@ class _KickDrift(Stepper):
     kicks: ClassVar[np.ndarray]
     drifts: ClassVar[np.ndarray]
 
-    def step(self, state, k, dt, n_steps):
-        kernels.kick_drift(*state, k, dt, n_steps, self.kicks, self.drifts)
+    def step(self, state, dt, n_steps):
+        self.law.kick_drift(*state, dt, n_steps, self.kicks, self.drifts)
         return state, n_steps * len(self.drifts) + 1
 
     @classmethod
@@ -172,8 +189,8 @@ class RK4(Stepper):
     order = 4
     matvecs_per_step = 4
 
-    def step(self, state, k, dt, n_steps):
-        kernels.rk4(*state, k, dt, n_steps)
+    def step(self, state, dt, n_steps):
+        self.law.rk4(*state, dt, n_steps)
         return state, 4 * n_steps
 
     @staticmethod
@@ -188,7 +205,8 @@ class Gear5(Stepper):
 
     Measured global order: 5 with corrector 3/16, 6 with 3/20 (the coefficient Gear derived
     for forces that depend on positions only), both started from exact derivatives. They come
-    from the equations of motion (x'' = -A x, x''' = -A v, x'''' = A^2 x, x''''' = A^2 v);
+    from the equations of motion (x'' = -A x, x''' = -A v, x'''' = A^2 x, x''''' = A^2 v;
+    for a nonlinear column by the chain rule, see ``laws.HertzLaw.derivatives``);
     starting them from zeros would drop the global error to second order. Not symplectic:
     the energy drifts (down with 3/16, up with 3/20). Stability: see the module docstring.
     """
@@ -207,13 +225,8 @@ class Gear5(Stepper):
             )
 
     def start(self, w, v):
-        k = self.springs(len(w))
-        derivatives = [w, v]
-        for _ in range(4):  # x^(j+2) = -A x^(j)
-            a = np.empty_like(w)
-            kernels.force(derivatives[-2], k, a)
-            derivatives.append(a)
-        self.count(len(w), 4)
+        derivatives, forces = self.law.derivatives(w, v)
+        self.count(len(w), forces)
         dt = self.options["dt"]
         factorials = np.cumprod([1, 1, 2, 3, 4, 5])
         return np.array(derivatives) * (dt ** np.arange(6) / factorials)[:, None], dt
@@ -228,11 +241,11 @@ class Gear5(Stepper):
     def copy(self, state):
         return state[0].copy(), state[1]
 
-    def step(self, state, k, dt, n_steps):
+    def step(self, state, dt, n_steps):
         r, dt_r = state
         if dt != dt_r:  # rescale the scaled derivatives to the new step
             r = r * ((dt / dt_r) ** np.arange(6))[:, None]
-        kernels.gear5(r, k, dt, n_steps, GEAR_CORRECTORS[self.options["corrector"]])
+        self.law.gear5(r, dt, n_steps, GEAR_CORRECTORS[self.options["corrector"]])
         return (r, dt), n_steps
 
     @staticmethod

@@ -1,0 +1,224 @@
+"""The nonlinear column: the Hertz chain under gravity, in the paper's units.
+
+The position of grain n (n = 1..N from the top) is its static position plus V T w_n. The
+overlap of contact n (below grain n; contact N is the wall), in units of the static overlap
+of the top contact Delta_1 = (m g / K)^(1/alpha), is
+
+    d_n = s_n + x_n,   s_n = n^(1/alpha),   x_n = epsilon (w_n - w_{n+1}),   w_{N+1} = 0,
+
+and no contact lies above grain 1. With epsilon = V T / Delta_1 the equations of motion are
+
+    w_n'' = ( [d_{n-1}]_+^alpha - [d_n]_+^alpha + 1 ) / (alpha epsilon),   [d_0]_+ = 0,
+
+started from w = 0, w_1' = 1. In the static state s_n^alpha = n and the bracket vanishes; to
+first order in epsilon it is the paper's Eq. (3) (contact stiffness n^gamma). Contacts open
+where d_n < 0 (no force, no tension).
+
+Energy. With Phi(d) = [d]_+^(alpha+1) / (alpha+1), the conserved energy is
+
+    E = sum_n v_n^2 / 2 + (1 / (alpha epsilon^2)) sum_n B(d_n, s_n),
+    B(d, s) = Phi(d) - Phi(s) - s^alpha (d - s) >= 0,
+
+kinetic plus contact potential plus gravity: the linear term s^alpha (d - s) summed over the
+contacts is epsilon sum_n w_n, the gravitational energy. B is the Bregman divergence of the
+convex Phi, so every term is >= 0 and E = 0 only at rest. As epsilon -> 0, B -> alpha
+s^(alpha-1) x^2 / 2 and E becomes the linear energy sum v^2/2 + sum n^gamma (w_n - w_{n+1})^2/2.
+The kick has E = 1/2.
+
+Without gravity (``gravity=False``: Nesterenko's chain with no precompression) s_n = 0, the
+"+ 1" is dropped, B(d, 0) = Phi(d), and epsilon is the kick in the overlap unit: with
+u = epsilon w, u'' = ([u_{n-1} - u_n]_+^alpha - [u_n - u_{n+1}]_+^alpha) / alpha, u_1'(0) = epsilon.
+
+Stiffness and the step bound. The force on grain n depends on w through d^alpha / (alpha
+epsilon), so contact n has the stiffness d w''/d w = [d_n]_+^(alpha-1), which is n^gamma at
+rest and grows with the dynamic overlap. A chain of springs k_n <= k_max has its highest
+linear frequency below 2 sqrt(k_max) (Gershgorin). The overlap a contact reaches is bounded
+by the energy: B(d_n, s_n) <= alpha epsilon^2 E, since every other term of E is >= 0; its
+root d_max(n) > s_n bounds d_n for the whole run. So :meth:`HertzColumn.omega_bound`
+returns 2 max_n d_max(n)^((alpha-1)/2), an upper bound on the frequency of every linearised
+state the run can reach, and the steppers refuse a dt above their stability interval over
+it. For a kick at large epsilon, d_max(1) = (alpha (alpha+1) epsilon^2 E)^(1/(alpha+1)).
+"""
+
+from dataclasses import dataclass
+from functools import cached_property
+from typing import ClassVar
+
+import numpy as np
+from scipy.special import binom
+
+from granular_column.model import _is_real
+
+# |x/s| below this: the Bregman term from its Taylor series (no cancellation)
+_SERIES_RADIUS = 0.05
+_SERIES_TERMS = 16
+
+
+@dataclass(frozen=True)
+class HertzColumn:
+    """Nonlinear column of ``n_grains`` grains, force law F = K delta^alpha, kick ``epsilon``
+    = V T / Delta_1 (see the module docstring). ``gravity=False``: no static load."""
+
+    alpha: float
+    n_grains: int
+    epsilon: float
+    gravity: bool = True
+
+    force_law: ClassVar[str] = "hertz"  # the solvers' kernels for this column (solvers.laws)
+
+    def __post_init__(self):
+        if not (_is_real(self.alpha) and np.isfinite(self.alpha) and self.alpha > 1):
+            raise ValueError(f"alpha must be a finite number > 1, got alpha={self.alpha!r}")
+        if not (_is_real(self.n_grains) and float(self.n_grains).is_integer() and self.n_grains >= 2):
+            raise ValueError(f"n_grains must be an integer >= 2, got n_grains={self.n_grains!r}")
+        if not (_is_real(self.epsilon) and np.isfinite(self.epsilon) and self.epsilon > 0):
+            raise ValueError(f"epsilon must be a finite number > 0, got epsilon={self.epsilon!r}")
+        if not isinstance(self.gravity, (bool, np.bool_)):
+            raise ValueError(f"gravity must be True or False, got gravity={self.gravity!r}")
+        object.__setattr__(self, "alpha", float(self.alpha))
+        object.__setattr__(self, "n_grains", int(self.n_grains))
+        object.__setattr__(self, "epsilon", float(self.epsilon))
+        object.__setattr__(self, "gravity", bool(self.gravity))
+
+    @property
+    def gamma(self) -> float:
+        return (self.alpha - 1) / self.alpha
+
+    @property
+    def three_halves(self) -> bool:
+        """alpha = 3/2 exactly: the kernels evaluate d^alpha as d sqrt(d)."""
+        return self.alpha == 1.5
+
+    @cached_property
+    def static_overlap(self) -> np.ndarray:
+        """s_n = n^(1/alpha), n = 1..N (zeros without gravity); the last is the wall's contact."""
+        if not self.gravity:
+            return np.zeros(self.n_grains)
+        return np.arange(1, self.n_grains + 1, dtype=float) ** (1 / self.alpha)
+
+    @cached_property
+    def static_force(self) -> np.ndarray:
+        """s_n^alpha, evaluated as the kernels do (s sqrt(s) at alpha = 3/2)."""
+        s = self.static_overlap
+        return s * np.sqrt(s) if self.three_halves else s**self.alpha
+
+    def initial_state(self) -> tuple[np.ndarray, np.ndarray]:
+        """The kick: every grain at rest in its static place, except w_1' = 1."""
+        w = np.zeros(self.n_grains)
+        v = np.zeros(self.n_grains)
+        v[0] = 1.0
+        return w, v
+
+    def overlap_change(self, w: np.ndarray) -> np.ndarray:
+        """x_n = epsilon (w_n - w_{n+1}), wall below the last grain of ``w``."""
+        w = np.asarray(w, dtype=float)
+        x = w.copy()
+        x[..., :-1] -= w[..., 1:]
+        return self.epsilon * x
+
+    def overlap(self, w: np.ndarray) -> np.ndarray:
+        """d_n in units of Delta_1 (negative: the contact is open)."""
+        return self.static_overlap[: np.shape(w)[-1]] + self.overlap_change(w)
+
+    def acceleration(self, w: np.ndarray) -> np.ndarray:
+        """w'' of the equations of motion, straight from the module docstring (a reference
+        for the kernels, which subtract the static load first; leading axes allowed)."""
+        d = np.maximum(self.overlap(w), 0.0) ** self.alpha
+        above = np.zeros_like(d)
+        above[..., 1:] = d[..., :-1]
+        return (above - d + (1.0 if self.gravity else 0.0)) / (self.alpha * self.epsilon)
+
+    def potential(self, w: np.ndarray) -> np.ndarray:
+        """Contact potential plus gravity, (1/(alpha eps^2)) sum_n B(d_n, s_n); leading axes allowed."""
+        x = self.overlap_change(w)
+        s = self.static_overlap[: x.shape[-1]]
+        return np.sum(bregman(x, s, self.alpha), axis=-1) / (self.alpha * self.epsilon**2)
+
+    def energy(self, w: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """The conserved energy (module docstring); ``w`` and ``v`` may carry leading axes."""
+        v = np.asarray(v, dtype=float)
+        return 0.5 * np.sum(v**2, axis=-1) + self.potential(w)
+
+    def stiffness(self, w: np.ndarray) -> np.ndarray:
+        """Contact stiffness d w''/d w = [d_n]_+^(alpha - 1) in the state ``w``."""
+        return np.maximum(self.overlap(w), 0.0) ** (self.alpha - 1)
+
+    def max_overlap(self, energy: float) -> np.ndarray:
+        """d_max(n): the largest overlap contact n can reach with this energy, the root
+        d > s_n of B(d, s_n) = alpha epsilon^2 energy (bisection, to 1e-12 relative)."""
+        if not (np.isfinite(energy) and energy >= 0):
+            raise ValueError(f"energy must be a finite number >= 0, got energy={energy!r}")
+        s = self.static_overlap
+        target = self.alpha * self.epsilon**2 * energy
+        lo = np.zeros_like(s)
+        hi = np.maximum(s, 1.0)
+        while np.any(bregman(hi, s, self.alpha) < target):
+            hi = np.where(bregman(hi, s, self.alpha) < target, 2 * hi, hi)
+        for _ in range(200):
+            mid = 0.5 * (lo + hi)
+            below = bregman(mid, s, self.alpha) < target
+            lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
+            if np.all(hi - lo <= 1e-12 * hi):
+                break
+        return s + hi
+
+    def omega_bound(self, energy: float = 0.5) -> float:
+        """Upper bound 2 sqrt(max_n d_max(n)^(alpha-1)) on the linearised frequencies of every
+        state of this energy (module docstring); the kick has energy 1/2."""
+        return float(2.0 * np.sqrt(self.max_overlap(energy).max() ** (self.alpha - 1)))
+
+    @cached_property
+    def omega_max(self) -> float:
+        """The nonlinear analogue of Column.omega_max: :meth:`omega_bound` for the kick."""
+        return self.omega_bound(0.5)
+
+    def front_reach(self, z, t, energy: float = 0.5):
+        """Depth reached after time ``t`` by a wave starting at depth ``z``, travelling at the
+        fastest sound speed of each contact, sqrt(d_max(n)^(alpha - 1)) grains per unit time
+        (a solitary wave is slower than the sound speed at its peak overlap)."""
+        travel = self._travel_time(float(energy))
+        z = np.clip(np.asarray(z, dtype=float), 1.0, self.n_grains)
+        t0 = np.interp(z, np.arange(1, self.n_grains + 1), travel)
+        reach = np.interp(t0 + t, travel, np.arange(1, self.n_grains + 1), right=np.inf)
+        return np.where(np.isinf(reach), self.n_grains + (t0 + t - travel[-1]) * self._speed(energy)[-1], reach)
+
+    def _speed(self, energy):
+        return self.max_overlap(energy) ** ((self.alpha - 1) / 2)
+
+    def _travel_time(self, energy):
+        cache = self.__dict__.setdefault("_travel_cache", {})
+        if energy not in cache:
+            speed = self._speed(energy)
+            cache[energy] = np.concatenate([[0.0], np.cumsum(1.0 / speed[:-1])])
+        return cache[energy]
+
+
+def bregman(x, s, alpha):
+    """B(s + x, s), elementwise with broadcasting (s >= 0): the contact potential of a
+    contact of static overlap s moved by x, in units of Delta_1^(alpha+1).
+
+    With r = x / s, B = s^(alpha+1) b(r), b(r) = ((1 + r)_+^(alpha+1) - 1) / (alpha+1) - r;
+    for |r| < 0.05 b is summed from its Taylor series sum_{k>=2} C(alpha+1, k) r^k / (alpha+1),
+    which has no cancellation (the direct formula loses digits like 1/r).
+    """
+    x = np.asarray(x, dtype=float)
+    s = np.broadcast_to(np.asarray(s, dtype=float), x.shape)
+    out = np.empty(np.broadcast(x, s).shape)
+    p = alpha + 1
+    loaded = s > 0
+    free = ~loaded
+    out[free] = np.maximum(x[free], 0.0) ** p / p
+    sl, xl = s[loaded], x[loaded]
+    r = xl / sl
+    b = np.empty_like(r)
+    small = np.abs(r) < _SERIES_RADIUS
+    rs = r[small]
+    coefficients = binom(p, np.arange(2, 2 + _SERIES_TERMS)) / p
+    total = np.zeros_like(rs)
+    for c in coefficients[::-1]:  # Horner in r, then times r^2
+        total = total * rs + c
+    b[small] = total * rs * rs
+    rl = r[~small]
+    b[~small] = (np.maximum(1 + rl, 0.0) ** p - 1) / p - rl
+    out[loaded] = sl**p * b
+    return out
