@@ -176,20 +176,19 @@ class HertzColumn:
         """Depth reached after time ``t`` by a wave starting at depth ``z``, travelling at the
         fastest sound speed of each contact, sqrt(d_max(n)^(alpha - 1)) grains per unit time
         (a solitary wave is slower than the sound speed at its peak overlap)."""
-        travel = self._travel_time(float(energy))
+        speed, travel = self._travel(float(energy))
+        grains = np.arange(1, self.n_grains + 1)
         z = np.clip(np.asarray(z, dtype=float), 1.0, self.n_grains)
-        t0 = np.interp(z, np.arange(1, self.n_grains + 1), travel)
-        reach = np.interp(t0 + t, travel, np.arange(1, self.n_grains + 1), right=np.inf)
-        return np.where(np.isinf(reach), self.n_grains + (t0 + t - travel[-1]) * self._speed(energy)[-1], reach)
+        t_reach = np.interp(z, grains, travel) + t
+        beyond = self.n_grains + (t_reach - travel[-1]) * speed[-1]
+        return np.where(t_reach > travel[-1], beyond, np.interp(t_reach, travel, grains))
 
-    def _speed(self, energy):
-        return self.max_overlap(energy) ** ((self.alpha - 1) / 2)
-
-    def _travel_time(self, energy):
+    def _travel(self, energy):
+        """Sound speed sqrt(d_max(n)^(alpha-1)) and travel time from grain 1 to grain n."""
         cache = self.__dict__.setdefault("_travel_cache", {})
         if energy not in cache:
-            speed = self._speed(energy)
-            cache[energy] = np.concatenate([[0.0], np.cumsum(1.0 / speed[:-1])])
+            speed = self.max_overlap(energy) ** ((self.alpha - 1) / 2)
+            cache[energy] = speed, np.concatenate([[0.0], np.cumsum(1.0 / speed[:-1])])
         return cache[energy]
 
 
