@@ -221,7 +221,10 @@ def get_method(method: str) -> type[Solver]:
 
 
 def simulate(column: Column, times, method: str = "chebyshev", w0=None, v0=None, progress=None, **options):
-    """Integrate ``column`` (a linear Column or a nonlinear HertzColumn) from (w0, v0) at t=0 and return the fields at ``times``.
+    """Integrate ``column`` from (w0, v0) at t=0 and return the fields at ``times``.
+
+    ``column`` is a linear :class:`Column` or a nonlinear ``HertzColumn`` (which the exact
+    methods refuse).
 
     ``w0`` and ``v0`` default to the paper's kick (w = 0, w_1' = 1). ``method`` is a key of
     :data:`METHODS`; ``options`` are the method's own (unknown ones are an error).

@@ -85,8 +85,11 @@ class HertzLaw:
         d = col.static_overlap[:m] + col.overlap_change(w)
         closed = d > 0
         dc = np.where(closed, d, 1.0)
-        p1, p2, p3 = (np.where(closed, alpha * np.prod([alpha - j for j in range(1, q)]) * dc ** (alpha - q), 0.0)
-                      for q in (1, 2, 3))
+        # the derivatives of F = d^alpha: alpha d^(alpha-1), alpha (alpha-1) d^(alpha-2), ...
+        p1, p2, p3 = (
+            np.where(closed, np.prod([alpha - j for j in range(q)]) * dc ** (alpha - q), 0.0)
+            for q in (1, 2, 3)
+        )
         a = np.empty(m)
         self.acceleration(w, a)
         x1, x2 = col.overlap_change(v), col.overlap_change(a)

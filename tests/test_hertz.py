@@ -1,0 +1,332 @@
+"""The nonlinear Hertz column: model, energy, limits, orders, solitary waves, bad input.
+
+References are independent of the code under test: the exact linear solver (chebyshev) for
+epsilon -> 0, the equations of motion written out here from the issue for the force, a
+tight dop853 run for the orders, Nesterenko's scaling for the chain without gravity, and the
+numbers of the issue for the units.
+"""
+
+import numpy as np
+import pytest
+
+from granular_column import Column, HertzColumn, UnstableIntegrationError, simulate, stable_dt
+from granular_column.beads import STEEL_10MM, bead_units
+from granular_column.hertz import bregman
+
+STEPPERS = [
+    ("verlet", {}),
+    ("rkn4", {}),
+    ("rk4", {}),
+    ("gear5", {"corrector": "3/16"}),
+    ("gear5", {"corrector": "3/20"}),
+]
+
+
+def ids(cases):
+    return [m + "".join(f"-{v}" for v in o.values()) for m, o in cases]
+
+
+def rel_error(x, ref):
+    return np.abs(x - ref).max() / np.abs(ref).max()
+
+
+def equations_of_motion(alpha, epsilon, w, gravity=True):
+    """w'' of the issue, grain by grain in plain Python (a reference for the kernels)."""
+    n = len(w)
+    out = np.empty(n)
+    for i in range(n):  # grain i + 1
+        below = (i + 1) ** (1 / alpha) * gravity + epsilon * (w[i] - (w[i + 1] if i + 1 < n else 0.0))
+        above = i ** (1 / alpha) * gravity + epsilon * (w[i - 1] - w[i]) if i else 0.0
+        bracket = max(above, 0.0) ** alpha - max(below, 0.0) ** alpha + (1.0 if gravity else 0.0)
+        out[i] = bracket / (alpha * epsilon)
+    return out
+
+
+# --- model ---------------------------------------------------------------------------------
+@pytest.mark.parametrize("alpha", [1.5, 2.0, 3.0])
+@pytest.mark.parametrize("gravity", [True, False])
+def test_kernel_force_matches_the_equations_of_motion(alpha, gravity):
+    from granular_column.solvers.laws import force_law
+
+    column = HertzColumn(alpha, 60, 3.0, gravity=gravity)
+    w = np.random.default_rng(2).standard_normal(60)  # large: many contacts open
+    assert np.any(column.overlap(w) < 0)
+    out = np.empty(60)
+    force_law(column).acceleration(w, out)
+    ref = equations_of_motion(alpha, 3.0, w, gravity)
+    assert np.abs(out - ref).max() <= 1e-12 * np.abs(ref).max()
+
+
+def test_static_state_feels_no_force():
+    from granular_column.solvers.laws import force_law
+
+    column = HertzColumn(1.5, 10_000, 1e-4)
+    out = np.ones(10_000)
+    force_law(column).acceleration(np.zeros(10_000), out)
+    assert np.all(out == 0.0)  # exactly: the active window relies on it
+
+
+def test_energy_tends_to_the_linear_energy():
+    rng = np.random.default_rng(3)
+    w, v = rng.standard_normal((2, 4, 300))
+    linear = Column(1.5, 300).energy(w, v)
+    for eps in (1e-2, 1e-4):
+        nonlinear = HertzColumn(1.5, 300, eps).energy(w, v)
+        assert nonlinear.shape == (4,)
+        assert np.abs(nonlinear / linear - 1).max() <= 2 * eps
+
+
+def test_bregman_series_matches_direct_formula():
+    s = np.array([1.0, 3.0, 7.0, 0.0])
+    x = np.array([0.04, -0.1, 2.0, 0.5])
+    direct = (np.maximum(s + x, 0) ** 2.5 - s**2.5) / 2.5 - s**1.5 * x
+    assert np.allclose(bregman(x, s, 1.5), direct, rtol=1e-12, atol=0)
+    small = 1e-6  # direct formula loses ~10 digits here; the series must not
+    assert bregman(small, 1.0, 1.5) == pytest.approx(0.5 * 1.5 * small**2, rel=1e-5)
+
+
+@pytest.mark.parametrize("eps", [1e-2, 1e2])
+def test_energy_is_conserved_by_a_tight_integration(eps):
+    """The energy formula is that of the force: a tight adaptive run conserves it."""
+    column = HertzColumn(1.5, 150, eps)
+    result = simulate(column, np.arange(10.0, 201.0, 10.0), "dop853", rtol=1e-12, atol=1e-14)
+    energy = column.energy(result.w, result.v)
+    assert np.abs(energy / 0.5 - 1).max() <= 1e-8
+    if eps > 1:
+        assert np.any(column.overlap(result.w) < 0)  # contacts opened
+
+
+# --- the linear limit ---------------------------------------------------------------------
+def test_small_epsilon_gives_the_linear_column_to_first_order():
+    n = 400
+    times = np.arange(5.0, 61.0, 5.0)
+    linear = simulate(Column(1.5, n), times, "chebyshev", tol=1e-14)
+    epsilons = np.array([1e-4, 1e-3, 1e-2])
+    errors = []
+    for eps in epsilons:
+        result = simulate(HertzColumn(1.5, n, eps), times, "rkn4", dt=0.02)
+        errors.append(np.linalg.norm(result.w - linear.w) / np.linalg.norm(linear.w))
+    slope = np.polyfit(np.log(epsilons), np.log(errors), 1)[0]
+    assert slope == pytest.approx(1.0, abs=0.1)
+
+
+# --- energy --------------------------------------------------------------------------------
+ENERGY_BOUND = {"verlet": 0.05, "rkn4": 0.01}  # at half the stable step
+
+
+def energy_deviation(method, eps):
+    """|E/E_0 - 1| every 10 time units up to t = 4000 (about 40 wall reflections), N = 100."""
+    column = HertzColumn(1.5, 100, eps)
+    times = np.arange(10.0, 4001.0, 10.0)
+    result = simulate(column, times, method, dt=0.5 * stable_dt(column, method))
+    if eps > 1:
+        assert np.any(column.overlap(result.w) < 0)  # contacts open
+    return np.abs(column.energy(result.w, result.v) / 0.5 - 1)
+
+
+@pytest.mark.parametrize("method", ["verlet", "rkn4"])
+@pytest.mark.parametrize("eps", [1e-2, 1e2])
+def test_symplectic_steppers_keep_the_energy_bounded(method, eps):
+    """The error of the second half is at most 1.5 times that of the first (measured 1.0 ..
+    1.1: no drift), and small. At eps = 100 contacts open and close; the force is not
+    smooth there, so the error jumps at those events instead of oscillating about a modified
+    energy, but it does not drift."""
+    deviation = energy_deviation(method, eps)
+    assert deviation[200:].max() <= 1.5 * deviation[:200].max()
+    assert deviation.max() <= ENERGY_BOUND[method]
+
+
+@pytest.mark.parametrize("eps", [1e-2, 1e2])
+def test_rk4_energy_drifts_the_check_can_fail(eps):
+    """A negative control: rk4 (not symplectic) loses energy steadily: the largest error of
+    each tenth of the run grows, and it leaves the symplectic methods' bounds."""
+    deviation = energy_deviation("rk4", eps)
+    tenths = deviation.reshape(10, -1).max(axis=1)
+    assert np.all(np.diff(tenths) > 0)
+    assert deviation.max() > ENERGY_BOUND["verlet"]
+
+
+# --- orders --------------------------------------------------------------------------------
+SMOOTH_ORDERS = {"verlet": 2, "rkn4": 4, "rk4": 4, "gear5-3/16": 5, "gear5-3/20": 6}
+
+
+def measured_order(column, method, options, fractions, times=(10.0, 20.0, 30.0, 40.0)):
+    times = np.array(times)
+    reference = simulate(column, times, "dop853", rtol=1e-13, atol=1e-15)
+    h0 = stable_dt(column, method, **options)
+    dts = h0 * np.asarray(fractions)
+    errors = [rel_error(simulate(column, times, method, dt=dt, **options).w, reference.w) for dt in dts]
+    return np.polyfit(np.log(dts), np.log(errors), 1)[0], errors
+
+
+@pytest.mark.parametrize(("method", "options"), STEPPERS, ids=ids(STEPPERS))
+def test_order_with_closed_contacts(method, options):
+    """eps = 0.01: the force stays smooth and every stepper has its full order."""
+    name = ids([(method, options)])[0]
+    fractions = [1, 1 / 2, 1 / 4] if method == "gear5" else [1 / 4, 1 / 8, 1 / 16]
+    order, errors = measured_order(HertzColumn(1.5, 200, 1e-2), method, options, fractions)
+    assert min(errors) > 1e-11  # above the reference's accuracy
+    assert order == pytest.approx(SMOOTH_ORDERS[name], abs=0.3)
+
+
+@pytest.mark.parametrize(("method", "options"), STEPPERS, ids=ids(STEPPERS))
+def test_order_with_opening_contacts(method, options):
+    """eps = 100: contacts open and close, where the force is only C^(1/2). The error then
+    depends erratically on where the steps fall against those events, so the order is fitted
+    over nine steps spaced by sqrt(2). Every method converges; verlet keeps its order 2, the
+    high-order ones drop to 2.0 .. 3.4 (measured: rkn4 2.0, rk4 3.2, gear5 2.3 with either
+    corrector; about alpha + 1 = 2.5, the local error of a step across an opening contact)."""
+    column = HertzColumn(1.5, 200, 1e2)
+    order, _ = measured_order(column, method, options, 2.0 ** (-np.arange(4, 13) / 2))
+    name = ids([(method, options)])[0]
+    if method == "verlet":
+        assert order == pytest.approx(2.0, abs=0.15)
+    else:
+        assert 1.7 <= order <= 3.6
+        assert order < SMOOTH_ORDERS[name] - 0.5  # the order is lost
+
+
+# --- without gravity: Nesterenko's solitary wave ------------------------------------------
+def solitary_wave(alpha, eps, n=150, spacing=0.05):
+    """Speed (grains per time unit, between grains 50 and 120), peak grain velocity (overlap
+    units per time unit) and width (contacts above 1e-3 of the peak overlap, median over
+    snapshots) of the wave that a kick eps launches into an uncompressed chain."""
+    column = HertzColumn(alpha, n, eps, gravity=False)
+    speed_guess = (eps * 0.68) ** ((alpha - 1) / (alpha + 1))
+    times = np.arange(spacing, 250.0 / speed_guess, spacing)
+    result = simulate(column, times, "rkn4", dt=min(0.25 * stable_dt(column, "rkn4"), spacing))
+    u = eps * result.v
+
+    def peak(grain):
+        i = int(np.argmax(u[:, grain]))
+        assert 0 < i < len(times) - 1, "the peak passed the grain outside the run"
+        y0, y1, y2 = u[i - 1 : i + 2, grain]
+        return times[i] + 0.5 * spacing * (y0 - y2) / (y0 - 2 * y1 + y2), y1
+
+    (t_a, v_a), (t_b, v_b) = peak(50), peak(120)
+    snapshots = (times > t_a) & (times < t_b)
+    x = column.overlap(result.w[snapshots])
+    widths = np.sum(x > 1e-3 * x.max(axis=1, keepdims=True), axis=1)
+    return 70.0 / (t_b - t_a), 0.5 * (v_a + v_b), float(np.median(widths)), abs(v_b / v_a - 1)
+
+
+@pytest.mark.parametrize("alpha", [1.5, 2.0])
+def test_kicked_chain_without_gravity_forms_nesterenkos_solitary_wave(alpha):
+    """Speed ~ v_max^((alpha-1)/(alpha+1)): 1/5 at alpha = 3/2, 1/3 at alpha = 2.
+
+    The chain without precompression has no length or speed scale, so the exponent holds up
+    to the measurement: peak times from a parabola through samples 0.05 apart move the fit
+    by < 1e-3; the tolerance 0.01 leaves room for that and for the wave's slow settling
+    (its amplitude changes by < 1 % between the two grains). Width: Nesterenko's long-wave
+    solution for alpha = 3/2 spans pi sqrt(10) / 2 = 5.0 grains.
+    """
+    waves = [solitary_wave(alpha, eps) for eps in (0.1, 1.0, 10.0)]
+    speeds, peaks, widths, settling = map(np.array, zip(*waves, strict=True))
+    exponent = np.polyfit(np.log(peaks), np.log(speeds), 1)[0]
+    assert exponent == pytest.approx((alpha - 1) / (alpha + 1), abs=0.01)
+    assert np.all(settling < 0.01)
+    if alpha == 1.5:
+        assert np.all((widths >= 4) & (widths <= 6))
+
+
+# --- the step bound, the window, reproducibility ----------------------------------------
+def test_overlap_stays_below_its_energy_bound():
+    column = HertzColumn(1.5, 300, 1e3)
+    result = simulate(column, np.arange(1.0, 301.0, 1.0), "rkn4", dt=0.5 * stable_dt(column, "rkn4"))
+    bound = column.max_overlap(0.5 * 1.05)
+    assert np.all(column.overlap(result.w) <= bound)
+    # the kick's top contact: d_max(1) = (alpha (alpha+1) eps^2 E)^(1/(alpha+1)) when s_1 << d
+    assert bound[0] == pytest.approx((1.5 * 2.5 * 1e6 * 0.525) ** (1 / 2.5), rel=0.05)
+    assert stable_dt(column, "verlet") < stable_dt(HertzColumn(1.5, 300, 1e-2), "verlet")
+
+
+@pytest.mark.parametrize("eps", [1e-2, 1e2])
+def test_active_window_matches_the_whole_column(eps):
+    column = HertzColumn(1.5, 3000, eps)
+    times = np.arange(10.0, 101.0, 10.0)
+    windowed = simulate(column, times, "verlet", dt=0.1)
+    whole = simulate(column, times, "verlet", dt=0.1, window=False)
+    assert windowed.active[0] < 500
+    assert rel_error(windowed.w, whole.w) <= 1e-12
+    assert rel_error(windowed.v, whole.v) <= 1e-12
+
+
+@pytest.mark.parametrize(("method", "options"), STEPPERS, ids=ids(STEPPERS))
+def test_runs_are_bitwise_reproducible(method, options):
+    column = HertzColumn(1.5, 200, 50.0)
+    dt = 0.5 * stable_dt(column, method, **options)
+    runs = [simulate(column, [5.0, 15.0], method, dt=dt, **options) for _ in range(2)]
+    assert np.array_equal(runs[0].w, runs[1].w)
+    assert np.array_equal(runs[0].v, runs[1].v)
+
+
+def test_dop853_and_steppers_agree():
+    column = HertzColumn(1.5, 200, 10.0)
+    times = np.array([10.0, 30.0])
+    ref = simulate(column, times, "dop853", rtol=1e-11, atol=1e-13)
+    assert ref.w.shape == (2, 200) and ref.v.shape == (2, 200)
+    for method, options in STEPPERS:
+        result = simulate(column, times, method, dt=0.01, **options)
+        assert rel_error(result.w, ref.w) <= 1e-3
+
+
+# --- units ---------------------------------------------------------------------------------
+def test_units_of_10mm_steel_beads():
+    units = bead_units(**STEEL_10MM)
+    radius = 0.005
+    assert units.stiffness == pytest.approx(200e9 * np.sqrt(2 * radius) / (3 * 0.91))
+    assert units.overlap == pytest.approx(31e-9, rel=0.02)
+    assert units.time == pytest.approx(46e-6, rel=0.02)
+    assert units.velocity == pytest.approx(0.68e-3, rel=0.02)
+    assert units.epsilon(1.0) == pytest.approx(1.5e3, rel=0.02)
+    assert units.speed(units.epsilon(2.5)) == pytest.approx(2.5)
+    # the top contact's stiffness over the mass is 1 / T^2
+    top = 1.5 * units.stiffness * units.overlap**0.5
+    assert units.time == pytest.approx(np.sqrt(units.mass / top))
+
+
+# --- bad input -----------------------------------------------------------------------------
+@pytest.mark.parametrize("eps", [0.0, -1.0, float("nan"), float("inf")])
+def test_bad_epsilon(eps):
+    with pytest.raises(ValueError, match="epsilon"):
+        HertzColumn(1.5, 100, eps)
+
+
+def test_bad_alpha_n_gravity():
+    with pytest.raises(ValueError, match="alpha=1.0"):
+        HertzColumn(1.0, 100, 1.0)
+    with pytest.raises(ValueError, match="n_grains=1"):
+        HertzColumn(1.5, 1, 1.0)
+    with pytest.raises(ValueError, match="gravity"):
+        HertzColumn(1.5, 10, 1.0, gravity=1)
+
+
+@pytest.mark.parametrize(("method", "options"), STEPPERS, ids=ids(STEPPERS))
+def test_step_above_the_bound_is_refused(method, options):
+    column = HertzColumn(1.5, 100, 1e3)
+    dt = 1.01 * stable_dt(column, method, **options)
+    with pytest.raises(ValueError, match=f"dt={dt:g}"):
+        simulate(column, [1.0], method, dt=dt, **options)
+    simulate(column, [1.0], method, dt=0.99 * stable_dt(column, method, **options))
+
+
+@pytest.mark.parametrize("method", ["chebyshev", "modal"])
+def test_exact_methods_refuse_a_hertz_column(method):
+    with pytest.raises(ValueError, match="nonlinear HertzColumn"):
+        simulate(HertzColumn(1.5, 100, 1.0), [1.0], method)
+
+
+def test_energy_growth_raises():
+    column = HertzColumn(1.5, 100, 1e2)
+    with pytest.raises(UnstableIntegrationError, match="energy"):
+        dt = 0.9 * stable_dt(column, "verlet")
+        simulate(column, np.arange(1.0, 50.0), "verlet", dt=dt, max_energy_growth=1e-9)
+
+
+def test_bad_bead_input():
+    with pytest.raises(ValueError, match="density=-1"):
+        bead_units(**{**STEEL_10MM, "density": -1.0})
+    with pytest.raises(ValueError, match="poisson_ratio=0.6"):
+        bead_units(**{**STEEL_10MM, "poisson_ratio": 0.6})
+    with pytest.raises(ValueError, match="speed"):
+        bead_units(**STEEL_10MM).epsilon(0.0)
