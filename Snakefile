@@ -20,6 +20,7 @@ include: "workflow/rules/exponents.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/table.smk"
 include: "workflow/rules/studies.smk"
+include: "workflow/rules/nonlinear.smk"
 
 
 report: "workflow/report/workflow.rst"
@@ -28,6 +29,7 @@ report: "workflow/report/workflow.rst"
 localrules:
     all,
     paper,
+    nonlinear,
 
 
 PAPER = [
@@ -47,6 +49,19 @@ STUDIES = [
     f"{RESULTS}/work_precision.csv",
     f"{RESULTS}/stability.csv",
 ]
+# The nonlinear Hertz column against its linearization (issue 10)
+NONLINEAR_TARGETS = [
+    *expand(
+        f"{RESULTS}/figures/{{name}}.{{ext}}",
+        name=["fig9", "fig10", "work_precision_nonlinear"],
+        ext=["png", "pdf"],
+    ),
+    *expand(f"{RESULTS}/nonlinear/peaks/eps_{{e}}.csv", e=EPSILONS),
+    f"{RESULTS}/nonlinear/validity.csv",
+    f"{RESULTS}/nonlinear/crossover.csv",
+    f"{RESULTS}/nonlinear/impact_speeds.csv",
+    f"{RESULTS}/nonlinear/work_precision.csv",
+]
 
 
 rule all:
@@ -54,6 +69,13 @@ rule all:
     input:
         PAPER,
         STUDIES,
+        NONLINEAR_TARGETS,
+
+
+rule nonlinear:
+    """The nonlinear scene alone: Figs 9-10, the validity tables, its work-precision chart."""
+    input:
+        NONLINEAR_TARGETS,
 
 
 rule paper:

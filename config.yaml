@@ -111,3 +111,45 @@ studies:
       - {method: rk4}
       - {method: gear5, options: {corrector: "3/16"}}
       - {method: gear5, options: {corrector: "3/20"}}
+
+# Beyond the paper (issue 10): the nonlinear Hertz column under gravity (granular_column.hertz)
+# kicked at strength epsilon = V T / Delta_1, against the exact linear run of the same column.
+# Part of `snakemake all`, not of `snakemake paper`. Figs 9-10, results/nonlinear/.
+nonlinear:
+  alpha: 1.5  # Hertz spheres
+  n_grains: 10000
+  # half decades from 1e-3 to 1e4; 1e3 is a 0.66 m/s impact of 10 mm steel beads (beads below)
+  epsilon: [1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2, 0.1, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0, 300.0, 1000.0, 3000.0, 10000.0]
+  interval: 10  # the peaks every 10 time units...
+  stop_depth: 9000  # ...until the velocity peak passes this depth (or the linear front does)
+  samples: 10  # overlaps sampled per interval, for the contacts that open
+  block: 10  # outputs per call of simulate (the fields of block * samples samples are held)
+  # The method, from the work-precision chart of the nonlinear scene
+  # (results/figures/work_precision_nonlinear.png): see the comment of `work_precision` below.
+  method: rkn4
+  dt_fraction: 0.9  # dt = dt_fraction * stable_dt(HertzColumn(alpha, n_grains, epsilon), method)
+  linear: {method: chebyshev, options: {}}  # the linear prediction: exact, tol 1e-12
+  tolerances: [0.01, 0.1]  # the contours of Fig 10: linear peak velocity within 1 % and 10 %
+  # The units of the second axis of Fig 10 and of the README table (granular_column.beads)
+  beads: {diameter: 0.01, density: 7800.0, youngs_modulus: 2.0e+11, poisson_ratio: 0.3, g: 9.81}
+  speeds: [1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2, 0.1, 0.3, 1.0, 3.0]  # m/s, the README table
+  # Speed against accuracy at two kick strengths, on a shorter task (the same column, the
+  # peaks until depth `stop_depth`), against rkn4 at `reference_fraction` of its bound.
+  work_precision:
+    epsilon: [1.0, 100.0]
+    stop_depth: 2000
+    reference_fraction: 0.1
+    sweep:
+      repeats: 1
+      single_run_above_s: 2.0
+      probe: 0  # the steppers refuse a step above their bound for a HertzColumn
+      start: 0.95
+      ratio: 0.5
+      target_error: 1.0e-9
+      max_run_s: 3.0
+      sweep_budget_s: 8.0
+    methods:
+      - {method: verlet}
+      - {method: rkn4}
+      - {method: gear5, options: {corrector: "3/16"}}
+      - {method: dop853, setting: rtol, values: [1.0e-4, 1.0e-7], linked: {atol: 1.0e-3}}

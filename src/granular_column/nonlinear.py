@@ -37,24 +37,63 @@ def overlaps(alpha, epsilon, w):
     return static + epsilon * stretch
 
 
-def max_stop_depth(n_grains, interval, alpha, margin=4.0):
-    """The deepest ``stop_depth`` whose run keeps the pulse inside the column.
+def max_stop_depth(column, span, guard=16):
+    """The deepest ``stop_depth`` whose run keeps the pulse inside ``column``.
 
-    The run stops at the first output after the velocity peak has passed ``stop_depth``;
-    by then the pulse may have gone on for one ``interval`` at the local sound speed
-    z^(gamma/2), and its front leads the peak by a few widths z^(1/3) (``margin`` of them).
+    The run stops after the block in which the velocity peak passes ``stop_depth``; in the
+    worst case the pulse has then gone on for ``span`` (one block of outputs) from there.
+    A wave starting at stop_depth must not reach the last ``guard`` grains within ``span``
+    (``column.front_reach``: the fastest sound speed each contact can reach at the kick's
+    energy). Returns 0 if no depth is safe.
     """
-    alpha = float(alpha)
-    gamma = (alpha - 1) / alpha
+    z = np.arange(1, column.n_grains + 1, dtype=float)
+    safe = np.flatnonzero(np.asarray(column.front_reach(z, span)) < column.n_grains - guard)
+    return int(z[safe[-1]]) if safe.size else 0
 
-    def reach(z):
-        return z + interval * z ** (gamma / 2) + margin * z ** (1 / 3)
 
-    lo, hi = 1.0, float(n_grains)
-    for _ in range(100):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if reach(mid) < n_grains else (lo, mid)
-    return int(np.floor(lo))
+def epsilon_label(epsilon):
+    """The label of an epsilon in file names: 1.0 -> '1', 0.001 -> '0.001', 1e4 -> '10000'."""
+    return np.format_float_positional(float(epsilon), trim="-")
+
+
+def check_scene(scene):
+    """Checks of the config's ``nonlinear`` block that a JSON schema cannot express; raise
+    ValueError naming the key and the allowed value."""
+    from granular_column.hertz import HertzColumn
+
+    where = "config['nonlinear']"
+    eps = [float(e) for e in scene["epsilon"]]
+    if np.any(np.diff(eps) <= 0):
+        raise ValueError(f"{where}['epsilon'] must be strictly increasing, got {scene['epsilon']}")
+    for key in ("tolerances", "speeds"):
+        if np.any(np.diff(scene[key]) <= 0):
+            raise ValueError(f"{where}[{key!r}] must be strictly increasing, got {scene[key]}")
+    n = scene["n_grains"]
+    span = scene["block"] * scene["interval"]
+    fastest = HertzColumn(scene["alpha"], n, max(eps))
+    allowed = max_stop_depth(fastest, span)
+    if scene["stop_depth"] > allowed:
+        raise ValueError(
+            f"{where}['stop_depth']={scene['stop_depth']} lets the pulse reach the bottom of the "
+            f"column (n_grains={n}) at epsilon={max(eps):g}: stop_depth must be <= {allowed} "
+            f"(or lower block={scene['block']}, interval={scene['interval']})"
+        )
+    wp = scene["work_precision"]
+    if wp["stop_depth"] > scene["stop_depth"]:
+        raise ValueError(
+            f"{where}['work_precision']['stop_depth']={wp['stop_depth']} must be <= "
+            f"{where}['stop_depth']={scene['stop_depth']}"
+        )
+    missing = sorted(set(map(float, wp["epsilon"])) - set(eps))
+    if missing:
+        raise ValueError(f"{where}['work_precision']['epsilon'] has {missing}, not in {where}['epsilon']")
+
+
+def linear_times(scene):
+    """Output times of the linear prediction: every interval until the linear front is
+    halfway between stop_depth and the bottom, so that it covers every nonlinear peak."""
+    depth = 0.5 * (scene["stop_depth"] + scene["n_grains"])
+    return output_times(scene["interval"], depth, scene["alpha"])
 
 
 def output_times(interval, stop_depth, alpha):
@@ -64,16 +103,27 @@ def output_times(interval, stop_depth, alpha):
 
 
 def measure_peaks(
-    column, times, method, *, stop_depth=None, samples=1, rest=1e-8, simulate=None, progress=None, **options
+    column,
+    times,
+    method,
+    *,
+    stop_depth=None,
+    samples=1,
+    block=10,
+    rest=1e-8,
+    simulate=None,
+    progress=None,
+    **options,
 ):
     """Simulate ``column`` from the paper's kick and keep only what the scene measures.
 
-    The run goes from output to output (one call of ``simulate`` per interval, restarted
-    from the last (w, v): exact for the one-step methods), with ``samples`` evenly spaced
-    samples per interval, the last at the output time. At each output the peaks of w and v
-    are taken (:func:`analysis.peak_track`); at each sample the overlap of every contact.
-    The run stops at the first output at which the velocity peak lies deeper than
-    ``stop_depth``. The last 16 grains must still be at rest there (velocity below ``rest``
+    The run goes ``block`` outputs at a time (one call of ``simulate`` each, restarted from
+    the last (w, v): exact for the one-step methods), with ``samples`` evenly spaced samples
+    per output interval, the last at the output time, so that at most ``block * samples``
+    fields are held at once. At each output the peaks of w and v are taken
+    (:func:`analysis.peak_track`); at each sample the overlap of every contact. The run stops
+    at the first output at which the velocity peak lies deeper than ``stop_depth``. At the
+    end of each block the last 16 grains must still be at rest (velocity below ``rest``
     times the largest), or the pulse has reached the wall and a ValueError says so.
 
     Returns (track, min_overlap): the peak table (t, z_w, w_max, z_v, v_max) and the
@@ -81,34 +131,45 @@ def measure_peaks(
     """
     if simulate is None:
         from granular_column.solvers import simulate
-    if int(samples) < 1:
-        raise ValueError(f"samples must be an integer >= 1, got samples={samples!r}")
+    samples, block = int(samples), int(block)
+    if samples < 1 or block < 1:
+        raise ValueError(f"samples and block must be integers >= 1, got samples={samples}, block={block}")
+    times = np.asarray(times, dtype=float)
     n = column.n_grains
     w = np.zeros(n)
     v = np.zeros(n)
     v[0] = 1.0
     min_overlap = overlaps(column.alpha, column.epsilon, w)
-    rows = []
+    tracks = []
     t_now = 0.0
-    for t in np.asarray(times, dtype=float):
-        sub = (t - t_now) * np.arange(1, int(samples) + 1) / int(samples)
-        result = simulate(column, sub, method, w0=w, v0=v, **options)
+    for first in range(0, len(times), block):
+        outputs = times[first : first + block]
+        edges = np.concatenate([[t_now], outputs])
+        fraction = np.arange(1, samples + 1) / samples
+        sub = (edges[:-1, None] + np.diff(edges)[:, None] * fraction).ravel()
+        result = simulate(column, sub - t_now, method, w0=w, v0=v, **options)
         d = overlaps(column.alpha, column.epsilon, result.w)
-        np.minimum(min_overlap, d.min(axis=0), out=min_overlap)
+        at_outputs = slice(samples - 1, None, samples)
+        track = analysis.peak_track(outputs, result.w[at_outputs], result.v[at_outputs])
         w, v = result.w[-1].copy(), result.v[-1].copy()
-        t_now = t
-        peak = analysis.peak_track([t], w[None], v[None]).iloc[0]
-        rows.append(peak.to_dict())
+        t_now = outputs[-1]
         if np.abs(v[-16:]).max() > rest * np.abs(v).max():
             raise ValueError(
-                f"the pulse reached the bottom of the column (n_grains={n}) at t={t:g}; "
-                f"lower stop_depth={stop_depth} or lengthen the column"
+                f"the pulse reached the bottom of the column (n_grains={n}) by t={t_now:g}; "
+                f"lower stop_depth={stop_depth} or block={block}, or lengthen the column"
             )
+        deep = np.flatnonzero(track["z_v"].to_numpy() > stop_depth) if stop_depth is not None else []
+        if len(deep):
+            last = deep[0]
+            track = track.iloc[: last + 1]
+            d = d[: (last + 1) * samples]
+        np.minimum(min_overlap, d.min(axis=0), out=min_overlap)
+        tracks.append(track)
         if progress is not None:
-            progress(t, float(times[-1]))
-        if stop_depth is not None and peak["z_v"] > stop_depth:
+            progress(float(track["t"].iloc[-1]), float(times[-1]))
+        if len(deep):
             break
-    return pd.DataFrame(rows, columns=TRACK_COLUMNS), min_overlap
+    return pd.concat(tracks, ignore_index=True)[TRACK_COLUMNS], min_overlap
 
 
 def linear_at(linear, z, field="v"):
@@ -125,11 +186,19 @@ def linear_at(linear, z, field="v"):
 
 def compare_with_linear(track, linear):
     """The track with the linear peak velocity at the same depth (v_lin), the ratio
-    v_max / v_lin and the relative error |ratio - 1| of the linear model."""
+    v_max / v_lin and the relative error |ratio - 1| of the linear model started from the
+    kick; and ``decay_error``, that of the linear model started from the pulse itself at
+    half the depth: |(v(z)/v(z/2)) / (v_lin(z)/v_lin(z/2)) - 1| (the decay law of Table I).
+    NaN where a track does not cover a depth."""
     out = track.copy()
     out["v_lin"] = linear_at(linear, track["z_v"], "v")
     out["ratio"] = out["v_max"] / out["v_lin"]
     out["error"] = (out["ratio"] - 1).abs()
+    # the linear model started from the pulse itself at half the depth: the decay law
+    half = linear_at(track, 0.5 * track["z_v"], "v")
+    decay_nl = out["v_max"] / half
+    decay_lin = out["v_lin"] / linear_at(linear, 0.5 * track["z_v"], "v")
+    out["decay_error"] = (decay_nl / decay_lin - 1).abs()
     return out
 
 
@@ -162,21 +231,24 @@ def opening_depth(min_overlap):
 
 
 def validity_table(runs, tolerances=(0.01, 0.1)):
-    """One row per epsilon: the depth of validity at each tolerance and the opening depth.
+    """One row per epsilon: where the linear model holds, and how deep contacts open.
 
-    ``runs`` is a list of (epsilon, compared, min_overlap), ``compared`` from
-    :func:`compare_with_linear`. Columns: epsilon, depth_<tol> (the depth below which the
-    linear peak velocity is within tol), deepest (the deepest peak measured), opening_depth,
-    v_max_end and ratio_end (the peak velocity and its ratio to the linear one at the end).
+    ``runs`` is a list of (epsilon, compared, opening_depth), ``compared`` from
+    :func:`compare_with_linear`. Columns: epsilon; depth_<tol>, the depth below which the
+    linear model started from the kick predicts the peak velocity within tol; decay_depth_<tol>,
+    the same for the linear model started from the pulse at half the depth (the decay law);
+    deepest (the deepest peak compared); opening_depth; v_max_end and ratio_end (the peak
+    velocity and its ratio to the linear one at the deepest point).
     """
     rows = []
-    for epsilon, compared, min_overlap in sorted(runs, key=lambda r: r[0]):
+    for epsilon, compared, opening in sorted(runs, key=lambda r: r[0]):
         row = {"epsilon": float(epsilon)}
         for tol in tolerances:
             row[f"depth_{tol:g}"] = validity_depth(compared["z_v"], compared["error"], tol)
-        row["deepest"] = float(compared["z_v"].max())
-        row["opening_depth"] = opening_depth(min_overlap)
+            row[f"decay_depth_{tol:g}"] = validity_depth(compared["z_v"], compared["decay_error"], tol)
         last = compared.dropna(subset=["ratio"]).iloc[-1]
+        row["deepest"] = float(last["z_v"])
+        row["opening_depth"] = int(opening)
         row["v_max_end"] = float(last["v_max"])
         row["ratio_end"] = float(last["ratio"])
         rows.append(row)
@@ -213,38 +285,91 @@ def crossover_exponent(alpha):
     return 2 * float(alpha) / (float(alpha) + 1)
 
 
-def fit_crossover(table, tol=0.1, deepest_fraction=0.9, min_depth=20.0):
-    """Fit n*(epsilon) = c epsilon^p to the depths of validity at ``tol``, over the epsilons
-    whose depth lies inside the measured range (above ``min_depth`` and below
-    ``deepest_fraction`` of the deepest peak). Returns (p, c, stderr, used epsilons)."""
-    depth = table[f"depth_{tol:g}"].to_numpy(dtype=float)
+def fit_crossover(table, column, deepest_fraction=0.9, min_depth=100.0):
+    """Fit n*(epsilon) = c epsilon^p to the depths in ``column`` of a :func:`validity_table`,
+    over the epsilons whose depth lies inside the measured range (above ``min_depth`` and
+    below ``deepest_fraction`` of the deepest peak). Returns (p, c, stderr, used epsilons)."""
+    depth = table[column].to_numpy(dtype=float)
     inside = (depth > min_depth) & (depth < deepest_fraction * table["deepest"].to_numpy())
     eps = table["epsilon"].to_numpy()[inside]
     p, c, stderr = fit_power_law(eps, depth[inside])
     return p, c, stderr, eps
 
 
+def crossover_fits(table, tolerances, alpha):
+    """The fitted exponent of n*(epsilon) for each criterion (kick, decay) and tolerance,
+    beside the estimate 2 alpha/(alpha+1); a criterion with fewer than 2 usable epsilons
+    gets NaN."""
+    rows = []
+    for criterion, prefix in (("kick", "depth"), ("decay", "decay_depth")):
+        for tol in tolerances:
+            try:
+                p, c, stderr, eps = fit_crossover(table, f"{prefix}_{tol:g}")
+            except ValueError:
+                p, c, stderr, eps = np.nan, np.nan, np.nan, np.array([])
+            rows.append(
+                {
+                    "criterion": criterion,
+                    "tolerance": tol,
+                    "exponent": p,
+                    "stderr": stderr,
+                    "prefactor": c,
+                    "estimate": crossover_exponent(alpha),
+                    "n_epsilon": len(eps),
+                    "epsilon_min": eps.min() if len(eps) else np.nan,
+                    "epsilon_max": eps.max() if len(eps) else np.nan,
+                }
+            )
+    return pd.DataFrame(rows)
+
+
 def speed_table(table, velocity_unit, speeds, tolerances=(0.01, 0.1)):
     """For impact speeds ``speeds`` (m/s) on beads of ``velocity_unit`` (Delta_1/T, m/s):
-    epsilon = speed / velocity_unit and the depth below which the linear model holds at
-    each tolerance, interpolated in (ln epsilon, ln depth) between the simulated epsilons.
-    A speed outside the simulated range, or a depth beyond the deepest measured, is NaN."""
+    epsilon = speed / velocity_unit and, for each criterion and tolerance of
+    :func:`validity_table`, the depth below which the linear model holds, interpolated in
+    (ln epsilon, ln depth) between the simulated epsilons (a depth of 0, valid everywhere,
+    counts as 1 grain). NaN outside the simulated epsilons, inf where the deeper neighbour
+    never turned linear within the column."""
     eps_grid = table["epsilon"].to_numpy(dtype=float)
     rows = []
     for speed in speeds:
         epsilon = float(speed) / velocity_unit
         row = {"speed_m_s": float(speed), "epsilon": epsilon}
-        for tol in tolerances:
-            depth = table[f"depth_{tol:g}"].to_numpy(dtype=float)
-            ok = np.isfinite(depth) & (depth > 0)
-            if eps_grid[0] <= epsilon <= eps_grid[-1] and ok.sum() >= 2:
-                value = np.exp(np.interp(np.log(epsilon), np.log(eps_grid[ok]), np.log(depth[ok])))
-                bracket = np.searchsorted(eps_grid, epsilon)
-                lo, hi = max(bracket - 1, 0), min(bracket, len(eps_grid) - 1)
-                if not (np.isfinite(depth[lo]) and np.isfinite(depth[hi])):
+        inside = eps_grid[0] <= epsilon <= eps_grid[-1]
+        for prefix in ("depth", "decay_depth"):
+            for tol in tolerances:
+                depth = np.maximum(table[f"{prefix}_{tol:g}"].to_numpy(dtype=float), 1.0)
+                if not inside:
                     value = np.nan
-            else:
-                value = np.nan
-            row[f"depth_{tol:g}"] = value
+                else:
+                    i = min(max(int(np.searchsorted(eps_grid, epsilon)), 1), len(eps_grid) - 1)
+                    pair = depth[i - 1 : i + 1]
+                    if not np.all(np.isfinite(pair)):
+                        value = np.inf
+                    else:
+                        x = (np.log(epsilon) - np.log(eps_grid[i - 1])) / np.log(eps_grid[i] / eps_grid[i - 1])
+                        value = float(np.exp((1 - x) * np.log(pair[0]) + x * np.log(pair[1])))
+                row[f"{prefix}_{tol:g}"] = value
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+# force evaluations per step of each method (dop853: 12 per accepted step, roughly)
+_FORCE_EVALUATIONS = {"verlet": 1, "rkn4": 6, "rk4": 4, "gear5": 1, "dop853": 12}
+
+
+def scene_resources(n_grains, t_end, dt, method, samples=1, block=1, ns_per_grain_force=10.0):
+    """(mem_mb, runtime_min) of one nonlinear run, for the rule's ``resources``.
+
+    Work model: the active window grows with the front, so on average about half the
+    column is computed; every step costs the method's force evaluations at
+    ``ns_per_grain_force`` (measured: 1-3 ns on one core for the numba kernels at alpha =
+    3/2, taken 10 for a loaded machine) plus a fixed 30 s for start-up and JIT. Memory: the
+    fields of one block of samples (w, v and the overlaps) and 300 MB for the interpreter.
+    """
+    steps = t_end / dt
+    seconds = 30.0 + 0.5 * n_grains * steps * _FORCE_EVALUATIONS.get(method, 12) * ns_per_grain_force * 1e-9
+    if method == "dop853":
+        seconds += 50e-6 * 12 * steps  # scipy's Python overhead per evaluation
+    mem_mb = 300 + 3 * 8 * 2 * n_grains * samples * block / 1e6
+    return int(np.ceil(mem_mb)), max(1, int(np.ceil(seconds / 60)))

@@ -37,6 +37,18 @@ definitions:
       linked:
         type: object
         additionalProperties: {type: number}
+  sweep:
+    type: object
+    additionalProperties: false
+    properties:
+      repeats: {type: integer, minimum: 1}
+      single_run_above_s: {type: number, minimum: 0}
+      probe: {type: number, minimum: 0, description: "0: no run above the bound"}
+      start: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      ratio: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      target_error: {type: number, exclusiveMinimum: 0}
+      max_run_s: {type: number, exclusiveMinimum: 0}
+      sweep_budget_s: {type: number, exclusiveMinimum: 0}
   positive_numbers:
     type: array
     minItems: 1
@@ -87,6 +99,72 @@ properties:
         minItems: 2
         maxItems: 2
         items: {type: number}
+  nonlinear:
+    type: object
+    additionalProperties: false
+    description: the nonlinear Hertz column under gravity against its linearization (issue 10)
+    required: [alpha, n_grains, epsilon, interval, stop_depth, samples, block, method, dt_fraction,
+      linear, tolerances, beads, speeds, work_precision]
+    properties:
+      alpha: {$ref: "#/definitions/alpha"}
+      n_grains: {$ref: "#/definitions/n_grains"}
+      epsilon:
+        type: array
+        minItems: 2
+        uniqueItems: true
+        items: {type: number, minimum: 1.0e-4, maximum: 1.0e+5}
+        description: kick strengths V T / Delta_1, increasing; 1e-4 to 1e5 (labels without exponents)
+      interval: {type: number, exclusiveMinimum: 0}
+      stop_depth: {type: number, exclusiveMinimum: 0}
+      samples: {type: integer, minimum: 1, maximum: 1000}
+      block: {type: integer, minimum: 1, maximum: 1000}
+      method: {type: string, enum: [verlet, rkn4, rk4, gear5, dop853]}
+      options: {$ref: "#/definitions/options"}
+      dt_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      linear:
+        type: object
+        additionalProperties: false
+        required: [method]
+        properties:
+          method: {type: string, enum: [chebyshev, modal]}
+          options: {$ref: "#/definitions/options"}
+      tolerances:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      beads:
+        type: object
+        additionalProperties: false
+        required: [diameter, density, youngs_modulus, poisson_ratio, g]
+        properties:
+          diameter: {type: number, exclusiveMinimum: 0}
+          density: {type: number, exclusiveMinimum: 0}
+          youngs_modulus: {type: number, exclusiveMinimum: 0}
+          poisson_ratio: {type: number, exclusiveMinimum: -1, exclusiveMaximum: 0.5}
+          g: {type: number, exclusiveMinimum: 0}
+      speeds:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0}
+      work_precision:
+        type: object
+        additionalProperties: false
+        required: [epsilon, stop_depth, reference_fraction, sweep, methods]
+        properties:
+          epsilon:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: number, minimum: 1.0e-4, maximum: 1.0e+5}
+          stop_depth: {type: number, exclusiveMinimum: 0}
+          reference_fraction: {type: number, exclusiveMinimum: 0, maximum: 0.1}
+          sweep: {$ref: "#/definitions/sweep"}
+          methods:
+            type: array
+            minItems: 1
+            items: {$ref: "#/definitions/study_method"}
   table:
     type: object
     additionalProperties: false

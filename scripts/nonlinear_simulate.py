@@ -1,0 +1,75 @@
+"""Rule nonlinear_simulate: the peak track of the Hertz column at one epsilon, measured while
+simulating, and the deepest contact that opened."""
+
+import time
+
+import pandas as pd
+
+from granular_column import nonlinear, stable_dt
+from granular_column.hertz import HertzColumn
+from granular_column.io import logger_to, write_csv
+
+log = logger_to(snakemake.log[0])
+p = snakemake.params
+column = HertzColumn(p.alpha, p.n_grains, p.epsilon)
+dt = p.dt_fraction * stable_dt(column, p.method, **p.options)
+times = nonlinear.output_times(p.interval, p.stop_depth, p.alpha)
+log.info(
+    "alpha=%g n_grains=%d epsilon=%g method=%s dt=%.5g (%.2f x stable_dt), up to %d outputs to t=%g",
+    p.alpha,
+    p.n_grains,
+    p.epsilon,
+    p.method,
+    dt,
+    p.dt_fraction,
+    len(times),
+    times[-1],
+)
+last = [0.0]
+
+
+def progress(t, t_end):
+    now = time.monotonic()
+    if now - last[0] >= 2.0:
+        last[0] = now
+        log.info("progress: t=%g of at most %g", t, t_end)
+
+
+start = time.perf_counter()
+track, min_overlap = nonlinear.measure_peaks(
+    column,
+    times,
+    p.method,
+    stop_depth=p.stop_depth,
+    samples=p.samples,
+    block=p.block,
+    progress=progress,
+    dt=dt,
+    **p.options,
+)
+wall = time.perf_counter() - start
+opening = nonlinear.opening_depth(min_overlap)
+log.info(
+    "done in %.2f s: %d peaks to t=%g, deepest z_v=%.1f; deepest opening contact %d, min overlap of the top contact %.4g",
+    wall,
+    len(track),
+    track["t"].iloc[-1],
+    track["z_v"].max(),
+    opening,
+    min_overlap[0],
+)
+write_csv(track, snakemake.output.peaks)
+summary = pd.DataFrame(
+    [
+        {
+            "epsilon": p.epsilon,
+            "method": p.method,
+            "dt": dt,
+            "t_end": track["t"].iloc[-1],
+            "opening_depth": opening,
+            "opened_contacts": int((min_overlap <= 0).sum()),
+            "min_overlap_top": min_overlap[0],
+        }
+    ]
+)
+write_csv(summary, snakemake.output.summary)

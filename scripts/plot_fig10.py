@@ -1,0 +1,16 @@
+"""Rule plot_fig10: the validity map, with the impact speed for the config's beads."""
+
+import pandas as pd
+
+from granular_column import nonlinear_plots, plotting
+from granular_column.beads import bead_units
+from granular_column.io import logger_to
+
+log = logger_to(snakemake.log[0])
+p = snakemake.params
+units = bead_units(**p.beads)
+log.info("velocity unit %.4g m/s (Delta_1 = %.3g m, T = %.3g s)", units.velocity, units.overlap, units.time)
+fig = nonlinear_plots.validity_map(
+    pd.read_csv(snakemake.input.compared), pd.read_csv(snakemake.input.validity), p.tolerances, units.velocity
+)
+plotting.save(fig, snakemake.output.png)

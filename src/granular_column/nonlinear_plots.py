@@ -1,0 +1,139 @@
+"""Figures of the nonlinear scene: Fig 9 (peak velocity against depth, the collapse on
+n/n*), Fig 10 (the validity map) and the work-precision chart on the Hertz column.
+
+(To move to ``granular_column/plotting/nonlinear.py`` once the plotting package is on main.)
+"""
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.colors import LogNorm
+from matplotlib.lines import Line2D
+
+from granular_column import nonlinear, theory
+from granular_column.plotting import COLORS, figure
+
+
+def _colors(epsilons):
+    cmap = plt.get_cmap("viridis")
+    norm = LogNorm(min(epsilons), max(epsilons))
+    return {e: cmap(0.9 * norm(e)) for e in epsilons}, cmap, norm
+
+
+def peak_velocity(compared, linear, crossover, alpha):
+    """Fig 9. Left: v_max (units of V) against depth for every epsilon, the linear
+    prediction and z^(-beta2). Right: v_max / v_max(n*) against z / n*, n* = c eps^p from
+    the fit of the decay-law depth at 10 %, for the epsilons with n* >= 10 grains."""
+    epsilons = sorted(compared["epsilon"].unique())
+    colors, cmap, norm = _colors(epsilons)
+    fig, (left, right) = figure(ncols=2, figsize=(9.0, 4.0))
+    for e in epsilons:
+        d = compared[compared["epsilon"] == e]
+        left.plot(d["z_v"], d["v_max"], color=colors[e], lw=1.0)
+    left.plot(linear["z_v"], linear["v_max"], color="k", lw=1.6, ls="--", label="linear model (every ε)")
+    beta2 = float(theory.beta2(alpha))
+    z = np.geomspace(100, linear["z_v"].max(), 20)
+    left.plot(z, 1.3 * z**-beta2, color=COLORS[1], lw=1.0, ls=":", label=rf"$z^{{-\beta_2}}$, $\beta_2$ = {beta2:.3f}")
+    left.set(xscale="log", yscale="log", xlabel="depth of the velocity peak z", ylabel=r"peak velocity $v_{max}$ / V")
+    left.legend(loc="lower left")
+    fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap=cmap), ax=left, label=r"$\varepsilon = VT/\Delta_1$")
+    fit = crossover[(crossover["criterion"] == "decay") & (crossover["tolerance"] == 0.1)].iloc[0]
+    p, c = float(fit["exponent"]), float(fit["prefactor"])
+    shown = 0
+    if np.isfinite(p):
+        for e in epsilons:
+            n_star = c * e**p
+            d = compared[compared["epsilon"] == e]
+            if n_star < 10 or n_star > 0.5 * d["z_v"].max():
+                continue
+            v_star = nonlinear.linear_at(d, [n_star], "v")[0]
+            right.plot(d["z_v"] / n_star, d["v_max"] / v_star, color=colors[e], lw=1.0, label=f"ε = {e:g}")
+            shown += 1
+        x = np.geomspace(1, 100, 10)
+        right.plot(x, x**-beta2, color=COLORS[1], ls=":", lw=1.2, label=r"$x^{-\beta_2}$")
+        right.set_title(
+            rf"$n^* = {c:.3g}\,\varepsilon^{{{p:.2f}}}$ (fit; estimate $\varepsilon^{{{nonlinear.crossover_exponent(alpha):.1f}}}$)",
+            fontsize=9,
+        )
+    right.set(xscale="log", yscale="log", xlabel=r"$z / n^*(\varepsilon)$", ylabel=r"$v_{max} / v_{max}(n^*)$")
+    if shown:
+        right.legend(loc="lower left", fontsize=7)
+    else:
+        right.text(0.5, 0.5, "no epsilon with n* inside the column", transform=right.transAxes, ha="center")
+    return fig
+
+
+def validity_map(compared, validity, tolerances, velocity_unit):
+    """Fig 10. epsilon against depth: the error of the linear model started from the kick
+    (shades, contours at ``tolerances``), the depth below which the linear decay law holds
+    (dashed, per tolerance), the contacts that open (hatched). Right axis: the impact speed
+    V = epsilon * velocity_unit of the beads."""
+    epsilons = np.array(sorted(compared["epsilon"].unique()))
+    z_lo = max(10.0, compared.groupby("epsilon")["z_v"].min().max())
+    z_hi = float(validity["deepest"].min())
+    z = np.geomspace(z_lo, z_hi, 200)
+    error = np.empty((len(epsilons), len(z)))
+    for i, e in enumerate(epsilons):
+        d = compared[(compared["epsilon"] == e)].dropna(subset=["error"]).sort_values("z_v")
+        error[i] = np.exp(np.interp(np.log(z), np.log(d["z_v"]), np.log(np.maximum(d["error"], 1e-12))))
+    fig, ax = figure(figsize=(7.0, 4.6))
+    levels = [1e-12, *tolerances, 1e6]
+    shades = ["#d5f5e3", "#fcf3cf", "#f5b7b1"][: len(levels) - 1]
+    ax.contourf(z, epsilons, error, levels=levels, colors=shades)
+    lines = ax.contour(z, epsilons, error, levels=list(tolerances), colors="k", linewidths=1.2)
+    ax.clabel(lines, fmt={t: f"{100 * t:g} %" for t in tolerances}, fontsize=7)
+    styles = ["--", "-."]
+    for tol, ls in zip(tolerances, styles, strict=False):
+        depth = validity[f"decay_depth_{tol:g}"].to_numpy(dtype=float)
+        ok = np.isfinite(depth) & (depth >= z_lo)
+        ax.plot(depth[ok], validity["epsilon"].to_numpy()[ok], ls, color=COLORS[0], marker="o", ms=3, lw=1.2)
+    opening = validity["opening_depth"].to_numpy(dtype=float)
+    if np.any(opening > 0):
+        ax.fill_betweenx(
+            validity["epsilon"], 1.0, np.maximum(opening, 1.0), facecolor="none", hatch="////", edgecolor=COLORS[1], lw=0.5
+        )
+    ax.set(xscale="log", yscale="log", xlim=(1.0, z_hi), ylim=(epsilons[0], epsilons[-1]))
+    ax.set_xlabel("depth n (grains from the top)")
+    ax.set_ylabel(r"$\varepsilon = VT/\Delta_1$")
+    speed = ax.secondary_yaxis("right", functions=(lambda e: e * velocity_unit, lambda v: v / velocity_unit))
+    speed.set_ylabel("impact speed [m/s], 10 mm steel beads")
+    handles = [
+        plt.Rectangle((0, 0), 1, 1, color=s) for s in shades
+    ] + [Line2D([], [], color=COLORS[0], ls=ls, marker="o", ms=3) for ls in styles[: len(tolerances)]]
+    handles.append(plt.Rectangle((0, 0), 1, 1, fc="none", hatch="////", ec=COLORS[1]))
+    labels = [f"from the kick: error < {100 * tolerances[0]:g} %"]
+    labels += [f"{100 * a:g}-{100 * b:g} %" for a, b in zip(tolerances[:-1], tolerances[1:], strict=True)]
+    labels += [f"> {100 * tolerances[-1]:g} %"]
+    labels += [f"decay law within {100 * t:g} % below this depth" for t in tolerances]
+    labels.append("contacts open")
+    ax.legend(handles, labels, loc="upper right", fontsize=7, framealpha=0.9, frameon=True)
+    return fig
+
+
+def work_precision(table, target=1e-3):
+    """Peak-velocity error (left) and field error (right) against wall time on the nonlinear
+    task, one row per epsilon, with each Pareto front; the dashed line: the accuracy the
+    1 % contour of Fig 10 needs (``target``)."""
+    epsilons = sorted(table["epsilon"].unique())
+    methods = list(dict.fromkeys(table["method"]))
+    fig, axes = figure(nrows=len(epsilons), ncols=2, figsize=(7.6, 2.8 * len(epsilons) + 0.8), squeeze=False)
+    for row, e in zip(axes, epsilons, strict=True):
+        sub = table[(table["epsilon"] == e) & (table["status"] == "ok")]
+        for ax, (error, flag, label) in zip(
+            row,
+            [("peak_err", "pareto_peak", "peak velocity error"), ("field_err", "pareto_field", "field error")],
+            strict=True,
+        ):
+            front = sub[sub[flag].astype(bool)].sort_values("wall_s")
+            ax.step(front["wall_s"], front[error], where="post", color="#aab7b8", lw=5, alpha=0.5)
+            for i, m in enumerate(methods):
+                d = sub[sub["method"] == m]
+                ax.plot(d["wall_s"], d[error], marker="osD^vX"[i % 6], color=COLORS[i % len(COLORS)], ms=4.5, label=m)
+            if error == "peak_err":
+                ax.axhline(target, color=COLORS[1], ls="--", lw=1.0)
+            ax.set(xscale="log", yscale="log", ylabel=label)
+            ax.set_title(f"ε = {e:g}, N = {int(sub['n_grains'].iloc[0])}", fontsize=9)
+            ax.grid(True, color="#eaeded", lw=0.6)
+    for ax in axes[-1]:
+        ax.set_xlabel("wall time [s]")
+    axes[0][0].legend(fontsize=7)
+    return fig

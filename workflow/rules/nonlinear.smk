@@ -1,0 +1,197 @@
+from granular_column import nonlinear
+
+NONLINEAR = config["nonlinear"]
+NL_WP = NONLINEAR["work_precision"]
+nonlinear.check_scene(NONLINEAR)
+EPSILONS = [nonlinear.epsilon_label(e) for e in NONLINEAR["epsilon"]]
+NL_EPSILON = dict(zip(EPSILONS, NONLINEAR["epsilon"]))
+
+
+wildcard_constraints:
+    epsilon=r"[0-9]+(\.[0-9]+)?",
+
+
+def nl_resources(wildcards, attempt):
+    """mem_mb and runtime (min) of one nonlinear run, from the library's work model."""
+    from granular_column import stable_dt
+    from granular_column.hertz import HertzColumn
+
+    column = HertzColumn(
+        NONLINEAR["alpha"], NONLINEAR["n_grains"], NL_EPSILON[wildcards.epsilon]
+    )
+    dt = NONLINEAR["dt_fraction"] * stable_dt(column, NONLINEAR["method"])
+    t_end = nonlinear.output_times(
+        NONLINEAR["interval"], NONLINEAR["stop_depth"], NONLINEAR["alpha"]
+    )[-1]
+    return nonlinear.scene_resources(
+        NONLINEAR["n_grains"],
+        t_end,
+        dt,
+        NONLINEAR["method"],
+        NONLINEAR["samples"],
+        NONLINEAR["block"],
+    )
+
+
+rule nonlinear_simulate:
+    """The peak track of the Hertz column at one epsilon, and the deepest opening contact."""
+    output:
+        peaks=f"{RESULTS}/nonlinear/peaks/eps_{{epsilon}}.csv",
+        summary=f"{RESULTS}/nonlinear/runs/eps_{{epsilon}}.csv",
+    log:
+        f"{RESULTS}/logs/nonlinear_simulate/eps_{{epsilon}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/nonlinear_simulate/eps_{{epsilon}}.tsv"
+    resources:
+        mem_mb=lambda w, attempt: nl_resources(w, attempt)[0],
+        runtime=lambda w, attempt: nl_resources(w, attempt)[1],
+    params:
+        code=library_code("nonlinear_simulate"),
+        epsilon=lambda w: float(NL_EPSILON[w.epsilon]),
+        alpha=NONLINEAR["alpha"],
+        n_grains=NONLINEAR["n_grains"],
+        interval=NONLINEAR["interval"],
+        stop_depth=NONLINEAR["stop_depth"],
+        samples=NONLINEAR["samples"],
+        block=NONLINEAR["block"],
+        method=NONLINEAR["method"],
+        options=NONLINEAR.get("options", {}),
+        dt_fraction=NONLINEAR["dt_fraction"],
+    script:
+        "../../scripts/nonlinear_simulate.py"
+
+
+rule nonlinear_linear:
+    """The linear prediction: the exact linear run of the same column, its peak track."""
+    output:
+        f"{RESULTS}/nonlinear/linear_peaks.csv",
+    log:
+        f"{RESULTS}/logs/nonlinear_linear.log",
+    resources:
+        mem_mb=lambda w: 300
+        + 16 * NONLINEAR["n_grains"] * len(nonlinear.linear_times(NONLINEAR)) // 10**6,
+        runtime=1,
+    params:
+        code=library_code("nonlinear_linear"),
+        scene={
+            k: NONLINEAR[k] for k in ("alpha", "n_grains", "interval", "stop_depth")
+        },
+        method=NONLINEAR["linear"]["method"],
+        options=NONLINEAR["linear"].get("options", {}),
+    script:
+        "../../scripts/nonlinear_linear.py"
+
+
+rule nonlinear_validity:
+    """Every epsilon against the linear prediction: validity depths, n*(epsilon), beads."""
+    input:
+        linear=f"{RESULTS}/nonlinear/linear_peaks.csv",
+        peaks=expand(f"{RESULTS}/nonlinear/peaks/eps_{{e}}.csv", e=EPSILONS),
+        summaries=expand(f"{RESULTS}/nonlinear/runs/eps_{{e}}.csv", e=EPSILONS),
+    output:
+        compared=f"{RESULTS}/nonlinear/compared.csv",
+        validity=f"{RESULTS}/nonlinear/validity.csv",
+        crossover=f"{RESULTS}/nonlinear/crossover.csv",
+        speeds=f"{RESULTS}/nonlinear/impact_speeds.csv",
+    log:
+        f"{RESULTS}/logs/nonlinear_validity.log",
+    resources:
+        mem_mb=500,
+        runtime=1,
+    params:
+        code=library_code("nonlinear_validity"),
+        epsilon=[float(e) for e in NONLINEAR["epsilon"]],
+        alpha=NONLINEAR["alpha"],
+        tolerances=NONLINEAR["tolerances"],
+        beads=NONLINEAR["beads"],
+        speeds=NONLINEAR["speeds"],
+    script:
+        "../../scripts/nonlinear_validity.py"
+
+
+rule plot_fig9:
+    """The peak velocity against depth for every epsilon, and the collapse on n/n*."""
+    input:
+        compared=f"{RESULTS}/nonlinear/compared.csv",
+        linear=f"{RESULTS}/nonlinear/linear_peaks.csv",
+        crossover=f"{RESULTS}/nonlinear/crossover.csv",
+        validity=f"{RESULTS}/nonlinear/validity.csv",
+    output:
+        **figure(9),
+    log:
+        f"{RESULTS}/logs/plot/fig9.log",
+    resources:
+        mem_mb=500,
+        runtime=1,
+    params:
+        code=library_code("plot_fig9"),
+        alpha=NONLINEAR["alpha"],
+    script:
+        "../../scripts/plot_fig9.py"
+
+
+rule plot_fig10:
+    """The validity map: epsilon against depth, with the impact speed for steel beads."""
+    input:
+        compared=f"{RESULTS}/nonlinear/compared.csv",
+        validity=f"{RESULTS}/nonlinear/validity.csv",
+    output:
+        **figure(10),
+    log:
+        f"{RESULTS}/logs/plot/fig10.log",
+    resources:
+        mem_mb=500,
+        runtime=1,
+    params:
+        code=library_code("plot_fig10"),
+        tolerances=NONLINEAR["tolerances"],
+        beads=NONLINEAR["beads"],
+    script:
+        "../../scripts/plot_fig10.py"
+
+
+rule nonlinear_work_precision:
+    """Every method swept over its step on the nonlinear task at one epsilon, timed."""
+    output:
+        temp(f"{RESULTS}/nonlinear/work_precision/eps_{{epsilon}}.csv"),
+    log:
+        f"{RESULTS}/logs/nonlinear_work_precision/eps_{{epsilon}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/nonlinear_work_precision/eps_{{epsilon}}.tsv"
+    threads: workflow.cores  # alone on the machine, so that the wall times mean something
+    resources:
+        mem_mb=2000,
+        runtime=5,
+    params:
+        code=library_code("nonlinear_work_precision"),
+        epsilon=lambda w: float(NL_EPSILON[w.epsilon]),
+        scene={k: NONLINEAR[k] for k in ("alpha", "n_grains", "interval")},
+        study=NL_WP,
+    script:
+        "../../scripts/nonlinear_work_precision.py"
+
+
+rule plot_work_precision_nonlinear:
+    """Error against wall time on the nonlinear task, with the Pareto front."""
+    input:
+        expand(
+            f"{RESULTS}/nonlinear/work_precision/eps_{{e}}.csv",
+            e=[nonlinear.epsilon_label(e) for e in NL_WP["epsilon"]],
+        ),
+    output:
+        table=f"{RESULTS}/nonlinear/work_precision.csv",
+        png=report(
+            f"{RESULTS}/figures/work_precision_nonlinear.png",
+            caption="../report/work_precision_nonlinear.rst",
+            category="Studies",
+        ),
+        pdf=f"{RESULTS}/figures/work_precision_nonlinear.pdf",
+    log:
+        f"{RESULTS}/logs/plot/work_precision_nonlinear.log",
+    resources:
+        mem_mb=500,
+        runtime=1,
+    params:
+        code=library_code("plot_work_precision_nonlinear"),
+    script:
+        "../../scripts/plot_work_precision_nonlinear.py"
