@@ -96,12 +96,6 @@ class HertzColumn:
             return np.zeros(self.n_grains)
         return np.arange(1, self.n_grains + 1, dtype=float) ** (1 / self.alpha)
 
-    @cached_property
-    def static_force(self) -> np.ndarray:
-        """s_n^alpha, evaluated as the kernels do (s sqrt(s) at alpha = 3/2)."""
-        s = self.static_overlap
-        return s * np.sqrt(s) if self.three_halves else s**self.alpha
-
     def initial_state(self) -> tuple[np.ndarray, np.ndarray]:
         """The kick: every grain at rest in its static place, except w_1' = 1."""
         w = np.zeros(self.n_grains)
@@ -148,19 +142,28 @@ class HertzColumn:
         d > s_n of B(d, s_n) = alpha epsilon^2 energy (bisection, to 1e-12 relative)."""
         if not (np.isfinite(energy) and energy >= 0):
             raise ValueError(f"energy must be a finite number >= 0, got energy={energy!r}")
+        cache = self.__dict__.setdefault("_overlap_cache", {})
+        if energy not in cache:
+            cache[float(energy)] = self._max_overlap(energy)
+        return cache[float(energy)]
+
+    def _max_overlap(self, energy):
         s = self.static_overlap
         target = self.alpha * self.epsilon**2 * energy
-        lo = np.zeros_like(s)
-        hi = np.maximum(s, 1.0)
-        while np.any(bregman(hi, s, self.alpha) < target):
-            hi = np.where(bregman(hi, s, self.alpha) < target, 2 * hi, hi)
-        for _ in range(200):
-            mid = 0.5 * (lo + hi)
-            below = bregman(mid, s, self.alpha) < target
-            lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
-            if np.all(hi - lo <= 1e-12 * hi):
+        if target == 0:
+            return s.copy()
+        x = np.maximum(s, 1.0)
+        while np.any(bregman(x, s, self.alpha) < target):  # an upper bracket
+            x = np.where(bregman(x, s, self.alpha) < target, 2 * x, x)
+        # Newton from above: B(x) is increasing and convex in x > 0, B'(x) = (s+x)^alpha - s^alpha,
+        # so the iterates fall monotonically onto the root
+        for _ in range(100):
+            slope = (s + x) ** self.alpha - s**self.alpha
+            step = (bregman(x, s, self.alpha) - target) / slope
+            x = x - step
+            if np.all(np.abs(step) <= 1e-13 * x):
                 break
-        return s + hi
+        return s + x
 
     def omega_bound(self, energy: float = 0.5) -> float:
         """Upper bound 2 sqrt(max_n d_max(n)^(alpha-1)) on the linearised frequencies of every

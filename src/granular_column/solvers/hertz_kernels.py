@@ -8,14 +8,18 @@ overlap ``s[i]`` and static force ``sp[i]`` = s^alpha; it moves by x_i = eps (w_
     G_i = [s_i + x_i]_+^alpha - s_i^alpha,      a_i = c (G_{i-1} - G_i),   G_{-1} = 0,
 
 with c = 1 / (alpha eps). The gravity term and the static forces cancel exactly
-(s_{i-1}^alpha - s_i^alpha + 1 = 0), so a grain at rest feels exactly zero force (the active
-window relies on that) and a small perturbation is not lost in the cancellation of O(n)
-forces. At alpha = 3/2 (``three_halves``) G has no pow and no cancellation:
+(s_{i-1}^alpha - s_i^alpha + 1 = 0), so nothing of size n enters the sum: a small
+perturbation is not lost in the cancellation of O(n) forces. ``sp`` comes from
+:func:`static_force`, which evaluates s^alpha exactly as the sweeps do, so a grain at rest
+feels exactly zero force (the active window relies on that).
 
-    G = x (d^2 + d s + s^2) / (d sqrt(d) + s sqrt(s)),   d = s + x > 0,
-
-and G = -s^alpha when the contact is open (d <= 0). No fastmath: results are reproducible
-bit for bit.
+At alpha = 3/2 (``three_halves``) d^alpha is d sqrt(d): no pow, and the loops vectorise
+(AVX2 sqrt). G = d sqrt(d) - s sqrt(s) loses digits like s / x for x << s (1e-11 relative at
+x = 1e-4, s = 10: far below what the tests resolve). The cancellation-free quotient
+x (d^2 + d s + s^2) / (d sqrt(d) + s sqrt(s)) was measured 4x slower (its division and the
+branch for open contacts kept the loop scalar). Other alpha use pow (scalar, ~20x slower).
+Each law has its own loop: a loop-invariant branch inside one loop stops vectorisation.
+No fastmath: results are reproducible bit for bit.
 """
 
 import numpy as np
@@ -24,15 +28,14 @@ from numba import njit
 from granular_column.solvers.kernels import DEPTH, _gear_grain, _pascal, flush
 
 
-@njit(cache=True, inline="always")
-def contact(x, s, sp, alpha, three_halves):
-    """G = [s + x]_+^alpha - s^alpha (see the module docstring)."""
-    d = s + x
-    if d <= 0.0:
-        return -sp
-    if three_halves:
-        return x * (d * d + d * s + s * s) / (d * np.sqrt(d) + sp)
-    return d**alpha - sp
+@njit(cache=True)
+def static_force(s, alpha, three_halves):
+    """s^alpha, evaluated exactly as the sweeps evaluate a closed contact (so that
+    G = 0 exactly at rest)."""
+    out = np.empty_like(s)
+    for i in range(s.shape[0]):
+        out[i] = s[i] * np.sqrt(s[i]) if three_halves else s[i] ** alpha
+    return out
 
 
 @njit(cache=True)
@@ -41,11 +44,20 @@ def force(w, s, sp, eps, alpha, three_halves, out):
     n = w.shape[0] - 1
     c = 1.0 / (alpha * eps)
     g_above = 0.0
-    for i in range(n):
-        g = contact(eps * (w[i] - w[i + 1]), s[i], sp[i], alpha, three_halves)
-        out[i] = c * (g_above - g)
-        g_above = g
-    out[n] = c * (g_above - contact(eps * w[n], s[n], sp[n], alpha, three_halves))
+    if three_halves:  # one loop per law: a loop-invariant branch inside would stop vectorisation
+        for i in range(n):
+            d = max(s[i] + eps * (w[i] - w[i + 1]), 0.0)
+            g = d * np.sqrt(d) - sp[i]
+            out[i] = c * (g_above - g)
+            g_above = g
+    else:
+        for i in range(n):
+            g = max(s[i] + eps * (w[i] - w[i + 1]), 0.0) ** alpha - sp[i]
+            out[i] = c * (g_above - g)
+            g_above = g
+    d = max(s[n] + eps * w[n], 0.0)
+    g = (d * np.sqrt(d) if three_halves else d**alpha) - sp[n]
+    out[n] = c * (g_above - g)
 
 
 @njit(cache=True)
@@ -55,12 +67,22 @@ def _sweep(w, v, s, sp, eps, alpha, three_halves, kick, drift):
     n = w.shape[0] - 1
     ck = kick / (alpha * eps)
     g_above = 0.0
-    for i in range(n):
-        g = contact(eps * (w[i] - w[i + 1]), s[i], sp[i], alpha, three_halves)
-        v[i] += ck * (g_above - g)
-        w[i] += drift * v[i]
-        g_above = g
-    v[n] += ck * (g_above - contact(eps * w[n], s[n], sp[n], alpha, three_halves))
+    if three_halves:
+        for i in range(n):
+            d = max(s[i] + eps * (w[i] - w[i + 1]), 0.0)
+            g = d * np.sqrt(d) - sp[i]
+            v[i] += ck * (g_above - g)
+            w[i] += drift * v[i]
+            g_above = g
+    else:
+        for i in range(n):
+            g = max(s[i] + eps * (w[i] - w[i + 1]), 0.0) ** alpha - sp[i]
+            v[i] += ck * (g_above - g)
+            w[i] += drift * v[i]
+            g_above = g
+    d = max(s[n] + eps * w[n], 0.0)
+    g = (d * np.sqrt(d) if three_halves else d**alpha) - sp[n]
+    v[n] += ck * (g_above - g)
     w[n] += drift * v[n]
 
 

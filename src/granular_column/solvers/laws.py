@@ -57,7 +57,7 @@ class HertzLaw:
     def __init__(self, column):
         self.column = column
         self._s = column.static_overlap
-        self._sp = column.static_force
+        self._sp = hertz_kernels.static_force(self._s, column.alpha, column.three_halves)
         self._law = (column.epsilon, column.alpha, column.three_halves)
 
     def _args(self, m):
