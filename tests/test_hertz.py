@@ -76,6 +76,21 @@ def test_energy_tends_to_the_linear_energy():
         assert np.abs(nonlinear / linear - 1).max() <= 2 * eps
 
 
+@pytest.mark.parametrize("alpha", [1.5, 2.0])
+@pytest.mark.parametrize("gravity", [True, False])
+@pytest.mark.parametrize("eps", [1e-6, 1e-2, 1e3])
+def test_driver_energy_kernel_matches_the_model(alpha, gravity, eps):
+    """The numba energy the driver checks (a closed form at alpha = 3/2) against the model's
+    numpy series/direct formula, with and without open contacts."""
+    from granular_column.solvers.laws import force_law
+
+    column = HertzColumn(alpha, 300, eps, gravity=gravity)
+    w, v = np.random.default_rng(4).standard_normal((2, 300))
+    w[200:] = 0.0  # at rest below
+    expected = float(column.energy(w, v))
+    assert force_law(column).energy(w, v) == pytest.approx(expected, rel=1e-13)
+
+
 def test_bregman_series_matches_direct_formula():
     s = np.array([1.0, 3.0, 7.0, 0.0])
     x = np.array([0.04, -0.1, 2.0, 0.5])

@@ -179,8 +179,7 @@ class HertzColumn:
         """Depth reached after time ``t`` by a wave starting at depth ``z``, travelling at the
         fastest sound speed of each contact, sqrt(d_max(n)^(alpha - 1)) grains per unit time
         (a solitary wave is slower than the sound speed at its peak overlap)."""
-        speed, travel = self._travel(float(energy))
-        grains = np.arange(1, self.n_grains + 1)
+        speed, travel, grains = self._travel(float(energy))
         z = np.clip(np.asarray(z, dtype=float), 1.0, self.n_grains)
         t_reach = np.interp(z, grains, travel) + t
         beyond = self.n_grains + (t_reach - travel[-1]) * speed[-1]
@@ -191,8 +190,14 @@ class HertzColumn:
         cache = self.__dict__.setdefault("_travel_cache", {})
         if energy not in cache:
             speed = self.max_overlap(energy) ** ((self.alpha - 1) / 2)
-            cache[energy] = speed, np.concatenate([[0.0], np.cumsum(1.0 / speed[:-1])])
+            travel = np.concatenate([[0.0], np.cumsum(1.0 / speed[:-1])])
+            cache[energy] = speed, travel, np.arange(1.0, self.n_grains + 1)
         return cache[energy]
+
+
+def bregman_series(alpha):
+    """Coefficients C(alpha+1, k) / (alpha+1), k = 2, 3, ...: b(r) = sum_k c_k r^k."""
+    return binom(alpha + 1, np.arange(2, 2 + _SERIES_TERMS)) / (alpha + 1)
 
 
 def bregman(x, s, alpha):
@@ -203,24 +208,16 @@ def bregman(x, s, alpha):
     for |r| < 0.05 b is summed from its Taylor series sum_{k>=2} C(alpha+1, k) r^k / (alpha+1),
     which has no cancellation (the direct formula loses digits like 1/r).
     """
-    x = np.asarray(x, dtype=float)
-    s = np.broadcast_to(np.asarray(s, dtype=float), x.shape)
-    out = np.empty(np.broadcast(x, s).shape)
+    x, s = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(s, dtype=float))
     p = alpha + 1
     loaded = s > 0
-    free = ~loaded
-    out[free] = np.maximum(x[free], 0.0) ** p / p
-    sl, xl = s[loaded], x[loaded]
-    r = xl / sl
-    b = np.empty_like(r)
-    small = np.abs(r) < _SERIES_RADIUS
-    rs = r[small]
-    coefficients = binom(p, np.arange(2, 2 + _SERIES_TERMS)) / p
-    total = np.zeros_like(rs)
-    for c in coefficients[::-1]:  # Horner in r, then times r^2
-        total = total * rs + c
-    b[small] = total * rs * rs
-    rl = r[~small]
-    b[~small] = (np.maximum(1 + rl, 0.0) ** p - 1) / p - rl
-    out[loaded] = sl**p * b
-    return out
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = np.where(loaded, x / np.where(loaded, s, 1.0), 0.0)
+    total = np.zeros_like(r)
+    for c in bregman_series(alpha)[::-1]:  # Horner in r, then times r^2
+        total *= r
+        total += c
+    series = total * r * r
+    direct = (np.maximum(1 + r, 0.0) ** p - 1) / p - r
+    b = np.where(np.abs(r) < _SERIES_RADIUS, series, direct)
+    return np.where(loaded, s**p * b, np.maximum(x, 0.0) ** p / p)

@@ -103,7 +103,7 @@ class Solver:
         n = self.column.n_grains
         scale = max(np.abs(w0).max(), np.abs(v0).max())
         self._rest = self.options["window_tol"] * scale
-        self._energy0 = float(self.column.energy(w0, v0))
+        self._energy0 = self.law.energy(w0, v0)
         self.prepare()
         windowed = self.options["window"]
         # a margin below the moving grains: a state may hold more than (w, v) (Gear's higher
@@ -158,7 +158,7 @@ class Solver:
         if not self.explicit:
             return
         with np.errstate(over="ignore", invalid="ignore"):
-            energy = float(self.column.energy(w, v))
+            energy = self.law.energy(w, v)
         bound = (1 + self.options["max_energy_growth"]) * self._energy0
         if not np.isfinite(energy) or energy > bound:
             dt = self.options["dt"]

@@ -160,3 +160,41 @@ def gear5(r, s, sp, eps, alpha, three_halves, dt, n_steps, corrector):
             _gear_grain(r0, r1, r2, r3, r4, r5, i, half_dt2 * a[i] - r2[i], corrector, predict)
     for j in range(6):
         flush(r[j])
+
+
+@njit(cache=True)
+def energy(w, v, s, sp, eps, alpha, three_halves, series):
+    """The conserved energy (granular_column.hertz), as HertzColumn.energy computes it:
+    sum v^2/2 + sum_n B(s_n + x_n, s_n) / (alpha eps^2), B from its Taylor ``series`` in
+    r = x/s (coefficients of r^2, r^3, ...) where |r| < 0.05, or at alpha = 3/2 from a
+    factored closed form (a different formula from HertzColumn.energy's, so that the two check
+    each other). One pass, for the driver's check after every output."""
+    n = w.shape[0]
+    p = alpha + 1.0
+    kinetic = 0.0
+    potential = 0.0
+    for i in range(n):
+        kinetic += v[i] * v[i]
+        x = eps * (w[i] - (w[i + 1] if i + 1 < n else 0.0))
+        if x == 0.0:  # at rest (most of the column ahead of the wave)
+            continue
+        if s[i] > 0.0:
+            r = x / s[i]
+            if three_halves and r > -1.0:
+                # q = sqrt(1 + r): q^5 - 1 - (5/2) r = (q - 1)^2 (q^3 + 2 q^2 + 3 q + 3/2) and
+                # q - 1 = r / (q + 1): no cancellation at any r, no series
+                q = np.sqrt(1.0 + r)
+                u = r / (q + 1.0)
+                b = u * u * (((q + 2.0) * q + 3.0) * q + 1.5) / 2.5
+            elif abs(r) < 0.05:
+                b = 0.0
+                for k in range(series.shape[0] - 1, -1, -1):
+                    b = b * r + series[k]
+                b *= r * r
+            else:
+                q = max(1.0 + r, 0.0)
+                b = ((q * q * np.sqrt(q) if three_halves else q**p) - 1.0) / p - r
+            potential += sp[i] * s[i] * b
+        elif x > 0.0:
+            potential += (x * x * np.sqrt(x) if three_halves else x**p) / p
+    return 0.5 * kinetic + potential / (alpha * eps * eps)

@@ -12,6 +12,7 @@ steppers in :mod:`granular_column.solvers.steppers` only call these.
 
 import numpy as np
 
+from granular_column.hertz import bregman_series
 from granular_column.solvers import hertz_kernels, kernels
 
 
@@ -38,6 +39,9 @@ class LinearLaw:
     def gear5(self, r, dt, n_steps, corrector):
         kernels.gear5(r, self._k(r.shape[1]), dt, n_steps, corrector)
 
+    def energy(self, w, v):
+        return float(self.column.energy(w, v))
+
     def derivatives(self, w, v):
         """[x, x', ..., x^(5)] from the equations of motion, x^(j+2) = -A x^(j); and the
         number of force evaluations they took."""
@@ -59,6 +63,12 @@ class HertzLaw:
         self._s = column.static_overlap
         self._sp = hertz_kernels.static_force(self._s, column.alpha, column.three_halves)
         self._law = (column.epsilon, column.alpha, column.three_halves)
+        self._series = bregman_series(column.alpha)
+
+    def energy(self, w, v):
+        """HertzColumn.energy of one state (a numba pass: the driver checks it every output)."""
+        m = len(w)
+        return hertz_kernels.energy(w, v, *self._args(m), self._series)
 
     def _args(self, m):
         return (self._s[:m], self._sp[:m], *self._law)

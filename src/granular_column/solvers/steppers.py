@@ -78,7 +78,7 @@ class Stepper(Solver):
     def omega_bound(self, w0, v0):
         """The column's frequency bound at the energy of (w0, v0) times 1 + max_energy_growth
         (the most a run may reach before :meth:`check` stops it)."""
-        energy = float(self.column.energy(w0, v0)) * (1 + self.options["max_energy_growth"])
+        energy = self.law.energy(w0, v0) * (1 + self.options["max_energy_growth"])
         return self.column.omega_bound(energy)
 
     def prepare(self):
