@@ -123,7 +123,7 @@ nonlinear:
   interval: 10  # the peaks every 10 time units...
   stop_depth: 9000  # ...until the velocity peak passes this depth (or the linear front does)
   samples: 10  # overlaps sampled per interval, for the contacts that open
-  block: 10  # outputs per call of simulate (the fields of block * samples samples are held)
+  block: 25  # at most this many outputs per call of simulate (block * samples fields are held)
   # The method, from the work-precision chart of the nonlinear scene
   # (results/figures/work_precision_nonlinear.png): see the comment of `work_precision` below.
   method: rkn4

@@ -40,8 +40,8 @@ def overlaps(alpha, epsilon, w):
 def max_stop_depth(column, span, guard=16):
     """The deepest ``stop_depth`` whose run keeps the pulse inside ``column``.
 
-    The run stops after the block in which the velocity peak passes ``stop_depth``; in the
-    worst case the pulse has then gone on for ``span`` (one block of outputs) from there.
+    The run stops at the first output after the velocity peak passes ``stop_depth``; in the
+    worst case the pulse has then gone on for ``span`` (one output interval) from there.
     A wave starting at stop_depth must not reach the last ``guard`` grains within ``span``
     (``column.front_reach``: the fastest sound speed each contact can reach at the kick's
     energy). Returns 0 if no depth is safe.
@@ -69,14 +69,14 @@ def check_scene(scene):
         if np.any(np.diff(scene[key]) <= 0):
             raise ValueError(f"{where}[{key!r}] must be strictly increasing, got {scene[key]}")
     n = scene["n_grains"]
-    span = scene["block"] * scene["interval"]
+    span = scene["interval"]
     fastest = HertzColumn(scene["alpha"], n, max(eps))
     allowed = max_stop_depth(fastest, span)
     if scene["stop_depth"] > allowed:
         raise ValueError(
             f"{where}['stop_depth']={scene['stop_depth']} lets the pulse reach the bottom of the "
             f"column (n_grains={n}) at epsilon={max(eps):g}: stop_depth must be <= {allowed} "
-            f"(or lower block={scene['block']}, interval={scene['interval']})"
+            f"(or lower interval={scene['interval']})"
         )
     wp = scene["work_precision"]
     if wp["stop_depth"] > scene["stop_depth"]:
@@ -117,10 +117,12 @@ def measure_peaks(
 ):
     """Simulate ``column`` from the paper's kick and keep only what the scene measures.
 
-    The run goes ``block`` outputs at a time (one call of ``simulate`` each, restarted from
-    the last (w, v): exact for the one-step methods), with ``samples`` evenly spaced samples
-    per output interval, the last at the output time, so that at most ``block * samples``
-    fields are held at once. At each output the peaks of w and v are taken
+    The run goes up to ``block`` outputs at a time (one call of ``simulate`` each, restarted
+    from the last (w, v): exact for the one-step methods), with ``samples`` evenly spaced
+    samples per output interval, the last at the output time, so that at most
+    ``block * samples`` fields are held at once. A block is shortened so that a wave from
+    the deepest peak so far cannot reach the last 16 grains within it
+    (``column.front_reach``). At each output the peaks of w and v are taken
     (:func:`analysis.peak_track`); at each sample the overlap of every contact. The run stops
     at the first output at which the velocity peak lies deeper than ``stop_depth``. At the
     end of each block the last 16 grains must still be at rest (velocity below ``rest``
@@ -142,8 +144,14 @@ def measure_peaks(
     min_overlap = overlaps(column.alpha, column.epsilon, w)
     tracks = []
     t_now = 0.0
-    for first in range(0, len(times), block):
-        outputs = times[first : first + block]
+    first, z_peak = 0, 1.0
+    while first < len(times):
+        # no longer a block than the pulse can travel without reaching the last grains
+        k = block
+        while k > 1 and column.front_reach(z_peak, times[min(first + k, len(times)) - 1] - t_now) >= n - 16:
+            k -= 1
+        outputs = times[first : first + k]
+        first += k
         edges = np.concatenate([[t_now], outputs])
         fraction = np.arange(1, samples + 1) / samples
         sub = (edges[:-1, None] + np.diff(edges)[:, None] * fraction).ravel()
@@ -165,6 +173,7 @@ def measure_peaks(
             d = d[: (last + 1) * samples]
         np.minimum(min_overlap, d.min(axis=0), out=min_overlap)
         tracks.append(track)
+        z_peak = max(float(track["z_v"].max()), float(track["z_w"].max()))
         if progress is not None:
             progress(float(track["t"].iloc[-1]), float(times[-1]))
         if len(deep):

@@ -81,16 +81,23 @@ def validity_map(compared, validity, tolerances, velocity_unit):
     ax.contourf(z, epsilons, error, levels=levels, colors=shades)
     lines = ax.contour(z, epsilons, error, levels=list(tolerances), colors="k", linewidths=1.2)
     ax.clabel(lines, fmt={t: f"{100 * t:g} %" for t in tolerances}, fontsize=7)
-    styles = ["--", "-."]
-    for tol, ls in zip(tolerances, styles, strict=False):
+    styles = ["-.", "--", ":"][: len(tolerances)]  # the tightest tolerance dash-dotted
+    for tol, ls in zip(tolerances, styles, strict=True):
         depth = validity[f"decay_depth_{tol:g}"].to_numpy(dtype=float)
         ok = np.isfinite(depth) & (depth >= z_lo)
         ax.plot(depth[ok], validity["epsilon"].to_numpy()[ok], ls, color=COLORS[0], marker="o", ms=3, lw=1.2)
+    ax.axvspan(1.0, z_lo, color="#f2f3f4", zorder=0)
+    ax.text(np.sqrt(z_lo), epsilons[0] * 1.3, "before the\nfirst output", fontsize=6.5, color="#7b7d7d", ha="center")
+    # each epsilon's band (half way to its neighbours in log epsilon), from the top down to
+    # the deepest contact that opened
     opening = validity["opening_depth"].to_numpy(dtype=float)
-    if np.any(opening > 0):
-        ax.fill_betweenx(
-            validity["epsilon"], 1.0, np.maximum(opening, 1.0), facecolor="none", hatch="////", edgecolor=COLORS[1], lw=0.5
-        )
+    log_eps = np.log(validity["epsilon"].to_numpy(dtype=float))
+    edges = np.exp(np.concatenate([[log_eps[0]], 0.5 * (log_eps[1:] + log_eps[:-1]), [log_eps[-1]]]))
+    for depth, lo, hi in zip(opening, edges[:-1], edges[1:], strict=True):
+        if depth > 0:
+            ax.fill_between(
+                [1.0, depth + 0.5], lo, hi, facecolor="none", hatch="////", edgecolor=COLORS[1], lw=0.0
+            )
     ax.set(xscale="log", yscale="log", xlim=(1.0, z_hi), ylim=(epsilons[0], epsilons[-1]))
     ax.set_xlabel("depth n (grains from the top)")
     ax.set_ylabel(r"$\varepsilon = VT/\Delta_1$")

@@ -1,0 +1,25 @@
+# The nonlinear scene at CI size (tests/test_nonlinear_pipeline.py): N = 2000, two epsilons,
+# merged over config.yaml with --configfile. Its outputs are diffed with
+# tests/baselines/nonlinear_small/ (regenerate: see that test's docstring).
+nonlinear:
+  alpha: 1.5
+  n_grains: 2000
+  epsilon: [1.0, 100.0]
+  interval: 10
+  stop_depth: 1500
+  samples: 10
+  block: 25
+  method: rkn4
+  dt_fraction: 0.9
+  linear: {method: chebyshev, options: {}}
+  tolerances: [0.01, 0.1]
+  beads: {diameter: 0.01, density: 7800.0, youngs_modulus: 2.0e+11, poisson_ratio: 0.3, g: 9.81}
+  speeds: [1.0e-3, 1.0e-2, 0.05]
+  work_precision:
+    epsilon: [100.0]
+    stop_depth: 600
+    reference_fraction: 0.1
+    sweep: {repeats: 1, single_run_above_s: 2.0, probe: 0, start: 0.95, ratio: 0.5, target_error: 1.0e-9, max_run_s: 0.5, sweep_budget_s: 2.0}
+    methods:
+      - {method: verlet}
+      - {method: rkn4}

@@ -1,0 +1,195 @@
+"""The nonlinear scene's measurements (granular_column.nonlinear): peak tracks measured while
+simulating, the comparison with the linear run, validity depths, the crossover fit, the
+table for real beads, and the config checks. References are independent: closed forms,
+synthetic data with known answers, and scipy's solve_ivp on a pure-numpy force."""
+
+import copy
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+from scipy.integrate import solve_ivp
+
+from granular_column import Column, nonlinear, simulate
+from granular_column.analysis import peak_track
+from granular_column.hertz import HertzColumn
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def ivp_fields(alpha, n, epsilon, times):
+    """The Hertz column from the issue's equations, pure numpy, by solve_ivp (DOP853)."""
+    s = np.arange(1, n + 1, dtype=float) ** (1 / alpha)
+
+    def rhs(_, y):
+        w = y[:n]
+        d = s + epsilon * (w - np.append(w[1:], 0.0))
+        f = np.maximum(d, 0.0) ** alpha
+        return np.concatenate([y[n:], (np.append(0.0, f[:-1]) - f + 1.0) / (alpha * epsilon)])
+
+    y0 = np.zeros(2 * n)
+    y0[n] = 1.0
+    sol = solve_ivp(rhs, (0, times[-1]), y0, "DOP853", t_eval=times, rtol=1e-11, atol=1e-13)
+    return sol.y[:n].T, sol.y[n:].T
+
+
+@pytest.mark.parametrize("epsilon", [0.5, 50.0])
+def test_measured_track_and_overlap_match_solve_ivp(epsilon):
+    n, times = 200, np.arange(2.0, 30.0, 2.0)
+    column = HertzColumn(1.5, n, epsilon)
+    track, min_overlap = nonlinear.measure_peaks(column, times, "rkn4", samples=4, block=3, dt=0.01)
+    fine = np.arange(0.5, 28.0 + 1e-9, 0.5)
+    w, v = ivp_fields(1.5, n, epsilon, fine)
+    keep = np.isin(np.round(fine, 6), np.round(times, 6))
+    expected = peak_track(times, w[keep], v[keep])
+    np.testing.assert_allclose(track["v_max"], expected["v_max"], rtol=1e-6)
+    np.testing.assert_allclose(track["z_v"], expected["z_v"], rtol=1e-6)
+    d = nonlinear.overlaps(1.5, epsilon, w).min(axis=0)
+    np.testing.assert_allclose(min_overlap, np.minimum(d, np.arange(1, n + 1) ** (2 / 3)), atol=1e-6 * epsilon)
+    assert (nonlinear.opening_depth(min_overlap) > 0) == (epsilon > 10)
+
+
+def test_track_stops_once_the_peak_passes_stop_depth():
+    column = HertzColumn(1.5, 400, 1.0)
+    times = np.arange(5.0, 200.0, 5.0)
+    track, _ = nonlinear.measure_peaks(column, times, "rkn4", stop_depth=100, block=7, dt=0.05)
+    assert track["z_v"].iloc[-1] > 100 >= track["z_v"].iloc[-2]
+
+
+def test_small_epsilon_gives_the_linear_peaks():
+    """epsilon -> 0 is Eq. (3): the ratio to the exact linear run is 1 + O(epsilon)."""
+    n, times = 300, np.arange(5.0, 60.0, 5.0)
+    linear = simulate(Column(1.5, n), times, "chebyshev")
+    lin = peak_track(times, linear.w, linear.v)
+    errors = []
+    for epsilon in (1e-3, 1e-2):
+        track, _ = nonlinear.measure_peaks(HertzColumn(1.5, n, epsilon), times, "rkn4", dt=0.01)
+        errors.append(nonlinear.compare_with_linear(track, lin)["error"].max())
+    assert errors[0] < 1e-3 and 8 < errors[1] / errors[0] < 12
+
+
+def test_linear_at_interpolates_a_power_law_exactly():
+    z = np.geomspace(10, 1000, 30)
+    linear = pd.DataFrame({"z_v": z, "v_max": 2 * z**-0.25})
+    q = np.array([5.0, 15.0, 333.0, 2000.0])
+    out = nonlinear.linear_at(linear, q)
+    assert np.isnan(out[0]) and np.isnan(out[-1])
+    np.testing.assert_allclose(out[1:3], 2 * q[1:3] ** -0.25, rtol=1e-12)
+
+
+def test_validity_depth_finds_the_crossing():
+    z = np.arange(1.0, 11.0)
+    error = np.array([0.5, 0.3, 0.2, 0.15, 0.05, 0.2, 0.08, 0.02, 0.01, 0.0])
+    assert nonlinear.validity_depth(z, error, 0.1) == pytest.approx(6 + 0.1 / 0.12)
+    assert nonlinear.validity_depth(z, error, 0.6) == 0.0
+    assert nonlinear.validity_depth(z, np.append(error[:-1], 0.2), 0.1) == np.inf
+    with pytest.raises(ValueError, match="no depth"):
+        nonlinear.validity_depth(z, np.full(10, np.nan), 0.1)
+
+
+def test_opening_depth():
+    assert nonlinear.opening_depth([1.0, 2.0, 3.0]) == 0
+    assert nonlinear.opening_depth([-1.0, 0.5, -0.1, 2.0]) == 3
+
+
+def test_fit_power_law_recovers_a_synthetic_exponent():
+    rng = np.random.default_rng(1)
+    x = np.geomspace(1, 1e4, 12)
+    y = 0.3 * x**1.2 * np.exp(0.01 * rng.standard_normal(12))
+    p, c, stderr = nonlinear.fit_power_law(x, y)
+    assert p == pytest.approx(1.2, abs=3 * stderr) and stderr < 0.01
+    assert c == pytest.approx(0.3, rel=0.05)
+    p2, c2, s2 = nonlinear.fit_power_law([1, 10, np.nan, -1], [2, 20, 5, 5])
+    assert p2 == pytest.approx(1.0) and c2 == pytest.approx(2.0) and np.isnan(s2)
+    with pytest.raises(ValueError, match="at least 2"):
+        nonlinear.fit_power_law([1.0, np.nan], [1.0, 1.0])
+
+
+def test_crossover_fit_of_a_synthetic_table():
+    eps = np.geomspace(1, 1e4, 9)
+    table = pd.DataFrame({"epsilon": eps, "depth_0.1": 0.12 * eps**1.35, "deepest": 9000.0})
+    p, c, _, used = nonlinear.fit_crossover(table, "depth_0.1")
+    assert p == pytest.approx(1.35) and c == pytest.approx(0.12)
+    assert used.min() >= 100 and 0.12 * used.max() ** 1.35 < 0.9 * 9000
+    assert nonlinear.crossover_exponent(1.5) == pytest.approx(1.2)
+
+
+def test_speed_table_interpolates_in_log_log():
+    table = pd.DataFrame(
+        {
+            "epsilon": [1.0, 100.0, 1e4],
+            "depth_0.1": [10.0, 1000.0, np.inf],
+            "decay_depth_0.1": [0.0, 10.0, 1000.0],
+        }
+    )
+    out = nonlinear.speed_table(table, 1e-3, [1e-2, 0.1, 1.0, 100.0], tolerances=(0.1,))
+    np.testing.assert_allclose(out["epsilon"], [10, 100, 1000, 1e5])
+    np.testing.assert_allclose(out["depth_0.1"][:2], [100.0, 1000.0])
+    assert out["depth_0.1"][2] == np.inf and np.isnan(out["depth_0.1"][3])
+    assert out["decay_depth_0.1"][0] == pytest.approx(np.sqrt(10.0))  # 0 counts as 1 grain
+
+
+def test_max_stop_depth_keeps_the_front_inside():
+    column = HertzColumn(1.5, 2000, 100.0)
+    z = nonlinear.max_stop_depth(column, 10.0)
+    assert 1000 < z < 2000 - 16
+    assert column.front_reach(z, 10.0) < 2000 - 16 <= column.front_reach(z + 1, 10.0)
+
+
+def test_epsilon_labels():
+    assert [nonlinear.epsilon_label(e) for e in (1e-3, 1.0, 3e-2, 1e4, 0.0001)] == [
+        "0.001",
+        "1",
+        "0.03",
+        "10000",
+        "0.0001",
+    ]
+
+
+@pytest.fixture
+def scene():
+    return copy.deepcopy(yaml.safe_load((ROOT / "config.yaml").read_text())["nonlinear"])
+
+
+def test_config_scene_passes(scene):
+    nonlinear.check_scene(scene)
+
+
+def test_stop_depth_too_deep_names_key_and_limit(scene):
+    scene["stop_depth"] = 9990
+    with pytest.raises(ValueError, match=r"\['stop_depth'\]=9990 .* must be <= \d+"):
+        nonlinear.check_scene(scene)
+
+
+@pytest.mark.parametrize("key", ["epsilon", "speeds", "tolerances"])
+def test_unsorted_lists_are_refused(scene, key):
+    scene[key] = scene[key][::-1]
+    with pytest.raises(ValueError, match=key):
+        nonlinear.check_scene(scene)
+
+
+def test_work_precision_epsilon_must_be_simulated(scene):
+    scene["work_precision"]["epsilon"] = [7.0]
+    with pytest.raises(ValueError, match=r"\[7.0\]"):
+        nonlinear.check_scene(scene)
+
+
+def test_schema_refuses_duplicate_epsilon(scene, tmp_path):
+    import jsonschema
+
+    schema = yaml.safe_load((ROOT / "workflow/schemas/config.schema.yaml").read_text())
+    config = yaml.safe_load((ROOT / "config.yaml").read_text())
+    config["nonlinear"]["epsilon"] = [1.0, 1.0]
+    with pytest.raises(jsonschema.ValidationError, match="non-unique"):
+        jsonschema.validate(config, schema)
+    config["nonlinear"]["epsilon"] = [1.0, 1e6]
+    with pytest.raises(jsonschema.ValidationError, match="1000000"):
+        jsonschema.validate(config, schema)
+
+
+def test_resources_grow_with_the_work():
+    small = nonlinear.scene_resources(2000, 500, 0.3, "rkn4")
+    big = nonlinear.scene_resources(10000, 2400, 0.3, "rkn4", samples=10, block=25)
+    assert small[1] >= 1 and big[0] > small[0] and big[1] >= small[1]

@@ -1,0 +1,46 @@
+"""The nonlinear scene end to end at CI size, diffed like the paper's figures.
+
+``snakemake`` makes Figs 9-10 and the nonlinear tables from tests/configs/nonlinear_small.yaml
+(N = 2000, two epsilons) into a scratch results_dir; ``granular_column.compare`` diffs them
+with the committed tests/baselines/nonlinear_small/. To regenerate the baseline on purpose:
+
+    snakemake --cores 2 --configfile tests/configs/nonlinear_small.yaml \\
+        --config results_dir=tests/baselines/nonlinear_small -- $(python tests/test_nonlinear_pipeline.py)
+    rm -r tests/baselines/nonlinear_small/{logs,benchmarks}
+"""
+
+import subprocess
+import sys
+from pathlib import Path
+
+from granular_column.compare import compare_dirs
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIG = ROOT / "tests/configs/nonlinear_small.yaml"
+BASELINE = ROOT / "tests/baselines/nonlinear_small"
+TARGETS = [
+    "figures/fig9.png",
+    "figures/fig10.png",
+    "nonlinear/validity.csv",
+    "nonlinear/crossover.csv",
+    "nonlinear/impact_speeds.csv",
+]
+
+
+def test_small_nonlinear_scene_reproduces_its_baseline(tmp_path):
+    results = tmp_path / "results"
+    run = subprocess.run(
+        [sys.executable, "-m", "snakemake", "--cores", "2", "--configfile", str(CONFIG),
+         "--config", f"results_dir={results}", "--", *(str(results / t) for t in TARGETS)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
+    assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-3000:]
+    differences = compare_dirs(BASELINE, results, diff_dir=tmp_path / "diff")
+    assert differences == [], "\n".join(map(str, differences))
+    assert sorted(p.name for p in (results / "nonlinear/peaks").iterdir()) == ["eps_1.csv", "eps_100.csv"]
+
+
+if __name__ == "__main__":
+    print(" ".join(f"tests/baselines/nonlinear_small/{t}" for t in TARGETS))
