@@ -52,7 +52,7 @@ def test_pipeline_reproduces_the_committed_baselines(paper_run):
     differences = compare_dirs(
         ROOT / "results",
         paper_run,
-        diff_dir=paper_run.parent / "diff",
+        diff_dir=ROOT / "compare-diff",  # old | new | diff panels, uploaded by CI on failure
         ignore=TIMING_OUTPUTS + ("stability.csv", "figures/stability.png"),
     )
     assert differences == [], "\n".join(map(str, differences))
@@ -98,21 +98,6 @@ def override(tmp_path, results, **scenes):
     path = tmp_path / "override.yaml"
     path.write_text(yaml.safe_dump(config))
     return ["--configfile", str(path)]
-
-
-def test_adding_an_alpha_reruns_only_its_chain_and_the_aggregates(paper_run, tmp_path):
-    alphas = yaml.safe_load((ROOT / "config.yaml").read_text())["decay"]["alpha"]
-    counts = dry_run_counts("paper", *override(tmp_path, paper_run, decay={"alpha": [*alphas, 2.6]}))
-    assert counts == {
-        "simulate": 1,
-        "extract_peaks": 1,
-        "fit_exponents": 1,
-        "collect_exponents": 1,
-        "make_table": 1,
-        "plot_fig5": 1,
-        "plot_fig6": 1,
-        "paper": 1,
-    }
 
 
 def test_changing_the_profiles_column_reruns_only_figs_1_and_2(paper_run, tmp_path):

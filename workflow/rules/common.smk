@@ -8,6 +8,20 @@ from granular_column.provenance import code_hash
 
 scenes.check_config(config)
 
+
+def key_sorted(value):
+    """``value`` with the keys of every dict in it sorted."""
+    if isinstance(value, dict):
+        return {key: key_sorted(value[key]) for key in sorted(value)}
+    if isinstance(value, list):
+        return [key_sorted(item) for item in value]
+    return value
+
+
+# Params are compared as text: with sorted keys, reordering a config block reruns nothing.
+for block in list(config):
+    config[block] = key_sorted(config[block])
+
 RESULTS = config["results_dir"]
 DECAY = config["decay"]
 COLLAPSE = config["collapse"]
@@ -19,7 +33,7 @@ FIGURE_ALPHA = scenes.alpha_label(DECAY["figure_alpha"])
 
 
 wildcard_constraints:
-    scene="|".join(scenes.SCENES),
+    scene="|".join(scenes.scene_names(config)),
     alpha=r"[0-9]+(\.[0-9]+)?",
 
 
@@ -48,7 +62,11 @@ def figure(number):
 
 
 def library_code(script):
-    """Content hash of scripts/<script>.py and of the library modules it imports: as a
-    param, it makes a change to that code rerun the rule (granular_column.provenance).
+    """Content hash of scripts/<script>.py and of the modules of this workflow's library
+    (src/granular_column) that it imports: as a param, it makes a change to that code rerun
+    the rule (see granular_column.provenance).
     """
-    return code_hash(Path(workflow.basedir) / "scripts" / f"{script}.py")
+    root = Path(workflow.basedir)
+    return code_hash(
+        root / "scripts" / f"{script}.py", root / "src" / "granular_column"
+    )
