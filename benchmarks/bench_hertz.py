@@ -3,7 +3,7 @@
 Tables (markdown):
 1. cost: alpha = 3/2, N = 10^4, outputs every 10 time units until a linear front would reach
    depth 9000 (theory.front_arrival_time(9000, 1.5)), active window on, every method at 0.9
-   times its stable dt (dop853: rtol = 1e-8); wall time (median of 3 after a warm-up), grain
+   times its stable dt (dop853: rtol = 1e-8, to t = 200 only); wall time (median of 3 after a warm-up), grain
    steps, ns per grain-step (dop853: per grain and right-hand side), error against rkn4 at
    1/8 of its bound; and the verlet kernel alone on the full column;
 2. step bounds: omega_bound and stable_dt of each method against epsilon (N = 10^4);
@@ -65,9 +65,14 @@ def cost_table(quick):
         cases = [(m, {**o, "dt": 0.9 * stable_dt(column, m, **o)}) for m, o in STEPPERS]
         cases.append(("dop853", {"rtol": 1e-8, "atol": 1e-12}))
         for method, options in cases:
-            result, wall = timed(column, times, method, options, repeats=1 if method == "dop853" else 3)
+            # dop853 takes ~200 s for the whole run: it runs the first 20 outputs (to t = 200)
+            run_times = times[:20] if method == "dop853" else times
+            result, wall = timed(column, run_times, method, options, repeats=1 if method == "dop853" else 3)
             work = result.work.get("grain_steps") or result.work["grain_matvecs"]
-            error = np.abs(result.w - ref.w).max() / scale
+            error = np.abs(result.w - ref.w[: len(run_times)]).max() / scale
+            if method == "dop853":
+                rhs_rate = result.work["rhs_evaluations"] / run_times[-1]
+                print(f"<!-- dop853: {rhs_rate:.0f} right-hand sides per time unit -->")
             dt = options.get("dt")
             print(
                 f"| {eps:g} | {label(method, {k: v for k, v in options.items() if k == 'corrector'})} | "

@@ -345,3 +345,34 @@ def test_bad_bead_input():
         bead_units(**{**STEEL_10MM, "poisson_ratio": 0.6})
     with pytest.raises(ValueError, match="speed"):
         bead_units(**STEEL_10MM).epsilon(0.0)
+
+
+# --- resource estimate ---------------------------------------------------------------------
+@pytest.mark.parametrize("eps", [1e-2, 1e3])
+@pytest.mark.parametrize("method", ["verlet", "gear5"])
+def test_work_model_matches_the_driver(eps, method):
+    """The estimate's grain-steps against those a run counted (the model bounds the real
+    front from above, so it may only overestimate: measured 1.0 .. 1.42)."""
+    from granular_column.hertz_resources import window_grain_steps
+
+    column = HertzColumn(1.5, 3000, eps)
+    dt = 0.9 * stable_dt(column, method)
+    result = simulate(column, np.arange(10.0, 401.0, 10.0), method, dt=dt)
+    estimate = window_grain_steps(column, 400.0, 10.0, 1.0 / dt)
+    assert 0.95 * result.work["grain_steps"] <= estimate <= 1.5 * result.work["grain_steps"]
+
+
+def test_resource_estimate_scales_and_checks_input():
+    from granular_column.hertz_resources import estimate_resources
+
+    small = estimate_resources(1.5, 10_000, 2400.0, 1.0, "verlet", dt=0.19)
+    large = estimate_resources(1.5, 10_000, 2400.0, 1.0, "gear5", dt=0.03)
+    assert small[0] >= 1.0 and large[0] >= small[0]
+    assert small[1] > 100
+    assert estimate_resources(1.5, 10_000, 2400.0, 1.0, "dop853")[0] > small[0]
+    with pytest.raises(ValueError, match="dt=None"):
+        estimate_resources(1.5, 10_000, 2400.0, 1.0, "verlet")
+    with pytest.raises(ValueError, match="method='chebyshev'"):
+        estimate_resources(1.5, 10_000, 2400.0, 1.0, "chebyshev", dt=0.1)
+    with pytest.raises(ValueError, match="epsilon=0"):
+        estimate_resources(1.5, 10_000, 2400.0, 0, "verlet", dt=0.1)

@@ -1,0 +1,70 @@
+"""What a nonlinear (Hertz) run costs: grain-steps, runtime and memory, for the workflow's requests.
+
+The work model follows the driver (solvers.base.Solver): before each output interval the
+active window is extended to 1.25 times the reach of a wave from its current edge, plus 32
+grains, and every step costs the window's grains. The edge is taken at
+:meth:`HertzColumn.front_reach` from the top, which travels at the sound speed of the
+largest overlap the energy allows, times EDGE_LEAD (fitted: at small epsilon the 1e-13 edge
+of the precursor runs ahead of the front). tests/test_hertz.py checks the estimate against
+the grain-steps runs count (1.0 .. 1.42 times).
+
+The cost per grain-step of each method was measured with benchmarks/bench_hertz.py (table 1:
+alpha = 3/2, N = 10^4, 236 outputs, one core of the shared 2-core development machine under
+load ~6, so these are pessimistic); dop853 is counted per grain and right-hand side, with
+the right-hand sides per time unit it took at rtol = 1e-8. Other alpha use pow (scalar), which
+the ALPHA_PENALTY factor covers.
+"""
+
+import numpy as np
+
+from granular_column.hertz import HertzColumn
+
+# The real edge (where the fields pass 1e-13) runs ahead of the front at small epsilon (the
+# linear precursor): measured 0.92 .. 0.98 of the counted grain-steps without this factor
+EDGE_LEAD = 1.1
+# ns per grain-step (per grain and force for dop853), including the driver's per-output work
+NS_PER_GRAIN_STEP = {"verlet": 4.0, "rkn4": 20.0, "rk4": 15.0, "gear5": 6.0, "dop853": 40.0}
+# right-hand-side evaluations of dop853 (rtol = 1e-8) per time unit, N = 10^4
+DOP853_RHS_PER_TIME = 120.0
+ALPHA_PENALTY = 20.0  # pow instead of d sqrt(d)
+STARTUP_S = 10.0  # interpreter, imports, numba's cached kernels
+SAFETY = 2.0  # requests are this many times the estimate
+BASE_MEM_MB = 150.0  # numpy, scipy, numba loaded: 136 MB measured
+
+
+def window_grain_steps(column: HertzColumn, t_end, output_every, steps_per_time) -> float:
+    """Grain-steps of a windowed run to ``t_end`` with outputs every ``output_every``."""
+    n_outputs = max(1, int(np.ceil(t_end / output_every)))
+    ends = np.minimum(output_every * np.arange(1, n_outputs + 1), t_end)
+    starts = np.concatenate([[0.0], ends[:-1]])
+    edge = column.front_reach(1.0, starts)
+    window = np.minimum(column.n_grains, np.ceil(1.25 * column.front_reach(edge, ends - starts)) + 32)
+    window = np.minimum(column.n_grains, EDGE_LEAD * np.maximum.accumulate(window))
+    return float(np.sum(window * np.ceil((ends - starts) * steps_per_time)))
+
+
+def estimate_resources(alpha, n_grains, t_end, epsilon, method, dt=None, output_every=10.0, gravity=True):
+    """(runtime in minutes, memory in MB) to request for ``simulate(HertzColumn(alpha,
+    n_grains, epsilon), times, method, dt=dt)`` with outputs every ``output_every`` up to
+    ``t_end``: SAFETY times the measured work model (module docstring), at least 1 minute.
+    ``dt`` is required for the steppers and ignored by dop853."""
+    if method not in NS_PER_GRAIN_STEP:
+        raise ValueError(f"method={method!r} has no cost model; known: {sorted(NS_PER_GRAIN_STEP)}")
+    if not (np.isfinite(t_end) and t_end > 0):
+        raise ValueError(f"t_end must be a finite number > 0, got t_end={t_end!r}")
+    if not (np.isfinite(output_every) and output_every > 0):
+        raise ValueError(f"output_every must be a finite number > 0, got output_every={output_every!r}")
+    if method == "dop853":
+        steps_per_time = DOP853_RHS_PER_TIME
+    else:
+        if dt is None or not (np.isfinite(dt) and dt > 0):
+            raise ValueError(f"dt must be a finite number > 0 for method={method!r}, got dt={dt!r}")
+        steps_per_time = 1.0 / dt
+    column = HertzColumn(alpha, n_grains, epsilon, gravity=gravity)
+    work = window_grain_steps(column, t_end, output_every, steps_per_time)
+    ns = NS_PER_GRAIN_STEP[method] * (1.0 if column.three_halves else ALPHA_PENALTY)
+    runtime_s = STARTUP_S + work * ns * 1e-9
+    n_outputs = int(np.ceil(t_end / output_every)) + 1
+    # w and v at every output, the state and its copies (Gear: six derivatives), the result's copy
+    memory_mb = BASE_MEM_MB + (2 * 2 * n_outputs + 24) * n_grains * 8 / 1e6
+    return max(1.0, SAFETY * runtime_s / 60.0), SAFETY * memory_mb
