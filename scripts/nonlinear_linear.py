@@ -9,5 +9,12 @@ p = snakemake.params
 times = nonlinear.linear_times(p.scene)
 result = simulate(Column(p.scene["alpha"], p.scene["n_grains"]), times, p.method, **p.options)
 track = peak_track(times, result.w, result.v)
-log.info("%s: %d peaks to t=%g (z_v=%.1f) in %.2f s", p.method, len(track), times[-1], track["z_v"].iloc[-1], result.wall_time)
+log.info(
+    "%s: %d peaks to t=%g (z_v=%.1f) in %.2f s",
+    p.method,
+    len(track),
+    times[-1],
+    track["z_v"].iloc[-1],
+    result.wall_time,
+)
 write_csv(track, snakemake.output[0])

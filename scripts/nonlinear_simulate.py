@@ -50,7 +50,8 @@ track, min_overlap = nonlinear.measure_peaks(
 wall = time.perf_counter() - start
 opening = nonlinear.opening_depth(min_overlap)
 log.info(
-    "done in %.2f s: %d peaks to t=%g, deepest z_v=%.1f; deepest opening contact %d, min overlap of the top contact %.4g",
+    "done in %.2f s: %d peaks to t=%g, deepest z_v=%.1f; deepest opening contact %d, "
+    "min overlap of the top contact %.4g",
     wall,
     len(track),
     track["t"].iloc[-1],

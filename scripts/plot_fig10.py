@@ -2,9 +2,10 @@
 
 import pandas as pd
 
-from granular_column import nonlinear_plots, plotting
 from granular_column.beads import bead_units
 from granular_column.io import logger_to
+from granular_column.plotting import nonlinear as nonlinear_plots
+from granular_column.plotting.style import save
 
 log = logger_to(snakemake.log[0])
 p = snakemake.params
@@ -13,4 +14,4 @@ log.info("velocity unit %.4g m/s (Delta_1 = %.3g m, T = %.3g s)", units.velocity
 fig = nonlinear_plots.validity_map(
     pd.read_csv(snakemake.input.compared), pd.read_csv(snakemake.input.validity), p.tolerances, units.velocity
 )
-plotting.save(fig, snakemake.output.png)
+save(fig, snakemake.output.png)

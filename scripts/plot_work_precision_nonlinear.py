@@ -2,11 +2,12 @@
 
 import pandas as pd
 
-from granular_column import nonlinear_plots, plotting
 from granular_column.io import logger_to, write_csv
+from granular_column.plotting import nonlinear as nonlinear_plots
+from granular_column.plotting.style import save
 
 log = logger_to(snakemake.log[0])
 table = pd.concat([pd.read_csv(f) for f in snakemake.input], ignore_index=True)
 log.info("%d points at epsilon %s", len(table), sorted(table["epsilon"].unique()))
 write_csv(table, snakemake.output.table)
-plotting.save(nonlinear_plots.work_precision(table), snakemake.output.png)
+save(nonlinear_plots.work_precision(table), snakemake.output.png)

@@ -47,7 +47,9 @@ def test_measured_track_and_overlap_match_solve_ivp(epsilon):
     np.testing.assert_allclose(track["v_max"], expected["v_max"], rtol=1e-6)
     np.testing.assert_allclose(track["z_v"], expected["z_v"], rtol=1e-6)
     d = nonlinear.overlaps(1.5, epsilon, w).min(axis=0)
-    np.testing.assert_allclose(min_overlap, np.minimum(d, np.arange(1, n + 1) ** (2 / 3)), atol=1e-6 * epsilon)
+    np.testing.assert_allclose(
+        min_overlap, np.minimum(d, np.arange(1, n + 1) ** (2 / 3)), atol=1e-6 * epsilon
+    )
     assert (nonlinear.opening_depth(min_overlap) > 0) == (epsilon > 10)
 
 
@@ -189,7 +191,8 @@ def test_schema_refuses_duplicate_epsilon(scene, tmp_path):
         jsonschema.validate(config, schema)
 
 
-def test_resources_grow_with_the_work():
-    small = nonlinear.scene_resources(2000, 500, 0.3, "rkn4")
-    big = nonlinear.scene_resources(10000, 2400, 0.3, "rkn4", samples=10, block=25)
+def test_resources_grow_with_the_work(scene):
+    small = nonlinear.scene_resources({**scene, "n_grains": 2000, "stop_depth": 1500}, 1.0, 0.3)
+    big = nonlinear.scene_resources(scene, 1.0, 0.3)
     assert small[1] >= 1 and big[0] > small[0] and big[1] >= small[1]
+    assert all(isinstance(x, int) for x in (*small, *big))

@@ -30,8 +30,19 @@ TARGETS = [
 def test_small_nonlinear_scene_reproduces_its_baseline(tmp_path):
     results = tmp_path / "results"
     run = subprocess.run(
-        [sys.executable, "-m", "snakemake", "--cores", "2", "--configfile", str(CONFIG),
-         "--config", f"results_dir={results}", "--", *(str(results / t) for t in TARGETS)],
+        [
+            sys.executable,
+            "-m",
+            "snakemake",
+            "--cores",
+            "2",
+            "--configfile",
+            str(CONFIG),
+            "--config",
+            f"results_dir={results}",
+            "--",
+            *(str(results / t) for t in TARGETS),
+        ],
         cwd=ROOT,
         capture_output=True,
         text=True,

@@ -356,29 +356,26 @@ def speed_table(table, velocity_unit, speeds, tolerances=(0.01, 0.1)):
                     if not np.all(np.isfinite(pair)):
                         value = np.inf
                     else:
-                        x = (np.log(epsilon) - np.log(eps_grid[i - 1])) / np.log(eps_grid[i] / eps_grid[i - 1])
+                        x = (np.log(epsilon) - np.log(eps_grid[i - 1])) / np.log(
+                            eps_grid[i] / eps_grid[i - 1]
+                        )
                         value = float(np.exp((1 - x) * np.log(pair[0]) + x * np.log(pair[1])))
                 row[f"{prefix}_{tol:g}"] = value
         rows.append(row)
     return pd.DataFrame(rows)
 
 
-# force evaluations per step of each method (dop853: 12 per accepted step, roughly)
-_FORCE_EVALUATIONS = {"verlet": 1, "rkn4": 6, "rk4": 4, "gear5": 1, "dop853": 12}
+def scene_resources(scene, epsilon, dt):
+    """(mem_mb, runtime_min) of one run of :func:`measure_peaks` for the rule's ``resources``,
+    from the work model of :func:`granular_column.hertz_resources.estimate_resources`: the
+    runtime of the windowed run with an output at every sample, the memory of one block of
+    samples (w, v and the overlaps: 1.5 times the fields the estimator counts)."""
+    from granular_column.hertz_resources import estimate_resources
 
-
-def scene_resources(n_grains, t_end, dt, method, samples=1, block=1, ns_per_grain_force=10.0):
-    """(mem_mb, runtime_min) of one nonlinear run, for the rule's ``resources``.
-
-    Work model: the active window grows with the front, so on average about half the
-    column is computed; every step costs the method's force evaluations at
-    ``ns_per_grain_force`` (measured: 1-3 ns on one core for the numba kernels at alpha =
-    3/2, taken 10 for a loaded machine) plus a fixed 30 s for start-up and JIT. Memory: the
-    fields of one block of samples (w, v and the overlaps) and 300 MB for the interpreter.
-    """
-    steps = t_end / dt
-    seconds = 30.0 + 0.5 * n_grains * steps * _FORCE_EVALUATIONS.get(method, 12) * ns_per_grain_force * 1e-9
-    if method == "dop853":
-        seconds += 50e-6 * 12 * steps  # scipy's Python overhead per evaluation
-    mem_mb = 300 + 3 * 8 * 2 * n_grains * samples * block / 1e6
-    return int(np.ceil(mem_mb)), max(1, int(np.ceil(seconds / 60)))
+    every = scene["interval"] / scene["samples"]
+    t_end = output_times(scene["interval"], scene["stop_depth"], scene["alpha"])[-1]
+    args = (scene["alpha"], scene["n_grains"])
+    runtime, _ = estimate_resources(*args, t_end, epsilon, scene["method"], dt=dt, output_every=every)
+    block_end = min(t_end, scene["block"] * scene["interval"])
+    _, mem = estimate_resources(*args, block_end, epsilon, scene["method"], dt=dt, output_every=every)
+    return int(np.ceil(1.5 * mem)), int(np.ceil(runtime))

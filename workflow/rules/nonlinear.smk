@@ -11,26 +11,15 @@ wildcard_constraints:
     epsilon=r"[0-9]+(\.[0-9]+)?",
 
 
-def nl_resources(wildcards, attempt):
+def nl_resources(wildcards):
     """mem_mb and runtime (min) of one nonlinear run, from the library's work model."""
     from granular_column import stable_dt
     from granular_column.hertz import HertzColumn
 
-    column = HertzColumn(
-        NONLINEAR["alpha"], NONLINEAR["n_grains"], NL_EPSILON[wildcards.epsilon]
-    )
+    epsilon = NL_EPSILON[wildcards.epsilon]
+    column = HertzColumn(NONLINEAR["alpha"], NONLINEAR["n_grains"], epsilon)
     dt = NONLINEAR["dt_fraction"] * stable_dt(column, NONLINEAR["method"])
-    t_end = nonlinear.output_times(
-        NONLINEAR["interval"], NONLINEAR["stop_depth"], NONLINEAR["alpha"]
-    )[-1]
-    return nonlinear.scene_resources(
-        NONLINEAR["n_grains"],
-        t_end,
-        dt,
-        NONLINEAR["method"],
-        NONLINEAR["samples"],
-        NONLINEAR["block"],
-    )
+    return nonlinear.scene_resources(NONLINEAR, epsilon, dt)
 
 
 rule nonlinear_simulate:
@@ -43,8 +32,8 @@ rule nonlinear_simulate:
     benchmark:
         f"{RESULTS}/benchmarks/nonlinear_simulate/eps_{{epsilon}}.tsv"
     resources:
-        mem_mb=lambda w, attempt: nl_resources(w, attempt)[0],
-        runtime=lambda w, attempt: nl_resources(w, attempt)[1],
+        mem_mb=lambda w: nl_resources(w)[0],
+        runtime=lambda w: nl_resources(w)[1],
     params:
         code=library_code("nonlinear_simulate"),
         epsilon=lambda w: float(NL_EPSILON[w.epsilon]),
@@ -73,9 +62,7 @@ rule nonlinear_linear:
         runtime=1,
     params:
         code=library_code("nonlinear_linear"),
-        scene={
-            k: NONLINEAR[k] for k in ("alpha", "n_grains", "interval", "stop_depth")
-        },
+        scene={k: NONLINEAR[k] for k in ("alpha", "n_grains", "interval", "stop_depth")},
         method=NONLINEAR["linear"]["method"],
         options=NONLINEAR["linear"].get("options", {}),
     script:

@@ -1,8 +1,5 @@
 """Figures of the nonlinear scene: Fig 9 (peak velocity against depth, the collapse on
-n/n*), Fig 10 (the validity map) and the work-precision chart on the Hertz column.
-
-(To move to ``granular_column/plotting/nonlinear.py`` once the plotting package is on main.)
-"""
+n/n*), Fig 10 (the validity map) and the work-precision chart on the Hertz column."""
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -10,7 +7,7 @@ from matplotlib.colors import LogNorm
 from matplotlib.lines import Line2D
 
 from granular_column import nonlinear, theory
-from granular_column.plotting import COLORS, figure
+from granular_column.plotting.style import COLORS, figure, styled
 
 
 def _colors(epsilons):
@@ -19,6 +16,7 @@ def _colors(epsilons):
     return {e: cmap(0.9 * norm(e)) for e in epsilons}, cmap, norm
 
 
+@styled
 def peak_velocity(compared, linear, crossover, alpha):
     """Fig 9. Left: v_max (units of V) against depth for every epsilon, the linear
     prediction and z^(-beta2). Right: v_max / v_max(n*) against z / n*, n* = c eps^p from
@@ -32,8 +30,20 @@ def peak_velocity(compared, linear, crossover, alpha):
     left.plot(linear["z_v"], linear["v_max"], color="k", lw=1.6, ls="--", label="linear model (every ε)")
     beta2 = float(theory.beta2(alpha))
     z = np.geomspace(100, linear["z_v"].max(), 20)
-    left.plot(z, 1.3 * z**-beta2, color=COLORS[1], lw=1.0, ls=":", label=rf"$z^{{-\beta_2}}$, $\beta_2$ = {beta2:.3f}")
-    left.set(xscale="log", yscale="log", xlabel="depth of the velocity peak z", ylabel=r"peak velocity $v_{max}$ / V")
+    left.plot(
+        z,
+        1.3 * z**-beta2,
+        color=COLORS[1],
+        lw=1.0,
+        ls=":",
+        label=rf"$z^{{-\beta_2}}$, $\beta_2$ = {beta2:.3f}",
+    )
+    left.set(
+        xscale="log",
+        yscale="log",
+        xlabel="depth of the velocity peak z",
+        ylabel=r"peak velocity $v_{max}$ / V",
+    )
     left.legend(loc="lower left")
     fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap=cmap), ax=left, label=r"$\varepsilon = VT/\Delta_1$")
     fit = crossover[(crossover["criterion"] == "decay") & (crossover["tolerance"] == 0.1)].iloc[0]
@@ -50,11 +60,14 @@ def peak_velocity(compared, linear, crossover, alpha):
             shown += 1
         x = np.geomspace(1, 100, 10)
         right.plot(x, x**-beta2, color=COLORS[1], ls=":", lw=1.2, label=r"$x^{-\beta_2}$")
+        estimate = nonlinear.crossover_exponent(alpha)
         right.set_title(
-            rf"$n^* = {c:.3g}\,\varepsilon^{{{p:.2f}}}$ (fit; estimate $\varepsilon^{{{nonlinear.crossover_exponent(alpha):.1f}}}$)",
+            rf"$n^* = {c:.3g}\,\varepsilon^{{{p:.2f}}}$ (fit; estimate $\varepsilon^{{{estimate:.1f}}}$)",
             fontsize=9,
         )
-    right.set(xscale="log", yscale="log", xlabel=r"$z / n^*(\varepsilon)$", ylabel=r"$v_{max} / v_{max}(n^*)$")
+    right.set(
+        xscale="log", yscale="log", xlabel=r"$z / n^*(\varepsilon)$", ylabel=r"$v_{max} / v_{max}(n^*)$"
+    )
     if shown:
         right.legend(loc="lower left", fontsize=7)
     else:
@@ -62,6 +75,7 @@ def peak_velocity(compared, linear, crossover, alpha):
     return fig
 
 
+@styled
 def validity_map(compared, validity, tolerances, velocity_unit):
     """Fig 10. epsilon against depth: the error of the linear model started from the kick
     (shades, contours at ``tolerances``), the depth below which the linear decay law holds
@@ -87,7 +101,14 @@ def validity_map(compared, validity, tolerances, velocity_unit):
         ok = np.isfinite(depth) & (depth >= z_lo)
         ax.plot(depth[ok], validity["epsilon"].to_numpy()[ok], ls, color=COLORS[0], marker="o", ms=3, lw=1.2)
     ax.axvspan(1.0, z_lo, color="#f2f3f4", zorder=0)
-    ax.text(np.sqrt(z_lo), epsilons[0] * 1.3, "before the\nfirst output", fontsize=6.5, color="#7b7d7d", ha="center")
+    ax.text(
+        np.sqrt(z_lo),
+        epsilons[0] * 1.3,
+        "before the\nfirst output",
+        fontsize=6.5,
+        color="#7b7d7d",
+        ha="center",
+    )
     # each epsilon's band (half way to its neighbours in log epsilon), from the top down to
     # the deepest contact that opened
     opening = validity["opening_depth"].to_numpy(dtype=float)
@@ -103,9 +124,9 @@ def validity_map(compared, validity, tolerances, velocity_unit):
     ax.set_ylabel(r"$\varepsilon = VT/\Delta_1$")
     speed = ax.secondary_yaxis("right", functions=(lambda e: e * velocity_unit, lambda v: v / velocity_unit))
     speed.set_ylabel("impact speed [m/s], 10 mm steel beads")
-    handles = [
-        plt.Rectangle((0, 0), 1, 1, color=s) for s in shades
-    ] + [Line2D([], [], color=COLORS[0], ls=ls, marker="o", ms=3) for ls in styles[: len(tolerances)]]
+    handles = [plt.Rectangle((0, 0), 1, 1, color=s) for s in shades] + [
+        Line2D([], [], color=COLORS[0], ls=ls, marker="o", ms=3) for ls in styles[: len(tolerances)]
+    ]
     handles.append(plt.Rectangle((0, 0), 1, 1, fc="none", hatch="////", ec=COLORS[1]))
     labels = [f"from the kick: error < {100 * tolerances[0]:g} %"]
     labels += [f"{100 * a:g}-{100 * b:g} %" for a, b in zip(tolerances[:-1], tolerances[1:], strict=True)]
@@ -116,6 +137,7 @@ def validity_map(compared, validity, tolerances, velocity_unit):
     return fig
 
 
+@styled
 def work_precision(table, target=1e-3):
     """Peak-velocity error (left) and field error (right) against wall time on the nonlinear
     task, one row per epsilon, with each Pareto front; the dashed line: the accuracy the
@@ -127,14 +149,24 @@ def work_precision(table, target=1e-3):
         sub = table[(table["epsilon"] == e) & (table["status"] == "ok")]
         for ax, (error, flag, label) in zip(
             row,
-            [("peak_err", "pareto_peak", "peak velocity error"), ("field_err", "pareto_field", "field error")],
+            [
+                ("peak_err", "pareto_peak", "peak velocity error"),
+                ("field_err", "pareto_field", "field error"),
+            ],
             strict=True,
         ):
             front = sub[sub[flag].astype(bool)].sort_values("wall_s")
             ax.step(front["wall_s"], front[error], where="post", color="#aab7b8", lw=5, alpha=0.5)
             for i, m in enumerate(methods):
                 d = sub[sub["method"] == m]
-                ax.plot(d["wall_s"], d[error], marker="osD^vX"[i % 6], color=COLORS[i % len(COLORS)], ms=4.5, label=m)
+                ax.plot(
+                    d["wall_s"],
+                    d[error],
+                    marker="osD^vX"[i % 6],
+                    color=COLORS[i % len(COLORS)],
+                    ms=4.5,
+                    label=m,
+                )
             if error == "peak_err":
                 ax.axhline(target, color=COLORS[1], ls="--", lw=1.0)
             ax.set(xscale="log", yscale="log", ylabel=label)
