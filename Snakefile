@@ -60,6 +60,7 @@ NONLINEAR_TARGETS = [
     f"{RESULTS}/nonlinear/validity.csv",
     f"{RESULTS}/nonlinear/crossover.csv",
     f"{RESULTS}/nonlinear/impact_speeds.csv",
+    f"{RESULTS}/nonlinear/impact_speeds.md",
     f"{RESULTS}/nonlinear/work_precision.csv",
 ]
 

@@ -5,7 +5,7 @@ import pandas as pd
 
 from granular_column import nonlinear
 from granular_column.beads import bead_units
-from granular_column.io import logger_to, write_csv
+from granular_column.io import logger_to, write_csv, write_text
 
 log = logger_to(snakemake.log[0])
 p = snakemake.params
@@ -27,3 +27,4 @@ write_csv(pd.concat(compared, ignore_index=True), snakemake.output.compared)
 write_csv(table, snakemake.output.validity)
 write_csv(fits, snakemake.output.crossover)
 write_csv(speeds, snakemake.output.speeds)
+write_text(nonlinear.speed_markdown(speeds, p.tolerances, table["deepest"].min()), snakemake.output.speeds_md)

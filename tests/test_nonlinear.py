@@ -196,3 +196,19 @@ def test_resources_grow_with_the_work(scene):
     big = nonlinear.scene_resources(scene, 1.0, 0.3)
     assert small[1] >= 1 and big[0] > small[0] and big[1] >= small[1]
     assert all(isinstance(x, int) for x in (*small, *big))
+
+
+def test_speed_markdown_names_every_case():
+    speeds = pd.DataFrame(
+        {
+            "speed_m_s": [0.001, 0.1, 10.0],
+            "epsilon": [1.5, 150.0, 15000.0],
+            "decay_depth_0.1": [0.0, 108.2, np.nan],
+            "depth_0.1": [1.0, np.inf, np.nan],
+        }
+    )
+    text = nonlinear.speed_markdown(speeds, [0.1], 8998.0)
+    rows = text.strip().splitlines()[2:]
+    assert rows[0] == "| 0.001 | 1.5 | everywhere | everywhere |"
+    assert rows[1] == "| 0.1 | 150 | 108 | > 8998 |"
+    assert rows[2] == "| 10 | 1.5e+04 | outside the ε range | outside the ε range |"

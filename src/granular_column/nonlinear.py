@@ -365,6 +365,28 @@ def speed_table(table, velocity_unit, speeds, tolerances=(0.01, 0.1)):
     return pd.DataFrame(rows)
 
 
+def speed_markdown(speeds, tolerances, deepest):
+    """The README's table: for each impact speed, epsilon and the depth below which the
+    linear decay law (Table I) holds, and below which the linear model from the kick holds,
+    at each tolerance. ``deepest``: the depth the scene reached (beyond it: "> deepest")."""
+
+    def depth(x):
+        if not np.isfinite(x):
+            return f"> {deepest:.0f}" if np.isinf(x) else "outside the ε range"
+        return "everywhere" if x <= 1 else f"{x:.0f}"
+
+    head = ["impact speed [m/s]", "ε"]
+    head += [f"Table I's decay law within {100 * t:g} % below depth" for t in tolerances]
+    head += [f"linear model from the kick within {100 * t:g} % below depth" for t in tolerances]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in speeds.to_dict("records"):
+        cells = [f"{r['speed_m_s']:g}", f"{r['epsilon']:.3g}"]
+        cells += [depth(r[f"decay_depth_{t:g}"]) for t in tolerances]
+        cells += [depth(r[f"depth_{t:g}"]) for t in tolerances]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
 def scene_resources(scene, epsilon, dt):
     """(mem_mb, runtime_min) of one run of :func:`measure_peaks` for the rule's ``resources``,
     from the work model of :func:`granular_column.hertz_resources.estimate_resources`: the

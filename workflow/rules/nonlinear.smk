@@ -80,6 +80,7 @@ rule nonlinear_validity:
         validity=f"{RESULTS}/nonlinear/validity.csv",
         crossover=f"{RESULTS}/nonlinear/crossover.csv",
         speeds=f"{RESULTS}/nonlinear/impact_speeds.csv",
+        speeds_md=f"{RESULTS}/nonlinear/impact_speeds.md",
     log:
         f"{RESULTS}/logs/nonlinear_validity.log",
     resources:
