@@ -5,7 +5,7 @@ import time
 
 import pandas as pd
 
-from granular_column import nonlinear, stable_dt
+from granular_column import nonlinear, stable_dt, validity
 from granular_column.hertz import HertzColumn
 from granular_column.io import logger_to, write_csv
 
@@ -48,7 +48,7 @@ track, min_overlap = nonlinear.measure_peaks(
     **p.options,
 )
 wall = time.perf_counter() - start
-opening = nonlinear.opening_depth(min_overlap)
+opening = validity.opening_depth(min_overlap)
 log.info(
     "done in %.2f s: %d peaks to t=%g, deepest z_v=%.1f; deepest opening contact %d, "
     "min overlap of the top contact %.4g",

@@ -12,7 +12,7 @@ import pytest
 import yaml
 from scipy.integrate import solve_ivp
 
-from granular_column import Column, nonlinear, simulate
+from granular_column import Column, nonlinear, simulate, validity
 from granular_column.analysis import peak_track
 from granular_column.hertz import HertzColumn
 
@@ -50,7 +50,7 @@ def test_measured_track_and_overlap_match_solve_ivp(epsilon):
     np.testing.assert_allclose(
         min_overlap, np.minimum(d, np.arange(1, n + 1) ** (2 / 3)), atol=1e-6 * epsilon
     )
-    assert (nonlinear.opening_depth(min_overlap) > 0) == (epsilon > 10)
+    assert (validity.opening_depth(min_overlap) > 0) == (epsilon > 10)
 
 
 def test_track_stops_once_the_peak_passes_stop_depth():
@@ -68,7 +68,7 @@ def test_small_epsilon_gives_the_linear_peaks():
     errors = []
     for epsilon in (1e-3, 1e-2):
         track, _ = nonlinear.measure_peaks(HertzColumn(1.5, n, epsilon), times, "rkn4", dt=0.01)
-        errors.append(nonlinear.compare_with_linear(track, lin)["error"].max())
+        errors.append(validity.compare_with_linear(track, lin)["error"].max())
     assert errors[0] < 1e-3 and 8 < errors[1] / errors[0] < 12
 
 
@@ -76,7 +76,7 @@ def test_linear_at_interpolates_a_power_law_exactly():
     z = np.geomspace(10, 1000, 30)
     linear = pd.DataFrame({"z_v": z, "v_max": 2 * z**-0.25})
     q = np.array([5.0, 15.0, 333.0, 2000.0])
-    out = nonlinear.linear_at(linear, q)
+    out = validity.linear_at(linear, q)
     assert np.isnan(out[0]) and np.isnan(out[-1])
     np.testing.assert_allclose(out[1:3], 2 * q[1:3] ** -0.25, rtol=1e-12)
 
@@ -84,38 +84,38 @@ def test_linear_at_interpolates_a_power_law_exactly():
 def test_validity_depth_finds_the_crossing():
     z = np.arange(1.0, 11.0)
     error = np.array([0.5, 0.3, 0.2, 0.15, 0.05, 0.2, 0.08, 0.02, 0.01, 0.0])
-    assert nonlinear.validity_depth(z, error, 0.1) == pytest.approx(6 + 0.1 / 0.12)
-    assert nonlinear.validity_depth(z, error, 0.6) == 0.0
-    assert nonlinear.validity_depth(z, np.append(error[:-1], 0.2), 0.1) == np.inf
+    assert validity.validity_depth(z, error, 0.1) == pytest.approx(6 + 0.1 / 0.12)
+    assert validity.validity_depth(z, error, 0.6) == 0.0
+    assert validity.validity_depth(z, np.append(error[:-1], 0.2), 0.1) == np.inf
     with pytest.raises(ValueError, match="no depth"):
-        nonlinear.validity_depth(z, np.full(10, np.nan), 0.1)
+        validity.validity_depth(z, np.full(10, np.nan), 0.1)
 
 
 def test_opening_depth():
-    assert nonlinear.opening_depth([1.0, 2.0, 3.0]) == 0
-    assert nonlinear.opening_depth([-1.0, 0.5, -0.1, 2.0]) == 3
+    assert validity.opening_depth([1.0, 2.0, 3.0]) == 0
+    assert validity.opening_depth([-1.0, 0.5, -0.1, 2.0]) == 3
 
 
 def test_fit_power_law_recovers_a_synthetic_exponent():
     rng = np.random.default_rng(1)
     x = np.geomspace(1, 1e4, 12)
     y = 0.3 * x**1.2 * np.exp(0.01 * rng.standard_normal(12))
-    p, c, stderr = nonlinear.fit_power_law(x, y)
+    p, c, stderr = validity.fit_power_law(x, y)
     assert p == pytest.approx(1.2, abs=3 * stderr) and stderr < 0.01
     assert c == pytest.approx(0.3, rel=0.05)
-    p2, c2, s2 = nonlinear.fit_power_law([1, 10, np.nan, -1], [2, 20, 5, 5])
+    p2, c2, s2 = validity.fit_power_law([1, 10, np.nan, -1], [2, 20, 5, 5])
     assert p2 == pytest.approx(1.0) and c2 == pytest.approx(2.0) and np.isnan(s2)
     with pytest.raises(ValueError, match="at least 2"):
-        nonlinear.fit_power_law([1.0, np.nan], [1.0, 1.0])
+        validity.fit_power_law([1.0, np.nan], [1.0, 1.0])
 
 
 def test_crossover_fit_of_a_synthetic_table():
     eps = np.geomspace(1, 1e4, 9)
     table = pd.DataFrame({"epsilon": eps, "depth_0.1": 0.12 * eps**1.35, "deepest": 9000.0})
-    p, c, _, used = nonlinear.fit_crossover(table, "depth_0.1")
+    p, c, _, used = validity.fit_crossover(table, "depth_0.1")
     assert p == pytest.approx(1.35) and c == pytest.approx(0.12)
     assert used.min() >= 100 and 0.12 * used.max() ** 1.35 < 0.9 * 9000
-    assert nonlinear.crossover_exponent(1.5) == pytest.approx(1.2)
+    assert validity.crossover_exponent(1.5) == pytest.approx(1.2)
 
 
 def test_speed_table_interpolates_in_log_log():
@@ -126,7 +126,7 @@ def test_speed_table_interpolates_in_log_log():
             "decay_depth_0.1": [0.0, 10.0, 1000.0],
         }
     )
-    out = nonlinear.speed_table(table, 1e-3, [1e-2, 0.1, 1.0, 100.0], tolerances=(0.1,))
+    out = validity.speed_table(table, 1e-3, [1e-2, 0.1, 1.0, 100.0], tolerances=(0.1,))
     np.testing.assert_allclose(out["epsilon"], [10, 100, 1000, 1e5])
     np.testing.assert_allclose(out["depth_0.1"][:2], [100.0, 1000.0])
     assert out["depth_0.1"][2] == np.inf and np.isnan(out["depth_0.1"][3])
@@ -207,7 +207,7 @@ def test_speed_markdown_names_every_case():
             "depth_0.1": [1.0, np.inf, np.nan],
         }
     )
-    text = nonlinear.speed_markdown(speeds, [0.1], 8998.0)
+    text = validity.speed_markdown(speeds, [0.1], 8998.0)
     rows = text.strip().splitlines()[2:]
     assert rows[0] == "| 0.001 | 1.5 | everywhere | everywhere |"
     assert rows[1] == "| 0.1 | 150 | 108 | > 8998 |"

@@ -6,7 +6,7 @@ import numpy as np
 from matplotlib.colors import LogNorm
 from matplotlib.lines import Line2D
 
-from granular_column import nonlinear, theory
+from granular_column import theory, validity
 from granular_column.plotting.style import COLORS, figure, styled
 
 
@@ -55,12 +55,12 @@ def peak_velocity(compared, linear, crossover, alpha):
             d = compared[compared["epsilon"] == e]
             if n_star < 10 or n_star > 0.5 * d["z_v"].max():
                 continue
-            v_star = nonlinear.linear_at(d, [n_star], "v")[0]
+            v_star = validity.linear_at(d, [n_star], "v")[0]
             right.plot(d["z_v"] / n_star, d["v_max"] / v_star, color=colors[e], lw=1.0, label=f"ε = {e:g}")
             shown += 1
         x = np.geomspace(1, 100, 10)
         right.plot(x, x**-beta2, color=COLORS[1], ls=":", lw=1.2, label=r"$x^{-\beta_2}$")
-        estimate = nonlinear.crossover_exponent(alpha)
+        estimate = validity.crossover_exponent(alpha)
         right.set_title(
             rf"$n^* = {c:.3g}\,\varepsilon^{{{p:.2f}}}$ (fit; estimate $\varepsilon^{{{estimate:.1f}}}$)",
             fontsize=9,
@@ -82,13 +82,15 @@ def validity_map(compared, validity, tolerances, velocity_unit):
     (dashed, per tolerance), the contacts that open (hatched). Right axis: the impact speed
     V = epsilon * velocity_unit of the beads."""
     epsilons = np.array(sorted(compared["epsilon"].unique()))
-    z_lo = max(10.0, compared.groupby("epsilon")["z_v"].min().max())
+    z_lo = float(compared.groupby("epsilon")["z_v"].min().min())
     z_hi = float(validity["deepest"].min())
     z = np.geomspace(z_lo, z_hi, 200)
-    error = np.empty((len(epsilons), len(z)))
+    error = np.full((len(epsilons), len(z)), np.nan)  # NaN (blank) where a track has no peak
     for i, e in enumerate(epsilons):
         d = compared[(compared["epsilon"] == e)].dropna(subset=["error"]).sort_values("z_v")
-        error[i] = np.exp(np.interp(np.log(z), np.log(d["z_v"]), np.log(np.maximum(d["error"], 1e-12))))
+        inside = (z >= d["z_v"].iloc[0]) & (z <= d["z_v"].iloc[-1])
+        log_error = np.interp(np.log(z), np.log(d["z_v"]), np.log(np.maximum(d["error"], 1e-12)))
+        error[i, inside] = np.exp(log_error[inside])
     fig, ax = figure(figsize=(7.0, 4.6))
     levels = [1e-12, *tolerances, 1e6]
     shades = ["#d5f5e3", "#fcf3cf", "#f5b7b1"][: len(levels) - 1]
