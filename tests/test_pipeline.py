@@ -23,6 +23,8 @@ ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake", "--cores", "2"]
 # Timing studies measure wall times, which differ from run to run: they are not diffed.
 TIMING_OUTPUTS = ("work_precision.csv", "figures/work_precision.png")
+# The nonlinear scene is in `snakemake all`, not in `paper`; tests/test_nonlinear_pipeline.py diffs it.
+NONLINEAR_OUTPUTS = ("nonlinear/*", "figures/fig9.png", "figures/fig10.png", "figures/work_precision_nonlinear.png")
 
 
 def snakemake(*args, check=True, **kwargs):
@@ -53,7 +55,7 @@ def test_pipeline_reproduces_the_committed_baselines(paper_run):
         ROOT / "results",
         paper_run,
         diff_dir=ROOT / "compare-diff",  # old | new | diff panels, uploaded by CI on failure
-        ignore=TIMING_OUTPUTS + ("stability.csv", "figures/stability.png"),
+        ignore=TIMING_OUTPUTS + NONLINEAR_OUTPUTS + ("stability.csv", "figures/stability.png"),
     )
     assert differences == [], "\n".join(map(str, differences))
 

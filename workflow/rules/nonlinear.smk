@@ -141,7 +141,7 @@ rule plot_fig10:
 rule nonlinear_work_precision:
     """Every method swept over its step on the nonlinear task at one epsilon, timed."""
     output:
-        temp(f"{RESULTS}/nonlinear/work_precision/eps_{{epsilon}}.csv"),
+        f"{RESULTS}/nonlinear/work_precision/eps_{{epsilon}}.csv",
     log:
         f"{RESULTS}/logs/nonlinear_work_precision/eps_{{epsilon}}.log",
     benchmark:

@@ -98,9 +98,19 @@ def validity_map(compared, validity, tolerances, velocity_unit):
     lines = ax.contour(z, epsilons, error, levels=list(tolerances), colors="k", linewidths=1.2)
     ax.clabel(lines, fmt={t: f"{100 * t:g} %" for t in tolerances}, fontsize=7)
     styles = ["-.", "--", ":"][: len(tolerances)]  # the tightest tolerance dash-dotted
+    decay_from = 100.0  # the decay law is checked from this depth on (validity.compare_with_linear)
+    ax.axvline(decay_from, color="#7b7d7d", lw=0.8, ls=":")
+    ax.text(
+        decay_from / 1.05,
+        epsilons[0] * 1.3,
+        "decay law\nchecked from here",
+        fontsize=6.5,
+        color="#7b7d7d",
+        ha="right",
+    )
     for tol, ls in zip(tolerances, styles, strict=True):
         depth = validity[f"decay_depth_{tol:g}"].to_numpy(dtype=float)
-        ok = np.isfinite(depth) & (depth >= z_lo)
+        ok = np.isfinite(depth) & (depth > decay_from)
         ax.plot(depth[ok], validity["epsilon"].to_numpy()[ok], ls, color=COLORS[0], marker="o", ms=3, lw=1.2)
     ax.axvspan(1.0, z_lo, color="#f2f3f4", zorder=0)
     ax.text(
@@ -135,7 +145,7 @@ def validity_map(compared, validity, tolerances, velocity_unit):
     labels += [f"> {100 * tolerances[-1]:g} %"]
     labels += [f"decay law within {100 * t:g} % below this depth" for t in tolerances]
     labels.append("contacts open")
-    ax.legend(handles, labels, loc="upper right", fontsize=7, framealpha=0.9, frameon=True)
+    ax.legend(handles, labels, loc="lower right", fontsize=7, framealpha=0.9, frameon=True)
     return fig
 
 
