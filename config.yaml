@@ -125,7 +125,14 @@ nonlinear:
   samples: 10  # overlaps sampled per interval, for the contacts that open
   block: 25  # at most this many outputs per call of simulate (block * samples fields are held)
   # The method, from the work-precision chart of the nonlinear scene
-  # (results/figures/work_precision_nonlinear.png): see the comment of `work_precision` below.
+  # (results/figures/work_precision_nonlinear.png, results/nonlinear/work_precision.csv):
+  # rkn4 near its bound is the quickest run at the accuracy Fig 10 needs (peak velocity to
+  # 1e-3, ten times below its 1 % contour), at eps = 1 and 100 alike: 0.07 s for a peak
+  # error of 8e-6 (eps = 1) and 2e-4 (eps = 100) at 0.95 x stable_dt. verlet needs a step
+  # 1/32 of its bound for that (0.5 s, 7x slower), gear5 3/16 at its bound is 4x slower
+  # (0.27 s, far more accurate than needed), dop853 is 10-15x slower and misses 1e-3 at
+  # eps = 100 with rtol = 1e-4. No exact method takes a HertzColumn. The step is set by
+  # stability, not accuracy: the measured peak error at the bound is 5-100x below the need.
   method: rkn4
   dt_fraction: 0.9  # dt = dt_fraction * stable_dt(HertzColumn(alpha, n_grains, epsilon), method)
   linear: {method: chebyshev, options: {}}  # the linear prediction: exact, tol 1e-12

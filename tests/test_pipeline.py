@@ -24,7 +24,12 @@ SNAKEMAKE = [sys.executable, "-m", "snakemake", "--cores", "2"]
 # Timing studies measure wall times, which differ from run to run: they are not diffed.
 TIMING_OUTPUTS = ("work_precision.csv", "figures/work_precision.png")
 # The nonlinear scene is in `snakemake all`, not in `paper`; tests/test_nonlinear_pipeline.py diffs it.
-NONLINEAR_OUTPUTS = ("nonlinear/*", "figures/fig9.png", "figures/fig10.png", "figures/work_precision_nonlinear.png")
+NONLINEAR_OUTPUTS = (
+    "nonlinear/*",
+    "figures/fig9.png",
+    "figures/fig10.png",
+    "figures/work_precision_nonlinear.png",
+)
 
 
 def snakemake(*args, check=True, **kwargs):

@@ -20,6 +20,7 @@ ROOT = Path(__file__).resolve().parents[1]
 COPIED = ("Snakefile", "config.yaml", "workflow", "scripts", "src")
 PAPER_FIGURES = {f"plot_fig{i}" for i in range(1, 8)}
 STUDY_FIGURES = {"plot_work_precision", "plot_stability"}
+NONLINEAR_FIGURES = {"plot_fig9", "plot_fig10", "plot_work_precision_nonlinear"}
 
 
 def snakemake(workdir, *args):
@@ -111,7 +112,9 @@ def test_a_plotting_change_reruns_the_figures_only(workflow, edit):
     edit("plotting/paper.py")
     assert set(scheduled(workflow, "--config", "results_dir=results")) == PAPER_FIGURES
     edit("plotting/style.py")
-    assert set(scheduled(workflow, "--config", "results_dir=results")) == PAPER_FIGURES | STUDY_FIGURES
+    assert set(scheduled(workflow, "--config", "results_dir=results")) == (
+        PAPER_FIGURES | STUDY_FIGURES | NONLINEAR_FIGURES
+    )
 
 
 def test_an_analysis_change_reruns_the_measurements_not_the_simulations(workflow, edit):
@@ -152,3 +155,11 @@ def test_an_alpha_added_to_a_study_runs_only_that_alpha(workflow, tmp_path):
     }
     counts = with_config(workflow, tmp_path, lambda c: c["studies"]["stability"]["alpha"].append(2.0))
     assert counts == {"stability_map": 1, "collect_stability": 1, "plot_stability": 1}
+
+
+def test_other_beads_rerun_no_nonlinear_simulation(workflow, tmp_path):
+    # the validity tables are rewritten, so both figures that read them follow
+    counts = with_config(workflow, tmp_path, lambda c: c["nonlinear"]["beads"].update(diameter=0.005))
+    assert counts == {"nonlinear_validity": 1, "plot_fig9": 1, "plot_fig10": 1}
+    counts = with_config(workflow, tmp_path, lambda c: c["nonlinear"]["epsilon"].append(20000.0))
+    assert counts == {"nonlinear_simulate": 1, "nonlinear_validity": 1, "plot_fig9": 1, "plot_fig10": 1}
