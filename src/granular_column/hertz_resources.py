@@ -23,9 +23,12 @@ from granular_column.hertz import HertzColumn
 # linear precursor): measured 0.92 .. 0.98 of the counted grain-steps without this factor
 EDGE_LEAD = 1.1
 # ns per grain-step (per grain and force for dop853), including the driver's per-output work
-NS_PER_GRAIN_STEP = {"verlet": 4.0, "rkn4": 20.0, "rk4": 15.0, "gear5": 6.0, "dop853": 40.0}
-# right-hand-side evaluations of dop853 (rtol = 1e-8) per time unit, N = 10^4
-DOP853_RHS_PER_TIME = 120.0
+# (table 1 at epsilon = 0.01, load average 6.4: verlet 3.85, rkn4 19.3, rk4 18.1, gear5 8.8;
+# dop853 over the whole run: 6.1e9 grain-rhs in 200 s)
+NS_PER_GRAIN_STEP = {"verlet": 4.0, "rkn4": 20.0, "rk4": 18.0, "gear5": 9.0, "dop853": 35.0}
+# right-hand-side evaluations of dop853 (rtol = 1e-8) per time unit, N = 10^4 to t = 2360
+# (1.1e6 in all; 46 .. 52 per time unit while the window is still short, t <= 200)
+DOP853_RHS_PER_TIME = 500.0
 ALPHA_PENALTY = 20.0  # pow instead of d sqrt(d)
 STARTUP_S = 10.0  # interpreter, imports, numba's cached kernels
 SAFETY = 2.0  # requests are this many times the estimate
