@@ -37,7 +37,15 @@ by the energy: B(d_n, s_n) <= alpha epsilon^2 E, since every other term of E is 
 root d_max(n) > s_n bounds d_n for the whole run. So :meth:`HertzColumn.omega_bound`
 returns 2 max_n d_max(n)^((alpha-1)/2), an upper bound on the frequency of every linearised
 state the run can reach, and the steppers refuse a dt above their stability interval over
-it. For a kick at large epsilon, d_max(1) = (alpha (alpha+1) epsilon^2 E)^(1/(alpha+1)).
+it. For a kick at large epsilon, d_max(1) = (alpha (alpha+1) epsilon^2 E)^(1/(alpha+1)), so
+the top's frequency bound grows as epsilon^((alpha-1)/(alpha+1)) (not epsilon^((alpha-1)/2):
+the peak overlap grows as epsilon^(2/(alpha+1)), the energy being fixed). The maximum over n
+sits at the bottom contact (its static overlap N^(1/alpha) plus the excursion the energy
+allows), so the growth shows only once that excursion dominates: for N = 10^4, alpha = 3/2,
+over epsilon = 1e-3 .. 1e3 the stable dt falls by 9 % (benchmarks/bench_hertz.py, table 2).
+The bound is rigorous (for energies up to E_0 (1 + max_energy_growth), which the driver checks
+at every output) but pessimistic deep down, where the pulse has decayed: it lets the whole
+energy sit in any one contact.
 """
 
 from dataclasses import dataclass
