@@ -5,17 +5,19 @@ Tables (markdown):
    depth 9000 (theory.front_arrival_time(9000, 1.5)), active window on, every method at 0.9
    times its stable dt (dop853: rtol = 1e-8, to t = 200 only); wall time (median of 3 after a warm-up), grain
    steps, ns per grain-step (dop853: per grain and right-hand side), error against rkn4 at
-   1/8 of its bound; and the verlet kernel alone on the full column;
+   1/8 of its bound; then verlet on the same task for the HertzColumn and the linear Column
+   (the ratio is the robust number on a busy machine), and each kernel alone on the full column;
 2. step bounds: omega_bound and stable_dt of each method against epsilon (N = 10^4);
 3. orders: least-squares slope of the error against dt over nine steps 2^(-k/2) x bound,
    k = 4..12 (gear5: k = 0..8), N = 200, t = 10..40, against dop853 at rtol = 1e-13, over
    the errors above 1e-10;
 4. energy: max |E/E_0 - 1| over t <= 4000 (N = 100, 40 wall reflections) at half the bound,
    first and second half;
-5. Nesterenko: the uncompressed chain's solitary wave speed against its peak velocity.
+5. Nesterenko: the uncompressed chain's solitary wave speed against its peak velocity;
+6. (part of 1, or alone) verlet on the cost task, HertzColumn against the linear Column.
 Everything is pinned to one core.
 
-    python benchmarks/bench_hertz.py [--quick] [--tables 1,2,3,4,5]
+    python benchmarks/bench_hertz.py [--quick] [--tables 1,2,3,4,5]   # --tables 6: verlet only
 """
 
 import os
@@ -28,7 +30,7 @@ import statistics  # noqa: E402
 
 import numpy as np  # noqa: E402
 
-from granular_column import HertzColumn, simulate, stable_dt, theory  # noqa: E402
+from granular_column import Column, HertzColumn, simulate, stable_dt, theory  # noqa: E402
 
 STEPPERS = [
     ("verlet", {}),
@@ -81,15 +83,26 @@ def cost_table(quick):
                 flush=True,
             )
             rows.append((eps, method, options, wall, work))
-    column = HertzColumn(1.5, n, 1.0)
-    dt = 0.9 * stable_dt(column, "verlet")
-    _, wall = timed(column, times[-1:], "verlet", {"dt": dt, "window": False})
-    steps = int(np.ceil(times[-1] / dt * (1 - 1e-12)))
-    print(
-        f"\nverlet kernel, full column, one output at t={times[-1]:g}: "
-        f"{wall / (n * steps) * 1e9:.3f} ns/grain-step\n"
-    )
+    verlet_table(quick)
     return rows
+
+
+def verlet_table(quick):
+    """Verlet on the cost task for the HertzColumn and the linear Column (their ratio is the
+    robust number on a busy machine), windowed and as a kernel alone on the full column."""
+    n = 10_000
+    t_end = 200.0 if quick else float(theory.front_arrival_time(9000, 1.5))
+    times = np.arange(10.0, t_end + 1e-9, 10.0)
+    print("| column | verlet, windowed task (ns/grain-step) | kernel alone, full column (ns/grain-step) |")
+    print("|---|---:|---:|")
+    for column in (HertzColumn(1.5, n, 1.0), Column(1.5, n)):
+        dt = 0.9 * stable_dt(column, "verlet")
+        result, wall = timed(column, times, "verlet", {"dt": dt})
+        windowed = wall / result.work["grain_steps"] * 1e9
+        _, wall = timed(column, times[-1:], "verlet", {"dt": dt, "window": False})
+        alone = wall / (n * int(np.ceil(times[-1] / dt * (1 - 1e-12)))) * 1e9
+        print(f"| {type(column).__name__} | {windowed:.3f} | {alone:.3f} |", flush=True)
+    print()
 
 
 def bounds_table():
@@ -194,6 +207,8 @@ def main():
     tables = {int(t) for t in args.tables.split(",")}
     if 1 in tables:
         cost_table(args.quick)
+    if 6 in tables and 1 not in tables:
+        verlet_table(args.quick)
     if 2 in tables:
         bounds_table()
     if 3 in tables:
