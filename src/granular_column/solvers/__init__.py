@@ -1,4 +1,4 @@
-"""Solvers for the linearized column: one entry point, :func:`simulate`, and a registry."""
+"""Solvers for the linearized and the nonlinear (Hertz) column: one entry point, :func:`simulate`."""
 
 from granular_column.solvers import exact, ivp, steppers  # noqa: F401  (registers the methods)
 from granular_column.solvers.base import (
