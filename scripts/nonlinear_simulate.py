@@ -5,14 +5,15 @@ import time
 
 import pandas as pd
 
-from granular_column import nonlinear, stable_dt, validity
+from granular_column import nonlinear, validity
 from granular_column.hertz import HertzColumn
 from granular_column.io import logger_to, write_csv
 
 log = logger_to(snakemake.log[0])
 p = snakemake.params
 column = HertzColumn(p.alpha, p.n_grains, p.epsilon)
-dt = p.dt_fraction * stable_dt(column, p.method, **p.options)
+step = {k: getattr(p, k) for k in ("alpha", "n_grains", "method", "options", "dt_fraction")}
+dt = nonlinear.scene_step(step, p.epsilon)
 times = nonlinear.output_times(p.interval, p.stop_depth, p.alpha)
 log.info(
     "alpha=%g n_grains=%d epsilon=%g method=%s dt=%.5g (%.2f x stable_dt), up to %d outputs to t=%g",

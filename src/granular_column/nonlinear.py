@@ -180,13 +180,24 @@ def measure_peaks(
     return pd.concat(tracks, ignore_index=True)[TRACK_COLUMNS], min_overlap
 
 
-def scene_resources(scene, epsilon, dt):
-    """(mem_mb, runtime_min) of one run of :func:`measure_peaks` for the rule's ``resources``,
+def scene_step(scene, epsilon):
+    """The scene's time step at ``epsilon``: dt_fraction times the method's stable step."""
+    from granular_column.hertz import HertzColumn
+    from granular_column.solvers import stable_dt
+
+    column = HertzColumn(scene["alpha"], scene["n_grains"], float(epsilon))
+    return scene["dt_fraction"] * stable_dt(column, scene["method"], **scene.get("options", {}))
+
+
+def scene_resources(scene, epsilon, dt=None):
+    """(mem_mb, runtime_min) of one run of :func:`measure_peaks` for the rule's ``resources``
+    (``dt`` defaults to :func:`scene_step`),
     from the work model of :func:`granular_column.hertz_resources.estimate_resources`: the
     runtime of the windowed run with an output at every sample, the memory of one block of
     samples (w, v and the overlaps: 1.5 times the fields the estimator counts)."""
     from granular_column.hertz_resources import estimate_resources
 
+    dt = scene_step(scene, epsilon) if dt is None else dt
     every = scene["interval"] / scene["samples"]
     t_end = output_times(scene["interval"], scene["stop_depth"], scene["alpha"])[-1]
     args = (scene["alpha"], scene["n_grains"])

@@ -11,17 +11,6 @@ wildcard_constraints:
     epsilon=r"[0-9]+(\.[0-9]+)?",
 
 
-def nl_resources(wildcards):
-    """mem_mb and runtime (min) of one nonlinear run, from the library's work model."""
-    from granular_column import stable_dt
-    from granular_column.hertz import HertzColumn
-
-    epsilon = NL_EPSILON[wildcards.epsilon]
-    column = HertzColumn(NONLINEAR["alpha"], NONLINEAR["n_grains"], epsilon)
-    dt = NONLINEAR["dt_fraction"] * stable_dt(column, NONLINEAR["method"])
-    return nonlinear.scene_resources(NONLINEAR, epsilon, dt)
-
-
 rule nonlinear_simulate:
     """The peak track of the Hertz column at one epsilon, and the deepest opening contact."""
     output:
@@ -32,8 +21,8 @@ rule nonlinear_simulate:
     benchmark:
         f"{RESULTS}/benchmarks/nonlinear_simulate/eps_{{epsilon}}.tsv"
     resources:
-        mem_mb=lambda w: nl_resources(w)[0],
-        runtime=lambda w: nl_resources(w)[1],
+        mem_mb=lambda w: nonlinear.scene_resources(NONLINEAR, NL_EPSILON[w.epsilon])[0],
+        runtime=lambda w: nonlinear.scene_resources(NONLINEAR, NL_EPSILON[w.epsilon])[1],
     params:
         code=library_code("nonlinear_simulate"),
         epsilon=lambda w: float(NL_EPSILON[w.epsilon]),
