@@ -21,6 +21,7 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/table.smk"
 include: "workflow/rules/studies.smk"
 include: "workflow/rules/deep.smk"
+include: "workflow/rules/nonlinear.smk"
 
 
 report: "workflow/report/workflow.rst"
@@ -30,6 +31,7 @@ localrules:
     all,
     deep,
     paper,
+    nonlinear,
 
 
 PAPER = [
@@ -56,6 +58,20 @@ DEEP_TARGETS = [
     f"{RESULTS}/table1_deep.csv",
     f"{RESULTS}/table1_deep.md",
 ]
+# The nonlinear Hertz column against its linearization (issue 10)
+NONLINEAR_TARGETS = [
+    *expand(
+        f"{RESULTS}/figures/{{name}}.{{ext}}",
+        name=["fig9", "fig10", "work_precision_nonlinear"],
+        ext=["png", "pdf"],
+    ),
+    *expand(f"{RESULTS}/nonlinear/peaks/eps_{{e}}.csv", e=EPSILONS),
+    f"{RESULTS}/nonlinear/validity.csv",
+    f"{RESULTS}/nonlinear/crossover.csv",
+    f"{RESULTS}/nonlinear/impact_speeds.csv",
+    f"{RESULTS}/nonlinear/impact_speeds.md",
+    f"{RESULTS}/nonlinear/work_precision.csv",
+]
 
 
 rule all:
@@ -64,12 +80,19 @@ rule all:
         PAPER,
         STUDIES,
         DEEP_TARGETS,
+        NONLINEAR_TARGETS,
 
 
 rule deep:
     """Fig 8 and the deep extrapolation alone (with the paper's exponents it compares to)."""
     input:
         DEEP_TARGETS,
+
+
+rule nonlinear:
+    """The nonlinear scene alone: Figs 9-10, the validity tables, its work-precision chart."""
+    input:
+        NONLINEAR_TARGETS,
 
 
 rule paper:

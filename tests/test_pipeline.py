@@ -26,6 +26,13 @@ TIMING_OUTPUTS = ("work_precision.csv", "figures/work_precision.png")
 # The deep scene (snakemake all, N = 10^6) is too slow for CI: tests/test_deep_pipeline.py
 # diffs the same rules at N = 10^5 against tests/baselines/deep_small.
 DEEP_OUTPUTS = ("deep/*", "figures/fig8.png", "table1_deep.csv")
+# The nonlinear scene is in `snakemake all`, not in `paper`; tests/test_nonlinear_pipeline.py diffs it.
+NONLINEAR_OUTPUTS = (
+    "nonlinear/*",
+    "figures/fig9.png",
+    "figures/fig10.png",
+    "figures/work_precision_nonlinear.png",
+)
 
 
 def snakemake(*args, check=True, **kwargs):
@@ -56,7 +63,7 @@ def test_pipeline_reproduces_the_committed_baselines(paper_run):
         ROOT / "results",
         paper_run,
         diff_dir=ROOT / "compare-diff",  # old | new | diff panels, uploaded by CI on failure
-        ignore=TIMING_OUTPUTS + DEEP_OUTPUTS + ("stability.csv", "figures/stability.png"),
+        ignore=TIMING_OUTPUTS + DEEP_OUTPUTS + NONLINEAR_OUTPUTS + ("stability.csv", "figures/stability.png"),
     )
     assert differences == [], "\n".join(map(str, differences))
 

@@ -19,11 +19,14 @@ from granular_column.solvers import METHODS, stable_dt
 
 
 def scene_names(config: dict) -> list[str]:
-    """The scenes of a configuration: its blocks that give ``alpha``, ``n_grains`` and ``method``."""
+    """The linear scenes of a configuration: its blocks that give ``alpha``, ``n_grains`` and
+    ``method`` (a nonlinear scene, with an ``epsilon``, has checks and rules of its own)."""
     return [
         name
         for name, block in config.items()
-        if isinstance(block, dict) and {"alpha", "n_grains", "method"} <= set(block)
+        if isinstance(block, dict)
+        and {"alpha", "n_grains", "method"} <= set(block)
+        and "epsilon" not in block
     ]
 
 

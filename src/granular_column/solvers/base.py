@@ -7,6 +7,7 @@ from typing import ClassVar
 import numpy as np
 
 from granular_column.model import Column
+from granular_column.solvers.laws import force_law
 
 
 class UnstableIntegrationError(RuntimeError):
@@ -43,6 +44,7 @@ class Solver:
     defaults: ClassVar[dict] = {}
     common_defaults: ClassVar[dict] = {"window": True, "window_tol": 1e-13}
     explicit: ClassVar[bool] = False
+    linear_only: ClassVar[bool] = False  # propagates w'' = -A w: refuses a nonlinear column
     guard: ClassVar[int] = 16  # grains at the window's end that must stay at rest
     windows: ClassVar[tuple] = (True, False)  # the allowed values of the ``window`` option
 
@@ -64,6 +66,14 @@ class Solver:
     def __init__(self, column: Column, **options):
         self.check_option_names(options)
         self.column = column
+        self.law = force_law(column)
+        if self.linear_only and not self.law.linear:
+            nonlinear = sorted(k for k, c in METHODS.items() if not c.linear_only)
+            raise ValueError(
+                f"method {self.name!r} propagates the linear system w'' = -A w exactly and cannot "
+                f"integrate the nonlinear {type(column).__name__} (contact forces [d]_+^alpha that "
+                f"open and close); use one of {nonlinear}"
+            )
         self.options = {**self.allowed_options(), **options}
         if not self.options["window_tol"] > 0:
             raise ValueError(f"window_tol must be > 0, got window_tol={self.options['window_tol']!r}")
@@ -74,8 +84,8 @@ class Solver:
             )
         self.work = {"matvecs": 0, "grain_matvecs": 0}
         self.check_options()
-        full_diag, full_off = column.tridiagonal()
-        self._diag, self._off = full_diag, full_off
+        if self.linear_only:
+            self._diag, self._off = column.tridiagonal()
 
     def check_options(self):
         """Validate method options; subclasses raise ValueError naming the option."""
@@ -144,7 +154,11 @@ class Solver:
     def _start_run(self, w0, v0):
         scale = max(np.abs(w0).max(), np.abs(v0).max())
         self._rest = self.options["window_tol"] * scale
-        self._energy0 = float(self.column.energy(w0, v0))
+        self._energy0 = self.law.energy(w0, v0)
+        self.prepare()
+
+    def prepare(self):
+        """Called by :meth:`run` once the initial energy is known (a stepper checks its dt)."""
 
     def progress(self, t, t_end):
         """Called after every output; replaced by :func:`simulate`'s ``progress`` callback."""
@@ -161,7 +175,7 @@ class Solver:
     def _advance_windowed(self, state, span):
         n = self.column.n_grains
         edge = self._edge(*self.fields(state))
-        m = min(n, int(np.ceil(1.25 * self.column.front_reach(edge, span))) + 2 * self.guard)
+        m = min(n, int(np.ceil(1.25 * self.column.front_reach(edge, span, self._energy0))) + 2 * self.guard)
         m = max(m, len(self.fields(state)[0]))
         while True:
             new = self.advance(self.resize(self.copy(state), m), span)
@@ -174,11 +188,11 @@ class Solver:
         if not self.explicit:
             return
         with np.errstate(over="ignore", invalid="ignore"):
-            energy = float(self.column.energy(w, v))
+            energy = self.law.energy(w, v)
         bound = (1 + self.options["max_energy_growth"]) * self._energy0
         if not np.isfinite(energy) or energy > bound:
             dt = self.options["dt"]
-            omega = self.column.omega_max
+            omega = self.column.omega_bound(bound)
             interval = self.stability_interval(**self.options)
             raise UnstableIntegrationError(
                 f"method {self.name!r} is unstable at t={t:g}: energy {energy:.3g} exceeds "
@@ -237,7 +251,10 @@ def get_method(method: str) -> type[Solver]:
 
 
 def simulate(column: Column, times, method: str = "chebyshev", w0=None, v0=None, progress=None, **options):
-    """Integrate the linearized column from (w0, v0) at t=0 and return the fields at ``times``.
+    """Integrate ``column`` from (w0, v0) at t=0 and return the fields at ``times``.
+
+    ``column`` is a linear :class:`Column` or a nonlinear ``HertzColumn`` (which the exact
+    methods refuse).
 
     ``w0`` and ``v0`` default to the paper's kick (w = 0, w_1' = 1). ``method`` is a key of
     :data:`METHODS`; ``options`` are the method's own (unknown ones are an error).
@@ -245,9 +262,7 @@ def simulate(column: Column, times, method: str = "chebyshev", w0=None, v0=None,
     """
     cls = get_method(method)
     times = _check_times(times)
-    kick_w, kick_v = column.initial_state()
-    w0 = kick_w if w0 is None else _check_state(column, "w0", w0)
-    v0 = kick_v if v0 is None else _check_state(column, "v0", v0)
+    w0, v0 = _start(column, w0, v0)
     solver = cls(column, **options)
     if progress is not None:
         solver.progress = progress
@@ -258,9 +273,12 @@ def simulate(column: Column, times, method: str = "chebyshev", w0=None, v0=None,
     return SimulationResult(times, w, v, method, dict(solver.options), wall, dict(solver.work), active, check)
 
 
-def stable_dt(column: Column, method: str, **options) -> float:
+def stable_dt(column: Column, method: str, w0=None, v0=None, **options) -> float:
     """Largest stable time step of an explicit method: its stability interval over the
-    column's highest mode frequency, ``column.omega_max``.
+    column's highest mode frequency, ``column.omega_bound(energy)``: ``omega_max`` for the
+    linear column; for a nonlinear one the bound on every linearised frequency at the energy
+    of (w0, v0) (default: the kick) times 1 + max_energy_growth, the most the run may reach
+    (see :mod:`granular_column.hertz`).
 
     The interval is the largest omega*dt at which the method's one-step matrix for a single
     oscillator has spectral radius at most 1 + ``steppers.STEP_GROWTH``; the module docstring
@@ -276,4 +294,11 @@ def stable_dt(column: Column, method: str, **options) -> float:
             f"{sorted(k for k, c in METHODS.items() if c.explicit)}"
         )
     solver = cls(column, **options)
-    return cls.stability_interval(**solver.options) / column.omega_max
+    return cls.stability_interval(**solver.options) / solver.omega_bound(*_start(column, w0, v0))
+
+
+def _start(column, w0, v0):
+    kick_w, kick_v = column.initial_state()
+    w0 = kick_w if w0 is None else _check_state(column, "w0", w0)
+    v0 = kick_v if v0 is None else _check_state(column, "v0", v0)
+    return w0, v0
