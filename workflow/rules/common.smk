@@ -4,6 +4,7 @@ from pathlib import Path
 import numpy as np
 
 from granular_column import analysis, scenes
+from granular_column import resources as job_resources
 from granular_column.model import Column
 from granular_column.provenance import code_hash
 from granular_column.tracking import moving_run_resources
@@ -83,3 +84,52 @@ def deep_resources(wildcards):
         float(wildcards.alpha), DEEP["n_grains"], DEEP["stop_depth"], DEEP["interval"]
     )
     return {"mem_mb": int(math.ceil(mb)), "runtime": max(1, int(math.ceil(minutes)))}
+
+
+# --- what each job asks for: mem_mb and runtime (minutes), granular_column.resources ---
+LIGHT = job_resources.light_job()  # reads small tables, writes a table or a figure
+PROFILE_JOB = job_resources.fields_job(len(PROFILES["times"]), PROFILES["n_grains"])
+
+
+def simulation_resources(key):
+    """mem_mb or runtime of a simulate job, from its scene's N, times and method."""
+
+    def get(wildcards):
+        scene = config[wildcards.scene]
+        alpha = float(wildcards.alpha)
+        need = job_resources.simulation(
+            alpha,
+            scene["n_grains"],
+            scenes.scene_times(scene, alpha),
+            scene["method"],
+            scene.get("options", {}),
+        )
+        return need[key]
+
+    return get
+
+
+def fields_resources(scene, key):
+    """mem_mb or runtime of a job that loads the fields of ``scene`` at one alpha."""
+
+    def get(wildcards):
+        n_outputs = len(scenes.scene_times(scene, float(wildcards.alpha)))
+        return job_resources.fields_job(n_outputs, scene["n_grains"])[key]
+
+    return get
+
+
+def work_precision_resources(key):
+    """mem_mb or runtime of a work_precision job: its config bounds its time."""
+
+    def get(wildcards):
+        n_outputs = len(scenes.scene_times(DECAY, float(wildcards.alpha)))
+        need = job_resources.work_precision_job(
+            n_outputs,
+            DECAY["n_grains"],
+            len(config["studies"]["work_precision"]["methods"]),
+            config["studies"]["work_precision"]["sweep"],
+        )
+        return need[key]
+
+    return get

@@ -7,6 +7,11 @@ rule fit_exponents:
         fits=f"{RESULTS}/exponents/alpha_{{alpha}}_fits.csv",
     log:
         f"{RESULTS}/logs/fit_exponents/alpha_{{alpha}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/fit_exponents/alpha_{{alpha}}.tsv"
+    resources:
+        mem_mb=LIGHT["mem_mb"],
+        runtime=LIGHT["runtime"],
     params:
         code=library_code("fit_exponents"),
         alpha=lambda w: float(w.alpha),
@@ -25,6 +30,11 @@ rule collect_exponents:
         f"{RESULTS}/exponents.csv",
     log:
         f"{RESULTS}/logs/collect_exponents.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/collect_exponents.tsv"
+    resources:
+        mem_mb=LIGHT["mem_mb"],
+        runtime=LIGHT["runtime"],
     params:
         code=library_code("collect_exponents"),
     script:

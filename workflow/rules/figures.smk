@@ -5,6 +5,11 @@ rule plot_fig1:
         **figure(1),
     log:
         f"{RESULTS}/logs/plot/fig1.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/plot/fig1.tsv"
+    resources:
+        mem_mb=PROFILE_JOB["mem_mb"],
+        runtime=PROFILE_JOB["runtime"],
     params:
         code=library_code("plot_profiles"),
         field="w",
@@ -20,6 +25,11 @@ rule plot_fig2:
         **figure(2),
     log:
         f"{RESULTS}/logs/plot/fig2.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/plot/fig2.tsv"
+    resources:
+        mem_mb=PROFILE_JOB["mem_mb"],
+        runtime=PROFILE_JOB["runtime"],
     params:
         code=library_code("plot_profiles"),
         field="v",
@@ -36,6 +46,11 @@ rule plot_fig3:
         **figure(3),
     log:
         f"{RESULTS}/logs/plot/fig3.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/plot/fig3.tsv"
+    resources:
+        mem_mb=LIGHT["mem_mb"],
+        runtime=LIGHT["runtime"],
     params:
         code=library_code("plot_local_exponents"),
         field="w",
@@ -51,6 +66,11 @@ rule plot_fig4:
         **figure(4),
     log:
         f"{RESULTS}/logs/plot/fig4.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/plot/fig4.tsv"
+    resources:
+        mem_mb=LIGHT["mem_mb"],
+        runtime=LIGHT["runtime"],
     params:
         code=library_code("plot_local_exponents"),
         field="v",
@@ -66,6 +86,11 @@ rule plot_fig5:
         **figure(5),
     log:
         f"{RESULTS}/logs/plot/fig5.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/plot/fig5.tsv"
+    resources:
+        mem_mb=LIGHT["mem_mb"],
+        runtime=LIGHT["runtime"],
     params:
         code=library_code("plot_exponents"),
         beta="beta1",
@@ -81,6 +106,11 @@ rule plot_fig6:
         **figure(6),
     log:
         f"{RESULTS}/logs/plot/fig6.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/plot/fig6.tsv"
+    resources:
+        mem_mb=LIGHT["mem_mb"],
+        runtime=LIGHT["runtime"],
     params:
         code=library_code("plot_exponents"),
         beta="beta2",
@@ -95,6 +125,11 @@ rule plot_fig7:
         **figure(7),
     log:
         f"{RESULTS}/logs/plot/fig7.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/plot/fig7.tsv"
+    resources:
+        mem_mb=LIGHT["mem_mb"],
+        runtime=LIGHT["runtime"],
     params:
         code=library_code("plot_collapse"),
     script:

@@ -6,6 +6,11 @@ rule extract_peaks:
         f"{RESULTS}/peaks/alpha_{{alpha}}.csv",
     log:
         f"{RESULTS}/logs/extract_peaks/alpha_{{alpha}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/extract_peaks/alpha_{{alpha}}.tsv"
+    resources:
+        mem_mb=fields_resources(DECAY, "mem_mb"),
+        runtime=fields_resources(DECAY, "runtime"),
     params:
         code=library_code("extract_peaks"),
     script:
@@ -20,6 +25,11 @@ rule extract_pulses:
         f"{RESULTS}/pulses/alpha_{{alpha}}.csv",
     log:
         f"{RESULTS}/logs/extract_pulses/alpha_{{alpha}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/extract_pulses/alpha_{{alpha}}.tsv"
+    resources:
+        mem_mb=fields_resources(COLLAPSE, "mem_mb"),
+        runtime=fields_resources(COLLAPSE, "runtime"),
     params:
         code=library_code("extract_pulses"),
         alpha=lambda w: float(w.alpha),

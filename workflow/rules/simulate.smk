@@ -6,6 +6,9 @@ rule simulate:
         f"{RESULTS}/logs/simulate/{{scene}}/alpha_{{alpha}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/simulate/{{scene}}/alpha_{{alpha}}.tsv"
+    resources:
+        mem_mb=simulation_resources("mem_mb"),
+        runtime=simulation_resources("runtime"),
     params:
         code=library_code("simulate"),
         alpha=lambda w: float(w.alpha),

@@ -6,6 +6,20 @@ check_studies(config)
 # The decay scene's task as the studies read it: its column, output times and fit, not its
 # alphas, method or figure settings (a change to those reruns no study).
 DECAY_TASK = {key: DECAY[key] for key in ("n_grains", "interval", "stop_depth", "fit")}
+# Timing studies ask for timing_lock=1 (one unit locally: profiles/default) and, on SLURM,
+# a node of their own (profiles/slurm).
+STABILITY_MAP_JOB = job_resources.stability_job(
+    STABILITY["n_grains"],
+    STABILITY["methods"],
+    STABILITY["test"].get("periods", 200),
+    STABILITY["test"].get("rel_tol", 0.005),
+)
+RUN_LENGTH_JOB = job_resources.stability_job(
+    [STABILITY["run_length"]["n_grains"]],
+    STABILITY["methods"],
+    STABILITY["run_length"]["periods"],
+    STABILITY["test"].get("rel_tol", 0.005),
+)
 
 
 rule work_precision:
@@ -16,7 +30,10 @@ rule work_precision:
         f"{RESULTS}/logs/work_precision/alpha_{{alpha}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/work_precision/alpha_{{alpha}}.tsv"
-    threads: workflow.cores  # alone on the machine, so that the wall times mean something
+    resources:
+        mem_mb=work_precision_resources("mem_mb"),
+        runtime=work_precision_resources("runtime"),
+        timing_lock=1,
     params:
         code=library_code("work_precision"),
         alpha=lambda w: float(w.alpha),
@@ -39,6 +56,11 @@ rule collect_work_precision:
         f"{RESULTS}/work_precision.csv",
     log:
         f"{RESULTS}/logs/collect_work_precision.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/collect_work_precision.tsv"
+    resources:
+        mem_mb=LIGHT["mem_mb"],
+        runtime=LIGHT["runtime"],
     params:
         code=library_code("collect_work_precision"),
         beta_target=WORK_PRECISION["beta_target"],
@@ -59,6 +81,11 @@ rule plot_work_precision:
         pdf=f"{RESULTS}/figures/work_precision.pdf",
     log:
         f"{RESULTS}/logs/plot/work_precision.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/plot/work_precision.tsv"
+    resources:
+        mem_mb=LIGHT["mem_mb"],
+        runtime=LIGHT["runtime"],
     params:
         code=library_code("plot_work_precision"),
         beta_target=WORK_PRECISION["beta_target"],
@@ -74,6 +101,10 @@ rule stability_map:
         f"{RESULTS}/logs/stability_map/alpha_{{alpha}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/stability_map/alpha_{{alpha}}.tsv"
+    resources:
+        mem_mb=STABILITY_MAP_JOB["mem_mb"],
+        runtime=STABILITY_MAP_JOB["runtime"],
+        timing_lock=1,
     params:
         code=library_code("stability_map"),
         alpha=lambda w: float(w.alpha),
@@ -92,6 +123,10 @@ rule stability_run_length:
         f"{RESULTS}/logs/stability_run_length.log",
     benchmark:
         f"{RESULTS}/benchmarks/stability_run_length.tsv"
+    resources:
+        mem_mb=RUN_LENGTH_JOB["mem_mb"],
+        runtime=RUN_LENGTH_JOB["runtime"],
+        timing_lock=1,
     params:
         code=library_code("stability_run_length"),
         scan=STABILITY["run_length"],
@@ -113,6 +148,11 @@ rule collect_stability:
         f"{RESULTS}/stability.csv",
     log:
         f"{RESULTS}/logs/collect_stability.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/collect_stability.tsv"
+    resources:
+        mem_mb=LIGHT["mem_mb"],
+        runtime=LIGHT["runtime"],
     params:
         code=library_code("collect_stability"),
     script:
@@ -132,6 +172,11 @@ rule plot_stability:
         pdf=f"{RESULTS}/figures/stability.pdf",
     log:
         f"{RESULTS}/logs/plot/stability.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/plot/stability.tsv"
+    resources:
+        mem_mb=LIGHT["mem_mb"],
+        runtime=LIGHT["runtime"],
     params:
         code=library_code("plot_stability"),
         methods=STABILITY["methods"],

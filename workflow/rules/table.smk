@@ -16,6 +16,11 @@ rule make_table:
         ),
     log:
         f"{RESULTS}/logs/make_table.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/make_table.tsv"
+    resources:
+        mem_mb=LIGHT["mem_mb"],
+        runtime=LIGHT["runtime"],
     params:
         code=library_code("make_table"),
         paper=config["table"]["paper"],

@@ -1,0 +1,137 @@
+"""What jobs ask a scheduler for: the work model against the solvers' own counts, and
+every rule of the workflow declaring mem_mb and runtime."""
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from granular_column import Column, resources, scenes, simulate, stable_dt, studies
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def decay_times(alpha, n):
+    return scenes.scene_times({"interval": 10, "stop_depth": 0.9 * n}, alpha)
+
+
+@pytest.mark.parametrize("alpha, n", [(1.5, 1000), (2.0, 2000), (5.0, 2000)])
+@pytest.mark.parametrize("window", [True, False])
+def test_chebyshev_model_bounds_the_solvers_own_count(alpha, n, window):
+    times = decay_times(alpha, n)
+    done = simulate(Column(alpha, n), times, "chebyshev", window=window).work["grain_matvecs"]
+    model = resources.grain_updates(alpha, n, times, "chebyshev", {"window": window})
+    assert done <= model <= 2.5 * done
+
+
+@pytest.mark.parametrize("method, fraction", [("verlet", 0.9), ("rkn4", 0.5), ("gear5", 0.9)])
+def test_stepper_model_counts_the_grain_steps(method, fraction):
+    alpha, n = 3.0, 2000
+    times = decay_times(alpha, n)
+    column = Column(alpha, n)
+    dt = fraction * stable_dt(column, method)
+    done = simulate(column, times, method, dt=dt).work["grain_steps"]
+    model = resources.grain_updates(alpha, n, times, method, {"dt": dt})
+    assert 0.8 * done <= model <= 1.25 * done
+
+
+@pytest.mark.parametrize("rel_tol", [0.005, 0.02])
+@pytest.mark.parametrize("method, options", [("verlet", {}), ("rk4", {}), ("gear5", {"corrector": "3/20"})])
+def test_bisection_model_bounds_the_runs_of_a_stability_limit(method, options, rel_tol):
+    done = studies.stability_limit(Column(3.0, 100), method, options, periods=50, rel_tol=rel_tol)["runs"]
+    assert done <= resources._bisection_runs(rel_tol) <= done + 4
+
+
+def test_requests_grow_with_the_scene():
+    times = decay_times(2.0, 10_000)
+    small = resources.simulation(2.0, 10_000, times, "chebyshev")
+    deep = resources.simulation(2.0, 10_000_000, times * 30, "chebyshev")
+    assert deep["runtime"] > small["runtime"] >= resources.MIN_RUNTIME
+    assert deep["mem_mb"] > small["mem_mb"]
+    # the fields of the deep column alone: 2 arrays of len(times) x 10^7 float64
+    assert deep["mem_mb"] >= resources.fields_mb(len(times), 10_000_000)
+    slow = resources.simulation(2.0, 10_000, times, "dop853")
+    assert slow["runtime"] > small["runtime"]
+
+
+def test_requests_are_whole_minutes_and_hundreds_of_mb():
+    need = resources.simulation(3.0, 5000, decay_times(3.0, 5000), "rk4", {"dt": 0.001})
+    assert isinstance(need["runtime"], int) and isinstance(need["mem_mb"], int)
+    assert need["mem_mb"] % 100 == 0
+
+
+def test_unknown_method_is_named():
+    with pytest.raises(ValueError, match="'euler'"):
+        resources.grain_updates(2.0, 100, [1.0, 2.0], "euler")
+
+
+def test_bad_step_is_named():
+    with pytest.raises(ValueError, match=r"options\['dt'\]=0"):
+        resources.grain_updates(2.0, 100, [1.0, 2.0], "verlet", {"dt": 0})
+
+
+def test_bad_times_are_refused():
+    with pytest.raises(ValueError, match="times"):
+        resources.grain_updates(2.0, 100, [2.0, 1.0], "chebyshev")
+
+
+# --- every rule of the workflow -----------------------------------------------------------
+def rules_of_workflow():
+    """Every rule of the Snakefile, parsed by Snakemake itself: name -> (runs something,
+    declared resources)."""
+    from snakemake.api import SnakemakeApi
+    from snakemake.settings.types import ResourceSettings
+
+    with SnakemakeApi() as api:
+        workflow = api.workflow(
+            resource_settings=ResourceSettings(cores=1), snakefile=ROOT / "Snakefile", workdir=ROOT
+        )._workflow
+        return {rule.name: (not rule.norun, set(rule.resources)) for rule in workflow.rules}
+
+
+def test_every_rule_that_runs_declares_mem_mb_and_runtime():
+    """Finds every rule by itself: rules added later are checked too."""
+    rules = rules_of_workflow()
+    listed = subprocess.run(
+        [sys.executable, "-m", "snakemake", "--list-rules"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.splitlines()
+    listed = [line.split()[0] for line in listed if line.strip() and not line[0].isspace()]
+    assert set(listed) == set(rules), "the API and --list-rules disagree on the rules"
+    assert len([name for name, (runs, _) in rules.items() if runs]) >= 20
+    lacking = {
+        name: sorted({"mem_mb", "runtime"} - declared)
+        for name, (runs, declared) in rules.items()
+        if runs and not {"mem_mb", "runtime"} <= declared
+    }
+    assert lacking == {}, f"rules without mem_mb/runtime: {lacking}"
+
+
+def test_dry_run_shows_the_resources_of_every_job(tmp_path):
+    out = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-n", "all", "--cores", "2"]
+        + ["--config", f"results_dir={tmp_path / 'results'}"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    jobs = re.findall(r"^rule (\w+):\n(.*?)(?=^\[|\Z)", out, flags=re.M | re.S)
+    assert len(jobs) > 60
+    # rules without an action (targets such as all and paper) run nothing, always locally
+    targets = {name for name, (runs, _) in rules_of_workflow().items() if not runs}
+    assert "all" in targets
+    without = []
+    for rule, body in jobs:
+        if rule in targets:
+            continue
+        found = re.search(r"resources: (.*)", body)
+        fields = dict(kv.split("=", 1) for kv in found.group(1).split(", ")) if found else {}
+        if not (int(fields.get("mem_mb", 0)) > 0 and int(fields.get("runtime", 0)) > 0):
+            without.append(rule)
+    assert without == []
