@@ -64,7 +64,7 @@ apt-get update -qq || fail "apt-get update failed"
 apt-get install -y -qq slurm-wlm munge >"$STATE/apt.log" 2>&1 || fail "apt-get install slurm-wlm munge failed"
 [ -s /etc/munge/munge.key ] || fail "no /etc/munge/munge.key (munge's postinst creates it)"
 python -c "import snakemake_executor_plugin_slurm" 2>/dev/null ||
-    pip install --quiet -e ".[cluster]" || fail "pip install -e .[cluster] failed"
+    pip install --quiet -c constraints.txt -e ".[cluster]" || fail "pip install -e .[cluster] failed"
 
 # --- configure: one node, this machine -----------------------------------------------------
 host=$(hostname -s)

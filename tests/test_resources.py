@@ -8,7 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from granular_column import Column, resources, scenes, simulate, stable_dt, studies
+from granular_column import Column, resources, scenes, simulate, stable_dt
+from granular_column.studies.stability import stability_limit
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -40,7 +41,8 @@ def test_stepper_model_counts_the_grain_steps(method, fraction):
 @pytest.mark.parametrize("rel_tol", [0.005, 0.02])
 @pytest.mark.parametrize("method, options", [("verlet", {}), ("rk4", {}), ("gear5", {"corrector": "3/20"})])
 def test_bisection_model_bounds_the_runs_of_a_stability_limit(method, options, rel_tol):
-    done = studies.stability_limit(Column(3.0, 100), method, options, periods=50, rel_tol=rel_tol)["runs"]
+    test = {"periods": 50, "rel_tol": rel_tol}
+    done = stability_limit(Column(3.0, 100), method, options, test)["runs"]
     assert done <= resources._bisection_runs(rel_tol) <= done + 4
 
 

@@ -140,7 +140,7 @@ def _bisection_runs(rel_tol: float) -> int:
     return 4 + math.ceil(math.log2(math.log(1.3 / 0.7) / math.log1p(rel_tol)))
 
 
-def stability_updates(sizes, methods, periods, rel_tol=0.005) -> float:
+def stability_updates(sizes, methods, periods, rel_tol=0.01) -> float:
     """Grain updates of a stability study, in verlet-equivalent units: every method, on
     the whole column of every size, for every run of its bisection, each of ``periods``
     periods of omega_max at 0.7 x the method's bound (the smallest step of the first
@@ -157,7 +157,7 @@ def stability_updates(sizes, methods, periods, rel_tol=0.005) -> float:
     return total
 
 
-def stability_job(sizes, methods, periods, rel_tol=0.005) -> dict:
+def stability_job(sizes, methods, periods, rel_tol=0.01) -> dict:
     """``{"mem_mb", "runtime"}`` of stability_map (one alpha) or stability_run_length."""
     seconds = STARTUP_S + SECONDS_PER_UPDATE["verlet"] * stability_updates(sizes, methods, periods, rel_tol)
     # measured: stability_map (N up to 10^5) held 40 MB above the baseline, 400 B per grain

@@ -12,13 +12,13 @@ STABILITY_MAP_JOB = job_resources.stability_job(
     STABILITY["n_grains"],
     STABILITY["methods"],
     STABILITY["test"].get("periods", 200),
-    STABILITY["test"].get("rel_tol", 0.005),
+    STABILITY["test"].get("rel_tol", 0.01),
 )
 RUN_LENGTH_JOB = job_resources.stability_job(
     [STABILITY["run_length"]["n_grains"]],
     STABILITY["methods"],
     STABILITY["run_length"]["periods"],
-    STABILITY["test"].get("rel_tol", 0.005),
+    STABILITY["test"].get("rel_tol", 0.01),
 )
 
 
