@@ -37,6 +37,20 @@ collapse:
   options: {}
   x_range: [-12, 4]
 
+# The deep scene at CI size, as .test/deep.yaml (N = 10^5, one alpha); the keys not given
+# (interval, ahead, options) come from config.yaml. Part of `all`, not of `paper`.
+deep:
+  alpha: [2.0]
+  n_grains: 100000
+  stop_depth: 90000
+  fit:
+    lag: 10
+    models: [free, 0.3333333333333333, 0.6666666666666666]
+    p_bounds: [0.05, 2.0]
+    z_min: [1000, 3000, 10000]
+  figure:
+    z_range: [100, 100000]
+
 table:
   paper:
     - {alpha: 2.0, beta1: 0.136, beta2: 0.219}

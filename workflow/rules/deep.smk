@@ -42,6 +42,9 @@ rule fit_deep:
         models=DEEP_FIT["models"],
         p_bounds=DEEP_FIT.get("p_bounds", [0.05, 2.0]),
         z_min=DEEP_FIT["z_min"],
+    resources:
+        mem_mb=LIGHT["mem_mb"],
+        runtime=LIGHT["runtime"],
     script:
         "../../scripts/fit_deep.py"
 
@@ -56,6 +59,9 @@ rule collect_deep:
         f"{RESULTS}/logs/collect_deep.log",
     params:
         code=library_code("collect_exponents"),
+    resources:
+        mem_mb=LIGHT["mem_mb"],
+        runtime=LIGHT["runtime"],
     script:
         "../../scripts/collect_exponents.py"
 
@@ -78,6 +84,9 @@ rule plot_fig8:
         alpha=scenes.alphas(DEEP),
         lag=DEEP_FIT["lag"],
         z_range=DEEP["figure"]["z_range"],
+    resources:
+        mem_mb=LIGHT["mem_mb"],
+        runtime=LIGHT["runtime"],
     script:
         "../../scripts/plot_fig8.py"
 
@@ -100,5 +109,8 @@ rule make_table_deep:
         code=library_code("make_table_deep"),
         n_shallow=DECAY["n_grains"],
         n_deep=DEEP["n_grains"],
+    resources:
+        mem_mb=LIGHT["mem_mb"],
+        runtime=LIGHT["runtime"],
     script:
         "../../scripts/make_table_deep.py"
