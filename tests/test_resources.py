@@ -137,3 +137,28 @@ def test_dry_run_shows_the_resources_of_every_job(tmp_path):
         if not (int(fields.get("mem_mb", 0)) > 0 and int(fields.get("runtime", 0)) > 0):
             without.append(rule)
     assert without == []
+
+
+def test_timing_studies_are_exclusive_on_slurm_and_locked_locally(tmp_path):
+    """Every rule that asks for timing_lock gets a node of its own on SLURM, and the whole
+    workflow plans under the SLURM profile (a rule taking workflow.cores would not)."""
+    import yaml
+
+    locked = {name for name, (runs, declared) in rules_of_workflow().items() if "timing_lock" in declared}
+    assert {"work_precision", "stability_map", "stability_run_length"} <= locked
+    profile = yaml.safe_load((ROOT / "profiles/slurm/config.yaml").read_text())
+    exclusive = {
+        name for name, res in profile["set-resources"].items() if "--exclusive" in res.get("slurm_extra", "")
+    }
+    assert locked <= exclusive, f"timing rules without --exclusive on SLURM: {sorted(locked - exclusive)}"
+    default = yaml.safe_load((ROOT / "profiles/default/config.yaml").read_text())
+    assert "timing_lock=1" in default["resources"]
+    run = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-n", "all", "--workflow-profile", "profiles/slurm"]
+        + ["--config", f"results_dir={tmp_path / 'results'}"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
+    assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
+    assert "slurm_extra=--exclusive" in run.stdout

@@ -27,3 +27,5 @@ set-resources:
     slurm_extra: "'--exclusive'"
   stability_run_length:
     slurm_extra: "'--exclusive'"
+  nonlinear_work_precision:
+    slurm_extra: "'--exclusive'"

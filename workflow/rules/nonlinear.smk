@@ -135,10 +135,10 @@ rule nonlinear_work_precision:
         f"{RESULTS}/logs/nonlinear_work_precision/eps_{{epsilon}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/nonlinear_work_precision/eps_{{epsilon}}.tsv"
-    threads: workflow.cores  # alone on the machine, so that the wall times mean something
     resources:
         mem_mb=2000,
         runtime=5,
+        timing_lock=1,
     params:
         code=library_code("nonlinear_work_precision"),
         epsilon=lambda w: float(NL_EPSILON[w.epsilon]),
