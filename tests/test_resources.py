@@ -140,11 +140,11 @@ def test_dry_run_shows_the_resources_of_every_job(tmp_path):
 
 
 def test_timing_studies_are_exclusive_on_slurm_and_locked_locally(tmp_path):
-    """Every rule that asks for timing_lock gets a node of its own on SLURM, and the whole
+    """Every rule that asks for the whole machine_share gets a node of its own on SLURM, and the whole
     workflow plans under the SLURM profile (a rule taking workflow.cores would not)."""
     import yaml
 
-    locked = {name for name, (runs, declared) in rules_of_workflow().items() if "timing_lock" in declared}
+    locked = {name for name, (runs, declared) in rules_of_workflow().items() if "machine_share" in declared}
     assert {"work_precision", "stability_map", "stability_run_length"} <= locked
     profile = yaml.safe_load((ROOT / "profiles/slurm/config.yaml").read_text())
     exclusive = {
@@ -152,7 +152,7 @@ def test_timing_studies_are_exclusive_on_slurm_and_locked_locally(tmp_path):
     }
     assert locked <= exclusive, f"timing rules without --exclusive on SLURM: {sorted(locked - exclusive)}"
     default = yaml.safe_load((ROOT / "profiles/default/config.yaml").read_text())
-    assert "timing_lock=1" in default["resources"]
+    assert "machine_share=1000" in default["resources"] and "machine_share=1" in default["default-resources"]
     run = subprocess.run(
         [sys.executable, "-m", "snakemake", "-n", "all", "--workflow-profile", "profiles/slurm"]
         + ["--config", f"results_dir={tmp_path / 'results'}"],

@@ -1,10 +1,12 @@
 # Local defaults: Snakemake reads this profile by itself (profiles/default beside the
 # Snakefile) unless another --workflow-profile is given.
 #
-# The timing studies (work_precision, stability_map, stability_run_length) each ask for
-# timing_lock=1; only one unit exists, so they run one at a time and never beside another
-# timing study. Other jobs may still share the machine with them: run `snakemake all
-# --cores 1` if the studies' wall times must be clean.
+# The machine is 1000 units of machine_share. Every job holds one (default-resources); the
+# timing studies (work_precision, stability_map, stability_run_length,
+# nonlinear_work_precision) ask for all 1000, so each runs alone: it waits until the running
+# jobs end, and nothing starts beside it. Their wall times then mean something.
 cores: all  # `snakemake paper` with no --cores uses every core
 resources:
-  - timing_lock=1
+  - machine_share=1000
+default-resources:
+  - machine_share=1

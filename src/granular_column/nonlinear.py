@@ -196,6 +196,7 @@ def scene_resources(scene, epsilon, dt=None):
     runtime of the windowed run with an output at every sample, the memory of one block of
     samples (w, v and the overlaps: 1.5 times the fields the estimator counts)."""
     from granular_column.hertz_resources import estimate_resources
+    from granular_column.resources import request
 
     dt = scene_step(scene, epsilon) if dt is None else dt
     every = scene["interval"] / scene["samples"]
@@ -204,4 +205,5 @@ def scene_resources(scene, epsilon, dt=None):
     runtime, _ = estimate_resources(*args, t_end, epsilon, scene["method"], dt=dt, output_every=every)
     block_end = min(t_end, scene["block"] * scene["interval"])
     _, mem = estimate_resources(*args, block_end, epsilon, scene["method"], dt=dt, output_every=every)
-    return int(np.ceil(1.5 * mem)), int(np.ceil(runtime))
+    asked = request(runtime, 1.5 * mem)
+    return asked["mem_mb"], asked["runtime"]

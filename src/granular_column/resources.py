@@ -122,6 +122,16 @@ def fields_job(n_outputs: int, n_grains: int) -> dict:
     return {"mem_mb": _mb(PLOT_BASELINE_MB, arrays), "runtime": _minutes(STARTUP_S + arrays / 100)}
 
 
+def request(minutes: float, mb: float) -> dict:
+    """The request of a job whose computation is estimated (its safety factor included) at
+    ``minutes`` and ``mb``: the job's start-up on top, whole minutes, at least MIN_RUNTIME,
+    and memory in steps of 100 MB. For the estimators of other modules (deep, nonlinear)."""
+    return {
+        "mem_mb": int(100 * math.ceil(mb / 100)),
+        "runtime": max(MIN_RUNTIME, math.ceil(minutes + SAFETY * STARTUP_S / 60)),
+    }
+
+
 def light_job() -> dict:
     """A job that reads small tables and writes a table or a figure."""
     return {"mem_mb": _mb(PLOT_BASELINE_MB, 0.0), "runtime": MIN_RUNTIME}

@@ -1,4 +1,3 @@
-import math
 from pathlib import Path
 
 import numpy as np
@@ -83,7 +82,7 @@ def deep_resources(wildcards):
     minutes, mb = moving_run_resources(
         float(wildcards.alpha), DEEP["n_grains"], DEEP["stop_depth"], DEEP["interval"]
     )
-    return {"mem_mb": int(math.ceil(mb)), "runtime": max(1, int(math.ceil(minutes)))}
+    return job_resources.request(minutes, mb)
 
 
 # --- what each job asks for: mem_mb and runtime (minutes), granular_column.resources ---

@@ -33,6 +33,9 @@ rule fit_deep:
         fits=f"{RESULTS}/deep/exponents/alpha_{{alpha}}_fits.csv",
     log:
         f"{RESULTS}/logs/fit_deep/alpha_{{alpha}}.log",
+    resources:
+        mem_mb=LIGHT["mem_mb"],
+        runtime=LIGHT["runtime"],
     params:
         code=library_code("fit_deep"),
         alpha=lambda w: float(w.alpha),
@@ -42,9 +45,6 @@ rule fit_deep:
         models=DEEP_FIT["models"],
         p_bounds=DEEP_FIT.get("p_bounds", [0.05, 2.0]),
         z_min=DEEP_FIT["z_min"],
-    resources:
-        mem_mb=LIGHT["mem_mb"],
-        runtime=LIGHT["runtime"],
     script:
         "../../scripts/fit_deep.py"
 
@@ -57,11 +57,11 @@ rule collect_deep:
         f"{RESULTS}/deep/exponents.csv",
     log:
         f"{RESULTS}/logs/collect_deep.log",
-    params:
-        code=library_code("collect_exponents"),
     resources:
         mem_mb=LIGHT["mem_mb"],
         runtime=LIGHT["runtime"],
+    params:
+        code=library_code("collect_exponents"),
     script:
         "../../scripts/collect_exponents.py"
 
@@ -79,14 +79,14 @@ rule plot_fig8:
         **figure(8),
     log:
         f"{RESULTS}/logs/plot/fig8.log",
+    resources:
+        mem_mb=LIGHT["mem_mb"],
+        runtime=LIGHT["runtime"],
     params:
         code=library_code("plot_fig8"),
         alpha=scenes.alphas(DEEP),
         lag=DEEP_FIT["lag"],
         z_range=DEEP["figure"]["z_range"],
-    resources:
-        mem_mb=LIGHT["mem_mb"],
-        runtime=LIGHT["runtime"],
     script:
         "../../scripts/plot_fig8.py"
 
@@ -105,12 +105,12 @@ rule make_table_deep:
         md=f"{RESULTS}/table1_deep.md",
     log:
         f"{RESULTS}/logs/make_table_deep.log",
+    resources:
+        mem_mb=LIGHT["mem_mb"],
+        runtime=LIGHT["runtime"],
     params:
         code=library_code("make_table_deep"),
         n_shallow=DECAY["n_grains"],
         n_deep=DEEP["n_grains"],
-    resources:
-        mem_mb=LIGHT["mem_mb"],
-        runtime=LIGHT["runtime"],
     script:
         "../../scripts/make_table_deep.py"

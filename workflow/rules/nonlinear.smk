@@ -48,7 +48,7 @@ rule nonlinear_linear:
     resources:
         mem_mb=lambda w: 300
         + 16 * NONLINEAR["n_grains"] * len(nonlinear.linear_times(NONLINEAR)) // 10**6,
-        runtime=1,
+        runtime=LIGHT["runtime"],
     params:
         code=library_code("nonlinear_linear"),
         scene={k: NONLINEAR[k] for k in ("alpha", "n_grains", "interval", "stop_depth")},
@@ -74,7 +74,7 @@ rule nonlinear_validity:
         f"{RESULTS}/logs/nonlinear_validity.log",
     resources:
         mem_mb=500,
-        runtime=1,
+        runtime=LIGHT["runtime"],
     params:
         code=library_code("nonlinear_validity"),
         epsilon=[float(e) for e in NONLINEAR["epsilon"]],
@@ -99,7 +99,7 @@ rule plot_fig9:
         f"{RESULTS}/logs/plot/fig9.log",
     resources:
         mem_mb=500,
-        runtime=1,
+        runtime=LIGHT["runtime"],
     params:
         code=library_code("plot_fig9"),
         alpha=NONLINEAR["alpha"],
@@ -118,7 +118,7 @@ rule plot_fig10:
         f"{RESULTS}/logs/plot/fig10.log",
     resources:
         mem_mb=500,
-        runtime=1,
+        runtime=LIGHT["runtime"],
     params:
         code=library_code("plot_fig10"),
         tolerances=NONLINEAR["tolerances"],
@@ -138,7 +138,7 @@ rule nonlinear_work_precision:
     resources:
         mem_mb=2000,
         runtime=5,
-        timing_lock=1,
+        machine_share=1000,
     params:
         code=library_code("nonlinear_work_precision"),
         epsilon=lambda w: float(NL_EPSILON[w.epsilon]),
@@ -167,7 +167,7 @@ rule plot_work_precision_nonlinear:
         f"{RESULTS}/logs/plot/work_precision_nonlinear.log",
     resources:
         mem_mb=500,
-        runtime=1,
+        runtime=LIGHT["runtime"],
     params:
         code=library_code("plot_work_precision_nonlinear"),
     script:

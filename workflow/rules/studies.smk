@@ -6,8 +6,9 @@ check_studies(config)
 # The decay scene's task as the studies read it: its column, output times and fit, not its
 # alphas, method or figure settings (a change to those reruns no study).
 DECAY_TASK = {key: DECAY[key] for key in ("n_grains", "interval", "stop_depth", "fit")}
-# Timing studies ask for timing_lock=1 (one unit locally: profiles/default) and, on SLURM,
-# a node of their own (profiles/slurm).
+# Timing studies ask for the whole machine: locally all 1000 units of machine_share, of which
+# every other job holds 1 (profiles/default), so they run alone; on SLURM a node of their own
+# (profiles/slurm).
 STABILITY_MAP_JOB = job_resources.stability_job(
     STABILITY["n_grains"],
     STABILITY["methods"],
@@ -33,7 +34,7 @@ rule work_precision:
     resources:
         mem_mb=work_precision_resources("mem_mb"),
         runtime=work_precision_resources("runtime"),
-        timing_lock=1,
+        machine_share=1000,
     params:
         code=library_code("work_precision"),
         alpha=lambda w: float(w.alpha),
@@ -104,7 +105,7 @@ rule stability_map:
     resources:
         mem_mb=STABILITY_MAP_JOB["mem_mb"],
         runtime=STABILITY_MAP_JOB["runtime"],
-        timing_lock=1,
+        machine_share=1000,
     params:
         code=library_code("stability_map"),
         alpha=lambda w: float(w.alpha),
@@ -126,7 +127,7 @@ rule stability_run_length:
     resources:
         mem_mb=RUN_LENGTH_JOB["mem_mb"],
         runtime=RUN_LENGTH_JOB["runtime"],
-        timing_lock=1,
+        machine_share=1000,
     params:
         code=library_code("stability_run_length"),
         scan=STABILITY["run_length"],
