@@ -220,8 +220,8 @@ def stability(table, theory, map_periods, task_periods=None):
         lo, hi = min(task_periods.values()), max(task_periods.values())
         right.axvspan(lo / 1.1, hi * 1.1, color="#f2f3f4", zorder=0)
         right.text(hi * 1.3, 6.5, "decay runs", fontsize=7, color="#7b7d7d")
-    for method, text, x, y in run_length_notes(theory):
-        right.text(x, y, text, color=styles[method][0], fontsize=7, ha="left", va="bottom")
+    for method, text, x, y, va in run_length_notes(theory):
+        right.text(x, y, text, color=styles[method][0], fontsize=7, ha="left", va=va)
     right.set_xlabel(r"length of the test run  [periods of $\omega_{\max}$]")
     if len(scan):
         alpha, n = scan["alpha"].iloc[0], int(scan["n_grains"].iloc[0])
@@ -239,18 +239,20 @@ def stability(table, theory, map_periods, task_periods=None):
 
 def run_length_notes(theory, at=3e5, settled=0.01):
     """Notes for the methods whose detectable limit falls below their bound in long runs:
-    (method, text, x, y). The text says where the limit levels off (it changes by less than
-    ``settled`` over the last two decades of ``theory``'s periods) or that it keeps falling."""
+    (method, text, x, y, va). The text says where the limit levels off (it changes by less
+    than ``settled`` over the last two decades of ``theory``'s periods; placed above the
+    curve) or that it keeps falling (placed below it)."""
     notes = []
     for method, th in theory.groupby("method", sort=False):
         th = th.sort_values("periods")
         periods, h = th["periods"].to_numpy(), th["h_predicted"].to_numpy()
-        if not h[-1] < 0.95 * th["h_bound"].iloc[0]:
+        if not h[-1] < 0.99 * th["h_bound"].iloc[0]:
             continue
         before = np.interp(np.log(periods[-1] / 100), np.log(periods), h)
+        curve = np.interp(np.log(at), np.log(periods), h)
         if abs(before / h[-1] - 1) < settled:
-            text = f"{method}: levels off at {h[-1]:.3g}"
+            notes.append((method, f"{method}: levels off at {h[-1]:.3g}", at, 1.15 * curve, "bottom"))
         else:
-            text = f"{method}: still falling at {periods[-1]:.0e} periods\n(weakly unstable at every dt)"
-        notes.append((method, text, at, 1.12 * np.interp(np.log(at), np.log(periods), h)))
+            text = f"{method}: still falling at\n{periods[-1]:.0e} periods: weakly\nunstable at every dt"
+            notes.append((method, text, at / 3, curve / 1.5, "top"))
     return notes
