@@ -22,7 +22,8 @@ from granular_column.compare import compare_dirs
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake", "--cores", "2"]
 # Timing studies measure wall times, which differ from run to run: they are not diffed.
-TIMING_OUTPUTS = ("work_precision.csv", "figures/work_precision.png")
+# Their per-alpha parts (results/work_precision/, results/stability/) are kept but not committed.
+TIMING_OUTPUTS = ("work_precision.csv", "figures/work_precision.png", "work_precision/*", "stability/*")
 # The deep scene (snakemake all, N = 10^6) is too slow for CI: tests/test_deep_pipeline.py
 # diffs the same rules at N = 10^5 against tests/baselines/deep_small.
 DEEP_OUTPUTS = ("deep/*", "figures/fig8.png", "table1_deep.csv")
