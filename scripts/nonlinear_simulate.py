@@ -7,7 +7,7 @@ import pandas as pd
 
 from granular_column import nonlinear, validity
 from granular_column.hertz import HertzColumn
-from granular_column.io import logger_to, write_csv
+from granular_column.io import logger_to, progress_logger, write_csv
 
 log = logger_to(snakemake.log[0])
 p = snakemake.params
@@ -26,15 +26,6 @@ log.info(
     len(times),
     times[-1],
 )
-last = [0.0]
-
-
-def progress(t, t_end):
-    now = time.monotonic()
-    if now - last[0] >= 2.0:
-        last[0] = now
-        log.info("progress: t=%g of at most %g", t, t_end)
-
 
 start = time.perf_counter()
 track, min_overlap = nonlinear.measure_peaks(
@@ -44,7 +35,7 @@ track, min_overlap = nonlinear.measure_peaks(
     stop_depth=p.stop_depth,
     samples=p.samples,
     block=p.block,
-    progress=progress,
+    progress=progress_logger(log, every_s=2.0),
     dt=dt,
     **p.options,
 )

@@ -1,9 +1,7 @@
 """Rule simulate: the fields of one scene at one alpha."""
 
-import time
-
 from granular_column import Column, simulate
-from granular_column.io import logger_to, save_fields
+from granular_column.io import logger_to, progress_logger, save_fields
 
 log = logger_to(snakemake.log[0])
 p = snakemake.params
@@ -18,18 +16,8 @@ log.info(
     p.times[-1],
 )
 
-last = [0.0]
 
-
-def progress(t, t_end):
-    """Log the simulated time reached, every 2 s of wall time and at the end."""
-    now = time.monotonic()
-    if now - last[0] >= 2.0 or t == t_end:
-        last[0] = now
-        log.info("progress: t=%g of %g (%.0f%%)", t, t_end, 100 * t / t_end)
-
-
-result = simulate(column, p.times, p.method, progress=progress, **p.options)
+result = simulate(column, p.times, p.method, progress=progress_logger(log, every_s=2.0), **p.options)
 log.info(
     "done in %.2f s, work %s, active grains at the end %d", result.wall_time, result.work, result.active[-1]
 )

@@ -1,10 +1,8 @@
 """Rule track_deep: the peak track of one alpha of the deep scene, measured while simulating."""
 
-import time
-
 from granular_column import Column
 from granular_column.analysis import check_advancing
-from granular_column.io import logger_to, write_csv
+from granular_column.io import logger_to, progress_logger, write_csv
 from granular_column.scenes import scene_times
 from granular_column.tracking import track_peaks
 
@@ -21,18 +19,10 @@ log.info(
     times[-1],
     p.stop_depth,
 )
-last = [0.0]
 
-
-def progress(t, t_end):
-    """Log the simulated time reached, every 5 s of wall time and at the end."""
-    now = time.monotonic()
-    if now - last[0] >= 5.0 or t == t_end:
-        last[0] = now
-        log.info("progress: t=%g of %g (%.0f%%)", t, t_end, 100 * t / t_end)
-
-
-run = track_peaks(column, times, method_options=dict(p.options), progress=progress, log=log)
+run = track_peaks(
+    column, times, method_options=dict(p.options), progress=progress_logger(log, every_s=5.0), log=log
+)
 log.info("done in %.1f s, work %s", run.wall_time, run.work)
 check_advancing(run.track, p.alpha)
 write_csv(run.track, snakemake.output[0])

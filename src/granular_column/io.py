@@ -91,6 +91,22 @@ def load_fields(path):
     return times, w, v, meta
 
 
+def progress_logger(log, every_s=2.0):
+    """A ``progress(t, t_end)`` callback for :func:`simulate` and the trackers: it logs the
+    simulated time reached at most every ``every_s`` seconds of wall time, and at the end."""
+    import time
+
+    last = [-float("inf")]
+
+    def progress(t, t_end):
+        now = time.monotonic()
+        if now - last[0] >= every_s or t == t_end:
+            last[0] = now
+            log.info("progress: t=%g of %g (%.0f%%)", t, t_end, 100 * t / t_end)
+
+    return progress
+
+
 def logger_to(path, name="granular_column"):
     """A logger that writes to ``path`` (a workflow job's log), replacing earlier handlers."""
     import logging
