@@ -31,14 +31,9 @@ import statistics  # noqa: E402
 import numpy as np  # noqa: E402
 
 from granular_column import Column, HertzColumn, simulate, stable_dt, theory  # noqa: E402
+from granular_column.solvers.steppers import STEPPER_VARIANTS  # noqa: E402
 
-STEPPERS = [
-    ("verlet", {}),
-    ("rkn4", {}),
-    ("rk4", {}),
-    ("gear5", {"corrector": "3/16"}),
-    ("gear5", {"corrector": "3/20"}),
-]
+STEPPERS = STEPPER_VARIANTS
 EPSILONS = [1e-2, 1.0, 1e2, 1e3]
 
 

@@ -24,14 +24,9 @@ import time  # noqa: E402
 import numpy as np  # noqa: E402
 
 from granular_column import Column, simulate, stable_dt, theory  # noqa: E402
+from granular_column.solvers.steppers import STEPPER_VARIANTS  # noqa: E402
 
-STEPPERS = [
-    ("verlet", {}),
-    ("rkn4", {}),
-    ("rk4", {}),
-    ("gear5", {"corrector": "3/16"}),
-    ("gear5", {"corrector": "3/20"}),
-]
+STEPPERS = STEPPER_VARIANTS
 
 
 def cases(column):

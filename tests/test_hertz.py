@@ -12,14 +12,9 @@ import pytest
 from granular_column import Column, HertzColumn, UnstableIntegrationError, simulate, stable_dt
 from granular_column.beads import STEEL_10MM, bead_units
 from granular_column.hertz import bregman
+from granular_column.solvers.steppers import STEPPER_VARIANTS
 
-STEPPERS = [
-    ("verlet", {}),
-    ("rkn4", {}),
-    ("rk4", {}),
-    ("gear5", {"corrector": "3/16"}),
-    ("gear5", {"corrector": "3/20"}),
-]
+STEPPERS = STEPPER_VARIANTS
 
 
 def ids(cases):

@@ -63,6 +63,17 @@ GEAR_CORRECTORS = {
 }
 
 
+# Every fixed-step method, with each option that changes its step matrix: what the
+# benchmarks, the studies' defaults and the tests sweep over.
+STEPPER_VARIANTS = (
+    ("verlet", {}),
+    ("rkn4", {}),
+    ("rk4", {}),
+    ("gear5", {"corrector": "3/16"}),
+    ("gear5", {"corrector": "3/20"}),
+)
+
+
 class Stepper(Solver):
     """A fixed-step method: ``dt`` is shortened to fit each output interval exactly."""
 
