@@ -172,8 +172,9 @@ nonlinear:
   # most the pulse's passage time over pulse_steps. At 0.9 x stable_dt alone the peak track of
   # eps >= 1000 is off by up to 1e-1 (eps = 1e4, N = 3000, to depth 2000, against dt/10);
   # pulse_steps 8, 12, 16 bring that to 2e-4, 3e-5, 9e-7 (eps = 1e5, 12: 6e-5; eps <= 100, 12:
-  # 1e-5). Every run checks it: peak_tol.
-  options: {pulse_steps: 16}
+  # 1e-5). Every run checks it: peak_tol. 20, not 16: at 16 the run at eps = 3e4 (the deep
+  # scene's opening contacts) moved v_max by 1.2e-4 at dt/2, at 20 by 3.0e-5 (1e4: 2.8e-5).
+  options: {pulse_steps: 20}
   peak_tol: 1.0e-4  # each run's peak track, rerun at dt/2 and 2 x pulse_steps, moves by less (or StepTooCoarseError)
   linear: {method: chebyshev, options: {}}  # the linear prediction: exact, tol 1e-12
   tolerances: [0.01, 0.1]  # the contours of Fig 10: linear peak velocity within 1 % and 10 %
@@ -233,25 +234,29 @@ nonlinear:
 # the `nonlinear` scene's alpha, output interval, method, step (dt_fraction, pulse_steps), its
 # per-run step check (peak_tol) and contours, in the deep scene's column (its alpha = 1.5 run
 # is the linear prediction), under the steppers' moving window, until the velocity peak passes
-# stop_depth. A run with its checks took 43-59 s at eps <= 100, 155 s at 1000, 340 s at 3000 and
-# 655 s at 5000 (snakemake all, 2 busy cores; the scene's 19 runs and records: 45 core-minutes).
-# The epsilons stop at 5000: at 1e4 one run took 329 s at the fixed step alone, which fails its
-# check, with a window of 5e4 grains (its cut follows the signal-speed bound that the energy
-# sets, 3-50 % above the solitary wave's speed there, over 1e5 time units) and a solitary wave
-# 2-16 grains wide, which the step must resolve.
+# stop_depth. Its cut follows the wake the run measures behind the pulse (solvers.step_cone),
+# which at eps >= 1e3 the solitary wave outruns: windows of 1700-3500 grains at every epsilon
+# (the energy's bound alone took 27 442 at 5000). Run times: docs/nonlinear.md.
 nonlinear_deep:
   n_grains: 1000000
-  # (not 30: at depth 2.9e5 its velocity peak jumps back 87 grains to the next lobe, which
-  # has grown as high, and check_advancing refuses the track; measured in the full run)
-  # The half decades, and between 100 and 5000 more points for the crossover fits n*(eps)
-  # (8 or more above the 10 % criterion's floor, depth 100), 5000 covering 3 m/s steel
-  epsilon: [1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2, 0.1, 0.3, 1.0, 3.0, 10.0, 100.0, 200.0, 300.0, 500.0, 700.0, 1000.0, 1500.0, 2000.0, 3000.0, 5000.0]
+  # (not 30: from depth 2.9e5 its velocity peak jumps between two lobes as high, 87 grains
+  # apart: check_advancing refuses the track, and its lag ratio grows to 2.4, past the cut
+  # rule's prediction, so the cone check refuses the window at depth 6.7e5)
+  # (not 1e5: its solitary wave, ~2 grains wide, needs more steps than pulse_steps gives: at
+  # 16 and 20 the step check moved v_max by 1.0e-4 and 4.4e-4, an error made as the wave
+  # forms at the top, where contacts open; at N = 2e4, 20 against 40 moved it by 1.4e-4,
+  # 40 against 80 by 8.8e-6, so ~32 would pass, at ~13 min per run with its check)
+  # The half decades to 3e4, and between 100 and 5000 more points for the crossover fits
+  # n*(eps) (8 or more above the 10 % criterion's floor, depth 100)
+  epsilon: [1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2, 0.1, 0.3, 1.0, 3.0, 10.0, 100.0, 200.0, 300.0, 500.0, 700.0, 1000.0, 1500.0, 2000.0, 3000.0, 5000.0, 1.0e+4, 3.0e+4]
   stop_depth: 899000  # every peak within the linear run's track (deep.stop_depth)
   # sensors recorded while the pulse passes them, in a second run (scenes.nonlinear_deep)
   sensors: [10, 100, 1000, 10000, 100000]
   # the moving window; its step follows the window's own frequency bound (window_step: shallow
-  # contacts are softer; 17 % fewer steps at 10^6 grains, every run still checked at dt/2)
-  options: {window: moving, window_step: true}
+  # contacts are softer; 17 % fewer steps at 10^6 grains, every run still checked at dt/2);
+  # 16 steps per solitary wave, not the 10^4 scene's 20: its runs meet peak_tol at 16 (1e4:
+  # 1.1e-5, 3e4: 2.2e-5 at dt/2)
+  options: {window: moving, window_step: true, pulse_steps: 16}
 # Bead materials for a column with viscoelastic contact losses (Kuwabara-Kono: the force
 # gains A times its rate of change, granular_column.models.beads / .restitution): the elastic
 # constants E (Pa), nu, rho (kg/m^3), the diameter (m; the project's 10 mm for all, a choice,

@@ -267,7 +267,8 @@ def deep_run(n, epsilon):
     dt = scene_step({**scene, "n_grains": n}, epsilon)
     times = np.arange(10.0, float(theory.front_arrival_time(0.9 * n, scene["alpha"])), 10.0)
     observe(column, times[:2], [PeakTrack(times[:2])], method, dt=dt, **options)  # warm-up
-    run = observe(column, times, [PeakTrack(times)], method, dt=dt, **options)
+    # the scene stops there (a solitary wave at eps >= 1e4 outruns the linear front)
+    run = observe(column, times, [PeakTrack(times, 0.9 * n)], method, dt=dt, **options)
     start = time.perf_counter()
     deviation = check_step(column, run.results[0], None, method, peak_tol, dt=dt, **options)
     check_s = time.perf_counter() - start

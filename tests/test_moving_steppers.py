@@ -54,6 +54,52 @@ def test_every_stepper_moves_its_window(method, options):
     assert run.self_check["first_grain_at_end"] > 300
 
 
+def test_the_wake_bound_keeps_the_window_short_where_the_pulse_outruns_the_energy_bound():
+    """At eps = 1e4 the energy's sound-speed bound outruns the solitary wave, so a cut under it
+    alone must stay far behind; the wake the run measures is near its static speed, slower
+    than the pulse. Both windows match the full column; the wake's is several times shorter."""
+    n = 20_000
+    column = HertzColumn(1.5, n, 1e4)
+    times = times_to(0.9 * n)
+    dt = 0.9 * stable_dt(column, "rkn4")
+    full, _ = track(column, times, "rkn4", [PeakTrack(times, 0.9 * n)], dt=dt)
+    wake, run = track(column, times, "rkn4", [PeakTrack(times, 0.9 * n)], dt=dt, window="moving")
+    options = {"dt": dt, "window": "moving", "speed_safety": 1e6}  # the energy bound alone
+    energy, energy_run = track(column, times, "rkn4", [PeakTrack(times, 0.9 * n)], **options)
+    assert len(full) == len(wake) == len(energy) < len(times)  # stopped at depth 0.9 n
+    assert deviation(wake, full) <= 1e-9 and deviation(energy, full) <= 1e-9
+    assert 1.0 < run.self_check["wake_ratio_max"] < 1.01  # within 1 % of the static speed
+    assert run.self_check["window_max"] * 5 < energy_run.self_check["window_max"]
+
+
+def test_the_cone_check_carries_a_front_through_the_measured_wake():
+    """step_cone.ConeCheck: over each interval a front moves at the static sound speed times
+    the largest ratio, at either of its outputs, from just behind it to the measured span
+    (here below the energy bound, which at eps = 1e4 is 1.8 times the static speed at depth
+    1000), and a cut reaching no further than the window's first grain is retired."""
+    from granular_column.solvers.step_cone import ConeCheck, StepCone, Wake
+
+    column = HertzColumn(1.5, 10_000, 1e4)
+    times = np.arange(10.0, 200.0, 10.0)
+    cone = StepCone(column, times, 0.5, 1.0, 1.5, np.full(len(times), np.inf))
+    check = ConeCheck(cone)
+    check.cut(1000.0)
+    static = np.ones(3000)
+    faster = static.copy()
+    faster[1500] = 1.2  # a faster structure ahead of the front, behind the span at depth 2900
+    front = column.front_reach(1000.0, 1.2 * 10.0, 0.0)
+    assert check.step(10.0, 900, 2900.0, Wake(0, faster, 2900.0)) > 0
+    assert check.fronts[0] == pytest.approx(front) and front < column.front_reach(1000.0, 10.0, 0.5)
+    check.step(10.0, 900, 2900.0, Wake(0, static, 2900.0))  # still in the previous output's
+    front = column.front_reach(front, 1.2 * 10.0, 0.0)
+    assert check.fronts[0] == pytest.approx(front)
+    check.step(10.0, 900, 2900.0, Wake(0, static, 2900.0))  # gone: the static speed
+    assert check.fronts[0] == pytest.approx(column.front_reach(front, 10.0, 0.0))
+    assert check.rho_max == pytest.approx(1.2)
+    gap = check.step(10.0, 5000, 2900.0, Wake(4999, np.ones(10), 2900.0))
+    assert gap > 0 and check.fronts.size == 0  # its reach lies behind grain 5000: retired
+
+
 def test_a_margin_too_small_trips_the_self_check():
     column = HertzColumn(1.5, 10_000, 1.0)
     times = times_to(3000)
@@ -68,6 +114,9 @@ def test_the_window_options_are_only_in_a_moving_run():
     assert "back_margin" not in plain.options and plain.self_check == {}
     _, moving = track(column, [10.0, 20.0], "verlet", dt=0.01, window="moving", back_margin=4.0)
     assert moving.options["back_margin"] == 4.0
+    for window in (True, False):  # set without the moving window, they are refused, not ignored
+        with pytest.raises(ConfigError, match=r"\['back_margin', 'speed_safety'\].*window=" + str(window)):
+            track(column, [10.0, 20.0], "verlet", dt=0.01, window=window, back_margin=4.0, speed_safety=1.0)
 
 
 def test_sensors_keep_their_grains():
@@ -155,7 +204,10 @@ def test_the_window_sees_the_contacts_that_open(epsilon):
     opening = validity.opening_depth(smallest[0])
     assert opening >= 3
     assert validity.opening_depth(smallest[1]) == opening
-    np.testing.assert_allclose(smallest[1][: 3 * opening], smallest[0][: 3 * opening], rtol=1e-9)
+    # every contact down to 3x the opening depth is kept until it reached its smallest overlap,
+    # but the top one: its grain flies off, and the window may leave it while it still rises
+    assert smallest[1][0] < 0
+    np.testing.assert_allclose(smallest[1][1 : 3 * opening], smallest[0][1 : 3 * opening], rtol=1e-9)
 
 
 # --- window_step: the step of the window's own frequency bound ----------------------------

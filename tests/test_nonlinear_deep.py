@@ -21,7 +21,7 @@ from granular_column.scenes.grid import interval_times
 from granular_column.scenes.nonlinear_deep import deep_scene, linked, measure_passages, unlinked_reason
 from granular_column.solvers.base import observe
 from granular_column.solvers.moving import _OFFSETS
-from granular_column.solvers.moving_steps import StepCone
+from granular_column.solvers.step_cone import StepCone
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = yaml.safe_load((ROOT / "config.yaml").read_text())
@@ -37,7 +37,9 @@ def test_the_shipped_scene_takes_the_nonlinear_scenes_method_and_tolerance(confi
     scene = deep_scene(config)
     for key in ("alpha", "method", "dt_fraction", "peak_tol", "interval"):
         assert scene[key] == config["nonlinear"][key]
-    assert scene["options"] == {**config["nonlinear"]["options"], "window": "moving", "window_step": True}
+    # its own options over the nonlinear scene's: the moving window, and its own pulse_steps
+    deep = {"window": "moving", "window_step": True, "pulse_steps": 16}
+    assert scene["options"] == {**config["nonlinear"]["options"], **deep} != config["nonlinear"]["options"]
     assert scene["n_grains"] == config["deep"]["n_grains"] == 1_000_000
 
 
@@ -132,6 +134,10 @@ def test_the_cut_rule_honours_the_end_of_every_protected_span():
     cone = StepCone(column, times, 0.525, 8.0, 1.5, protect)
     np.testing.assert_array_equal(cone.span_ends, [end])
     tau = times[end] - times[i - 1]
-    assert cone.reach(cone.back_edge(i, times[i - 1]), tau) <= record  # measured 1618.2 <= 1618.6
+
+    def reach(z_b):  # the energy bound's (no wake seen)
+        return cone.reach(z_b, cone.front(z_b, tau))
+
+    assert reach(cone.back_edge(i, times[i - 1])) <= record  # measured 1618.2 <= 1618.6
     cone.span_ends = np.array([], dtype=int)  # without the span's end the rule cuts into the record
-    assert cone.reach(cone.back_edge(i, times[i - 1]), tau) > record  # measured 1653.0
+    assert reach(cone.back_edge(i, times[i - 1])) > record  # measured 1653.0

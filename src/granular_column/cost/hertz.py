@@ -155,7 +155,7 @@ def damped_job(scene, epsilon, dt) -> dict:
 # computes 2.68e9 grain-steps (bench_hertz.py --deep-run), the replay 1.37 times that, the
 # request 2.26 times: generous at 10^6 grains (at N = 20 000, 1.05-1.11; tests/test_nonlinear_deep.py).
 REPLAY_POINTS = 200
-MOVING_LEAD = 1.65
+MOVING_LEAD = 1.75
 GUARD_GRAINS = 64  # the fewest grains a window computes (its guards)
 
 
@@ -167,7 +167,8 @@ def moving_grain_steps(
     replayed without the dynamics (``StepCone.back_edge`` at the kick's energy bound, the
     initial lag ratio, no protected observer) behind the growing window's front at the linear
     front; the steps as :func:`window_grain_steps`."""
-    from granular_column.solvers.moving_steps import AHEAD_AIRY, StepCone
+    from granular_column.solvers.moving_steps import AHEAD_AIRY
+    from granular_column.solvers.step_cone import StepCone, Wake
 
     times = np.asarray(times, dtype=float)
     starts = np.concatenate([[0.0], times[:-1]])
@@ -184,6 +185,7 @@ def moving_grain_steps(
     total = 0.0
     for stretch in (1.0, 2.0) if shadow else (1.0,):
         cone = StepCone(column, times, energy, back_margin, lag_safety, np.full(len(times), np.inf), stretch)
+        cone.wake = Wake(0, np.ones(1), 2.0)  # a wake at rest
         back = np.interp(np.arange(len(times)), sampled, [cone.back_edge(i, starts[i]) for i in sampled])
         window = np.minimum(column.n_grains, front) - np.maximum(back, 0.0)
         total += float(np.sum(MOVING_LEAD * np.maximum(window, GUARD_GRAINS) * steps))

@@ -197,6 +197,13 @@ class HertzColumn:
         """Contact stiffness d w''/d w = [d_n]_+^(alpha - 1) in the state ``w``."""
         return np.maximum(self.overlap(w), 0.0) ** (self.alpha - 1)
 
+    def sound_speed_ratio(self, w: np.ndarray, first: int = 0) -> np.ndarray:
+        """sqrt of :meth:`stiffness` over its static value for the contacts first ..
+        first + len(w) - 1, ``w`` the displacements of those grains (the grain below at rest):
+        the ratio of each contact's sound speed to its value at rest (0 where it is open)."""
+        s = self.static_overlap[first : first + np.shape(w)[-1]]
+        return (np.maximum(s + self.overlap_change(w), 0.0) / s) ** ((self.alpha - 1) / 2)
+
     def max_overlap(self, energy: float) -> np.ndarray:
         """d_max(n): the largest overlap contact n can reach with this energy, the root
         d > s_n of B(d, s_n) = alpha epsilon^2 energy (:func:`excursion_bound`)."""
@@ -231,20 +238,21 @@ class HertzColumn:
     def front_reach(self, z, t, energy: float = 0.5):
         """Depth reached after time ``t`` by a wave starting at depth ``z``, travelling at the
         fastest sound speed of each contact, sqrt(d_max(n)^(alpha - 1)) grains per unit time
-        (a solitary wave is slower than the sound speed at its peak overlap)."""
-        speed, travel, grains = self._travel(float(energy))
-        z = np.clip(np.asarray(z, dtype=float), 1.0, self.n_grains)
-        t_reach = np.interp(z, grains, travel) + t
-        beyond = self.n_grains + (t_reach - travel[-1]) * speed[-1]
-        return np.where(t_reach > travel[-1], beyond, np.interp(t_reach, travel, grains))
+        (a solitary wave is slower than the sound speed at its peak overlap); beyond the last
+        grain at the last contact's speed."""
+        travel, grains = self._travel(float(energy))
+        return np.interp(np.interp(z, grains, travel) + t, travel, grains)  # below grain 1: grain 1
 
     def _travel(self, energy):
-        """Sound speed sqrt(d_max(n)^(alpha-1)) and travel time from grain 1 to grain n."""
+        """Travel time from grain 1 to grain n at the sound speed sqrt(d_max(n)^(alpha-1)),
+        and n, with one point far beyond the last grain (at its speed: interp extrapolates)."""
         cache = self.__dict__.setdefault("_travel_cache", {})
         if energy not in cache:
             speed = self.max_overlap(energy) ** ((self.alpha - 1) / 2)
             travel = np.concatenate([[0.0], np.cumsum(1.0 / speed[:-1])])
-            cache[energy] = speed, travel, np.arange(1.0, self.n_grains + 1)
+            far = self.n_grains * 1e6
+            travel = np.append(travel, travel[-1] + (far - self.n_grains) / speed[-1])
+            cache[energy] = travel, np.append(np.arange(1.0, self.n_grains + 1), far + 0.0)
         return cache[energy]
 
 

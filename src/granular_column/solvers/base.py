@@ -75,6 +75,12 @@ class Solver:
                 f"open and close); use one of {nonlinear}"
             )
         moving = self.moving_defaults if options.get("window") == "moving" else {}
+        stray = sorted(set(self.moving_defaults) & set(options) - set(moving))
+        if stray:
+            raise ConfigError(
+                f"options {stray} set the moving window, but method {self.name!r} runs with window="
+                f"{options.get('window', self.common_defaults['window'])!r}; add window='moving' or drop them"
+            )
         self.options = {**self.common_defaults, **self.defaults, **moving, **options}
         if not self.options["window_tol"] > 0:
             raise ValueError(f"window_tol must be > 0, got window_tol={self.options['window_tol']!r}")

@@ -3,30 +3,15 @@ gear5), on any column with a force law: the linear ``Column`` and the ``HertzCol
 
 It mirrors :mod:`granular_column.solvers.moving` (chebyshev's moving window); what differs:
 
-* The signal speed. Nothing travels faster than the fastest sound speed any contact can
-  reach: ``column.front_reach(z, t, energy)`` at the run's energy bound E_0 (1 +
-  max_energy_growth) (for the Hertz column the sound speed sqrt(d_max(n)^(alpha-1)) at the
-  largest overlap that energy allows, a rigorous bound; for the linear column z^(gamma/2)).
-  An error made at depth z_b at time t_c is taken to be negligible beyond
-
-      R(z_b, tau) = F + K (F - z_b)^(1/3) + 2 K,   F = front_reach(z_b, tau, E),
-
-  K = ``back_margin`` (default 8), the dispersive tail of moving.py. The deepest z_b with
-  R <= P_j at every later output j follows from the flow run backwards
-  (``front_reach`` at -tau), as in moving.py.
-  Margin scan, N = 10^4, alpha = 3/2, front to ~6000, rkn4 at 0.9 stable_dt, largest
-  relative peak deviation from the growing window (``benchmarks/bench_hertz.py --margin-scan``):
-  see ``MARGIN_SCAN`` below. The Hertz bound is pessimistic deep down (it lets the whole
-  energy sit in one contact), so the cone outruns the pulse by far more than the dispersive
-  tail does, and the margin matters little there.
-* What is measured at output t_j lies ahead of P_j = min(z0(t_j) - lag, observers): z0 the
-  linear k=0 front (``theory.front_position``), lag = ``lag_safety`` times the largest lag
-  ratio (z0 - z_peak) / L seen so far (at least INITIAL_LAG_RATIO) times the pulse length L,
-  plus PEAK_SPAN grains; and
-  the depth every observer with a ``protected(times)`` method declares (the shallowest grain,
-  1-based, it needs at each time; e.g. ``measure.sensors.Sensors``). The rule checks a sample
-  of the later outputs (``_OFFSETS``), the last, and the last of every protected span (a
-  sensor's record: where its constraint binds, the reach growing with time).
+* The cut rule and its check (:mod:`.step_cone`): an error made at a cut travels no faster
+  than the sound speed of the contacts it crosses, bounded by the run's energy (rigorous,
+  the only bound of the linear column) and, for the Hertz column, by the wake the run
+  measures behind the pulse (``speed_safety`` times its excess over the static speed in the
+  rule); an Airy tail of ``back_margin`` (default 8) grains per cube root of its travel
+  rides ahead. What is measured at each later output lies ahead of the linear k=0 front, or
+  of the static front from the peak of now, less a lag (``lag_safety``), and of the depth
+  every observer with a ``protected(times)`` method declares (the shallowest grain, 1-based,
+  it needs at each time; e.g. ``measure.sensors.Sensors``).
 * The back boundary: free. The window's kernels see the law's per-contact arrays from the
   first computed grain on (:class:`WindowLaw`), so the top grain of the window has no force
   from above beyond the static load (G_{-1} = 0: for the Hertz law the contact above keeps
@@ -38,9 +23,9 @@ It mirrors :mod:`granular_column.solvers.moving` (chebyshev's moving window); wh
 
 The rule is evaluated only when it pays (``RULE_COST``): cutting later keeps more grains and
 is always safe. Two checks run with every run, as in moving.py (``MovingWindowError`` on
-failure): the cone of every cut made so far must lie ahead of nothing measured at each
-output (exact; evaluated on ``CONE_BLOCK`` outputs at once, raised before the run ends), and over
-the last ``check_fraction`` of the outputs a second window with twice the margin and twice
+failure): the cone of every cut made so far, carried through the measured wake, must lie
+ahead of nothing measured at each output (``step_cone.ConeCheck``), and over the last
+``check_fraction`` of the outputs a second window with twice the margin and twice
 the lag runs beside the first, from its state; their peaks (z_w, w_max, z_v, v_max) must
 agree to ``check_tol`` (relative). The report is ``self_check`` of the result.
 """
@@ -51,12 +36,10 @@ from typing import ClassVar
 import numpy as np
 
 from granular_column.errors import ConfigError, MovingWindowError
-from granular_column.models import theory
 from granular_column.models.hertz import bregman_series
 from granular_column.solvers.laws import hertz
 from granular_column.solvers.laws.stepping import ForceLaw
 from granular_column.solvers.moving import (
-    _OFFSETS,
     PEAK_SPAN,
     check_moving_options,
     finish_report,
@@ -64,15 +47,17 @@ from granular_column.solvers.moving import (
     self_check_report,
     window_peaks,
 )
+from granular_column.solvers.step_cone import SPEED_SAFETY, ConeCheck, StepCone, Wake
 from granular_column.solvers.window import GUARD, window_size
 
 # The options of the stepper's moving window (only in a run's options when it uses it).
-# The cut rule costs about as much as this many forces on one grain (two cone evaluations
-# over the later outputs, ~0.05 ms). It is evaluated once the forces it could have saved
-# since it last was (the linear front's advance since then, which the back edge follows,
-# times the forces taken) reach that cost: a few more grains kept a few outputs longer, which
-# is safe (the cone check tests the cuts made) and at most doubles the sum of both costs.
-RULE_COST = 5e4
+# The cut rule costs about as much as this many forces on one grain (StepCone.back_edge:
+# ~0.15 ms, a few flows over ~200 later outputs; a force ~1.6 ns, rkn4 at N = 10^5). It is
+# evaluated once the forces it could have saved since it last was (the linear front's
+# advance since then, which the back edge follows, times the forces taken) reach that cost:
+# a few more grains kept a few outputs longer, which is safe (the cone check tests the cuts
+# made) and at most doubles the sum of both costs.
+RULE_COST = 1e5
 
 # The window ahead (grains of Airy tail per cube root of the reach; moving.py's AHEAD_AIRY is 8)
 # and the lag ratio (z0 - z_peak) / L assumed before any peak is seen. The guard redoes a span
@@ -83,11 +68,6 @@ RULE_COST = 5e4
 # largest lag ratio seen is 1.36 at 1e-3 and below 1.0 at eps >= 100, whose pulse outruns the
 # linear front; the cone check tests every cut). Settings of bench_hertz.py --window-speedup.
 AHEAD_AIRY = 2.0
-INITIAL_LAG_RATIO = 1.0
-
-# Outputs whose cone check runs at once (one vectorised pass; a violation is raised at the
-# end of its block, or when the run ends or is stopped, before any result is returned).
-CONE_BLOCK = 32
 
 MOVING_DEFAULTS: dict = {
     "back_margin": 8.0,
@@ -95,6 +75,7 @@ MOVING_DEFAULTS: dict = {
     "check_fraction": 1.0,
     "check_tol": 1e-9,
     "window_step": False,
+    "speed_safety": SPEED_SAFETY,
 }
 
 
@@ -134,59 +115,6 @@ def _series(alpha):
     return bregman_series(alpha)
 
 
-class StepCone:
-    """The causal rule of the back edge (module docstring) of one stepper run."""
-
-    def __init__(self, column, times, energy, margin, lag_safety, protect, stretch=1.0):
-        self.column, self.times, self.energy = column, times, float(energy)
-        self.margin = float(margin) * stretch
-        self.lag_safety = float(lag_safety)
-        self.stretch = stretch
-        self.z0 = np.maximum(theory.front_position(times, column.alpha), 1.0)
-        self.length = theory.pulse_length(self.z0, column.alpha)
-        self.protect = protect  # observers' shallowest grain at each output (inf: none)
-        # the last output of each protected span (the protection rises after it): where its
-        # constraint binds, the reach growing with time
-        with np.errstate(invalid="ignore"):  # inf - inf: no end
-            self.span_ends = np.flatnonzero(np.diff(protect) > 0)
-        self.lag_ratio = INITIAL_LAG_RATIO
-
-    def reach(self, z_b, tau):
-        front = np.asarray(self.column.front_reach(z_b, tau, self.energy), dtype=float)
-        return front + self.margin * np.cbrt(np.maximum(front - z_b, 0.0)) + 2 * self.margin
-
-    def protected(self, idx):
-        lag = self.stretch * (self.lag_safety * self.lag_ratio * self.length[idx] + PEAK_SPAN)
-        return np.minimum(self.z0[idx] - lag, self.protect[idx])
-
-    def observe(self, j, z_peak):
-        self.lag_ratio = max(self.lag_ratio, float((self.z0[j] - z_peak) / self.length[j]))
-
-    def back_edge(self, i, t_c):
-        """Deepest first computed depth z_b (1-based) allowed from time t_c, next output i."""
-        n_out = len(self.times)
-        idx = i + _OFFSETS
-        ends = self.span_ends[self.span_ends >= i]
-        idx = np.unique(np.concatenate([idx[idx < n_out], [n_out - 1], ends]))
-        tau = self.times[idx] - t_c
-        target = self.protected(idx)
-        # the flow backwards (zero margin), then the margin taken off at its travel (an upper
-        # bound on the travel from the shallower edge where the speed grows with depth; the
-        # cone check tests the result exactly)
-        z_free = self.back(target, tau)
-        edge = target - self.margin * np.cbrt(np.maximum(target - z_free, 0.0)) - 2 * self.margin
-        z_b = np.where(edge > 1.0, self.back(edge, tau), 0.0)
-        return float(z_b.min())
-
-    def back(self, z, tau):
-        """The depth from which the fastest wave reaches ``z`` in time ``tau`` (the flow of
-        ``front_reach`` backwards); 0 where none below grain 1 does."""
-        with np.errstate(invalid="ignore"):
-            start = np.asarray(self.column.front_reach(np.maximum(z, 1.0), -tau, self.energy), dtype=float)
-        exact = np.isfinite(start) & (start > 1.0)
-        return np.where(exact, start, 0.0)
-
-
 class _Window:
     """The computed grains lo .. lo + m - 1 (0-based) and the stepper's state on them."""
 
@@ -213,14 +141,17 @@ class SteppingRun:
             if hasattr(obs, "protected"):
                 protect = np.minimum(protect, np.asarray(obs.protected(self.times), dtype=float))
         self.protect = protect
+        safety = opts["speed_safety"]
+        if not (isinstance(safety, (int, float)) and np.isfinite(safety) and safety >= 0):
+            raise ConfigError(f"speed_safety must be a finite number >= 0, got speed_safety={safety!r}")
         args = (self.column, self.times, self.energy, opts["back_margin"], opts["lag_safety"], protect)
-        self.cone, self.shadow_cone = StepCone(*args), StepCone(*args, stretch=2.0)
+        self.cone = StepCone(*args, speed_safety=safety)
+        self.shadow_cone = StepCone(*args, stretch=2.0, speed_safety=safety)
+        self.cone_check = ConeCheck(self.cone)
+        self.measures_wake = hasattr(self.column, "sound_speed_ratio")
         n_check = int(np.ceil(opts["check_fraction"] * len(self.times)))
         enough = n_check and len(self.times) >= 3
         self.fork = len(self.times) - max(n_check, 2) if enough else len(self.times)
-        self._cuts = np.empty((2, len(self.times)))
-        self._n_cuts = 0
-        self._pending = []  # (output, shallowest depth it measures) not yet cone-checked
         self.report = self_check_report("free", opts, self.times, self.fork)
 
     def _advance(self, win, span, end=None):
@@ -287,8 +218,7 @@ class SteppingRun:
                     last_cut, waste = i, 0.0
                     z_b = self._cut(win, self.cone, i, t_now)
                     if z_b is not None:
-                        self._cuts[:, self._n_cuts] = z_b, t_now
-                        self._n_cuts += 1
+                        self.cone_check.cut(z_b)
                 end = self._advance(win, span)
                 if shadow is not None:
                     if cut:
@@ -298,7 +228,7 @@ class SteppingRun:
             w, v = solver.fields(win.state)
             self._check(win, t)
             track = window_peaks(win.lo, w, v)
-            self._check_cone(i, min(track[0], track[2]))
+            self._check_cone(i, span, win.lo, w, min(track[0], track[2]))
             if shadow is not None:
                 record_deviation(self.report, track, window_peaks(shadow.lo, *solver.fields(shadow.state)))
             self.report["window_max"] = max(self.report["window_max"], len(w))
@@ -311,44 +241,24 @@ class SteppingRun:
 
     def _finish(self, win):
         """The checks' verdict on the outputs so far (at the end, or when the run is stopped)."""
-        self._flush_cone()
+        self.report.update(cone_worst_gap=self.cone_check.worst_gap, wake_ratio_max=self.cone_check.rho_max)
         window = len(self.solver.fields(win.state)[0])
         finish_report(
             self.report, window, self.cone.lag_ratio, win.lo, f"twice the margin ({self.solver.name})"
         )
 
-    def _check_cone(self, j, z_peak):
-        """Note what output j measures; the cone check itself runs on CONE_BLOCK outputs at
-        once (:meth:`_flush_cone`)."""
-        self.cone.observe(j, z_peak)
-        self.shadow_cone.observe(j, z_peak)
-        self._pending.append((j, min(z_peak - PEAK_SPAN, self.protect[j])))
-        if len(self._pending) >= CONE_BLOCK:
-            self._flush_cone()
-
-    def _flush_cone(self):
-        """The cone check of the pending outputs: the reach of every cut made before each."""
-        if not self._pending:
-            return
-        js, needed = (np.array(x) for x in zip(*self._pending, strict=True))
-        self._pending.clear()
-        cuts = self._cuts[:, : self._n_cuts]
-        tau = self.times[js][:, None] - cuts[1]
-        made = tau > 0
-        rows = made.any(axis=1)
-        if not rows.any():
-            return
-        reach = np.where(
-            made, self.cone.reach(np.broadcast_to(cuts[0], tau.shape), np.where(made, tau, 0.0)), -np.inf
-        )
-        gaps = needed[rows] - reach[rows].max(axis=1)
-        worst = self.report["cone_worst_gap"]
-        self.report["cone_worst_gap"] = float(gaps.min()) if worst is None else min(worst, float(gaps.min()))
-        if gaps.min() < 0:
-            k = int(np.flatnonzero(gaps < 0)[0])
-            j, gap = js[rows][k], gaps[k]
+    def _check_cone(self, j, span, lo, w, z_peak):
+        """The cone check of output j (step_cone.ConeCheck: the reach of every live cut against
+        the measured span, from depth ``needed`` on); the cones see its wake and its peak."""
+        needed = min(z_peak - PEAK_SPAN, self.protect[j])
+        wake = Wake(lo, self.column.sound_speed_ratio(w, lo), needed) if self.measures_wake else None
+        gap = self.cone_check.step(max(span, 0.0), lo + 1, needed, wake)
+        self.cone.observe(j, z_peak, wake)
+        self.shadow_cone.observe(j, z_peak, wake)
+        if gap is not None and gap < 0:
             raise MovingWindowError(
                 f"moving window ({self.solver.name}): at t={self.times[j]:g} the measured span starts at "
-                f"depth {needed[rows][k]:.1f}, {-gap:.1f} grains inside the cone of a cut made earlier (the "
-                f"peaks lag the front more than predicted); raise lag_safety (now {self.cone.lag_safety:g})"
+                f"depth {needed:.1f}, {-gap:.1f} grains inside the cone of a cut made earlier (the peaks "
+                f"lag the front more than predicted, or the wake is faster); raise lag_safety (now "
+                f"{self.cone.lag_safety:g}) or speed_safety (now {self.cone.speed_safety:g})"
             )

@@ -1,0 +1,220 @@
+"""The causal rule of the steppers' moving window (:mod:`.moving_steps`): where the back edge
+may be cut, and the check of every cut made.
+
+An error made at depth z_b at time t_c is taken to be negligible beyond
+
+    R(z_b, tau) = F + K (F - z_b)^(1/3) + 2 K,
+
+K = ``back_margin``, the dispersive tail of :mod:`.moving`, and F the front of the cut: the
+depth the fastest wave from z_b reaches after tau. Nothing travels faster than the sound
+speed of the contacts it crosses, and two bounds on that speed are taken, the smaller
+wherever both hold:
+
+* the energy bound: ``column.front_reach(z, tau, E)`` at the run's energy bound E (for the
+  Hertz column the sound speed at the largest overlap that energy allows, d_max(n); for the
+  linear column, which has only this one, z^(gamma/2)). Rigorous, but deep down it lets the
+  whole energy sit in one contact: at eps = 1e4 it outruns the solitary wave by 3-50 %,
+  so its cone catches the pulse from 5e4 grains behind over a run of 1e5 time units;
+* the wake bound (a column with ``sound_speed_ratio``: the Hertz column): the contacts a
+  cut's front crosses lie behind the pulse, in its wake, where the column is near its static
+  state. Each output measures the ratio rho of each such contact's sound speed to its static
+  one (1.0003 from 10 grains behind a solitary wave at eps = 1e4, N = 2e4; up to 1.07 in a
+  slower second solitary wave far behind), and a front at F moves at most at rho times the
+  static sound speed, rho the largest ratio from F - B to the measured span (B: the most the
+  energy bound travels in one output interval, so nothing behind F - B reaches F sooner; a
+  faster structure ahead of F counts in full). That is ``front_reach(z, rho tau, 0)``.
+
+Two uses of the bound:
+
+* the rule (:meth:`StepCone.back_edge`): before each output interval, the deepest z_b whose
+  cone stays behind what the later outputs will measure, P_j (:meth:`StepCone.protected`).
+  The wake of the future is taken as the wake of now, its excess over the static speed
+  times ``speed_safety``; the measured span of the future lies ahead of the larger of two
+  predictions, each less its lag (``lag_safety`` times the largest lag ratio seen times the
+  pulse length, plus PEAK_SPAN): the linear k=0 front z0(t_j), and the static front from
+  the peak of now less LOBE_LENGTHS pulse lengths (a solitary wave outruns the static sound
+  speed; at eps = 5000 it leads z0 by 9000 grains at depth 9e5);
+* the check (:class:`ConeCheck`): every cut's front, carried through the speeds measured at
+  every output (the larger of those at the two outputs around each interval), must stay
+  behind what each output measures. A cut whose whole reach falls behind the window's first
+  grain is retired: what it disturbed is no longer computed.
+"""
+
+import numpy as np
+
+from granular_column.models import theory
+from granular_column.solvers.moving import _OFFSETS, PEAK_SPAN
+
+# The wake's measured excess over the static sound speed, times this, in the rule (the check
+# takes the measured speeds as they come), and the edges the rule tries before it takes the
+# window's largest ratio (StepCone.back_edge)
+SPEED_SAFETY = 2.0
+EDGE_TRIES = 3
+# The static front from the peak of now, less this many pulse lengths: the peak may jump back
+# to a lobe behind it that has grown as high (at eps = 30, N = 10^6: 87 grains, 1.3 pulse
+# lengths, at depth 2.9e5)
+LOBE_LENGTHS = 2.0
+
+
+class Wake:
+    """The sound-speed ratios ``ratio`` of the contacts lo, lo + 1, ... (0-based) at one output,
+    behind the measured span that starts at depth ``end``: their largest from each contact on
+    (a suffix maximum), at least 1. ``Wake(0, [1.0], 2)``: a wake at rest."""
+
+    def __init__(self, lo, ratio, end):
+        count = int(np.clip(np.floor(end) - 1 - lo, 0, len(ratio)))  # contacts of depth < end
+        self.lo = lo
+        behind = np.maximum(ratio[:count], 1.0) if count else np.ones(1)
+        self.suffix = np.maximum.accumulate(behind[::-1])[::-1]
+
+    def ratio(self, depth):
+        """The largest ratio from ``depth`` (1-based, contact n between grains n and n + 1) on;
+        behind the window: the window's largest, beyond the span: the ratio just behind it."""
+        i = np.clip(np.floor(depth) - 1 - self.lo, 0, len(self.suffix) - 1)  # also for +-inf
+        return self.suffix[i.astype(int)]
+
+
+class StepCone:
+    """The cut rule of one stepper run (module docstring)."""
+
+    def __init__(
+        self, column, times, energy, margin, lag_safety, protect, stretch=1.0, speed_safety=SPEED_SAFETY
+    ):
+        self.column, self.times, self.energy = column, times, float(energy)
+        self.margin = float(margin) * stretch
+        self.lag_safety = float(lag_safety)
+        self.speed_safety = float(speed_safety) * stretch
+        self.stretch = stretch
+        self.z0 = np.maximum(theory.front_position(times, column.alpha), 1.0)
+        self.length = theory.pulse_length(self.z0, column.alpha)
+        self.protect = protect  # observers' shallowest grain at each output (inf: none)
+        # the last output of each protected span (the protection rises after it): where its
+        # constraint binds, the reach growing with time
+        with np.errstate(invalid="ignore"):  # inf - inf: no end
+            self.span_ends = np.flatnonzero(np.diff(protect) > 0)
+        self.lag_ratio = INITIAL_LAG_RATIO
+        self.peak, self.t_peak = None, None  # the measured span's start at the last output
+        self.wake = None  # the wake of the last output (None: the energy bound alone)
+        n = column.n_grains
+        self.fastest = float(column.front_reach(n, 1.0, self.energy)) - n
+
+    def front(self, z, tau, rho=None):
+        """The front after ``tau`` of a wave from depth ``z``; with ``rho`` also under the wake
+        bound (the static sound speed times rho), the nearer of the two."""
+        front = np.asarray(self.column.front_reach(z, tau, self.energy), dtype=float)
+        if rho is None:
+            return front
+        return np.minimum(front, self.column.front_reach(z, rho * tau, 0.0))
+
+    def reach(self, z_b, front):
+        return front + self.margin * np.cbrt(np.maximum(front - z_b, 0.0)) + 2 * self.margin
+
+    def lookback(self, span):
+        """B: the most the energy bound travels in ``span`` (at its speed beyond the last
+        grain, its fastest: the speed grows with depth)."""
+        return self.fastest * span
+
+    def protected(self, idx):
+        lag = self.stretch * (self.lag_safety * self.lag_ratio * self.length[idx] + PEAK_SPAN)
+        ahead = self.z0[idx]
+        if self.peak is not None:  # the peak of now may be a lobe that one behind overtakes
+            travel = self.column.front_reach(self.peak, self.times[idx] - self.t_peak, 0.0)
+            ahead = np.maximum(ahead, travel - self.stretch * LOBE_LENGTHS * self.length[idx])
+        return np.minimum(ahead - lag, self.protect[idx])
+
+    def observe(self, j, z_peak, wake=None):
+        self.lag_ratio = max(self.lag_ratio, float((self.z0[j] - z_peak) / self.length[j]))
+        self.peak, self.t_peak, self.wake = z_peak, self.times[j], wake
+
+    def back_edge(self, i, t_c):
+        """Deepest first computed depth z_b (1-based) allowed from time t_c, next output i.
+        With a wake, the cone from z_b moves at the predicted ratio of the wake from z_b - B on
+        (it falls with depth), so z_b is valid if the edge found with that ratio lies no
+        shallower. Tried from the ratio just behind the measured span (the deepest edge)
+        down; if none of a few is valid, the window's largest ratio, valid everywhere."""
+        n_out = len(self.times)
+        idx = i + _OFFSETS
+        ends = self.span_ends[self.span_ends >= i]
+        idx = np.unique(np.concatenate([idx[idx < n_out], [n_out - 1], ends]))
+        tau = self.times[idx] - t_c
+        target = self.protected(idx)
+        if self.wake is None:
+            return self._edge(target, tau, None)
+        span = self.times[i] - t_c
+        rho = float(self.wake.ratio(np.inf))
+        for _ in range(EDGE_TRIES):
+            z_b = self._edge(target, tau, self.predicted(rho))
+            measured = float(self.wake.ratio(z_b - self.lookback(span)))
+            if measured <= rho:
+                return z_b
+            rho = measured
+        return self._edge(target, tau, self.predicted(float(self.wake.ratio(-np.inf))))
+
+    def predicted(self, rho):
+        """The ratio the rule assumes for a wake measured at ``rho``: its excess times
+        speed_safety."""
+        return 1.0 + self.speed_safety * (rho - 1.0)
+
+    def _edge(self, target, tau, rho):
+        # the flow backwards (zero margin), then the margin taken off at its travel (an upper
+        # bound on the travel from the shallower edge where the speed grows with depth; the
+        # cone check tests the result)
+        z_free = self.back(target, tau, rho)
+        edge = target - self.margin * np.cbrt(np.maximum(target - z_free, 0.0)) - 2 * self.margin
+        z_b = np.where(edge > 1.0, self.back(edge, tau, rho), 0.0)
+        return float(z_b.min())
+
+    def back(self, z, tau, rho=None):
+        """The deepest depth from which :meth:`front` reaches no further than ``z`` in time
+        ``tau`` (the flow backwards: the deeper of the two bounds'); 0 where none below grain
+        1 does."""
+        z = np.maximum(z, 1.0)
+        with np.errstate(invalid="ignore"):
+            start = np.asarray(self.column.front_reach(z, -tau, self.energy), dtype=float)
+            if rho is not None:
+                start = np.maximum(start, self.column.front_reach(z, -rho * tau, 0.0))
+        exact = np.isfinite(start) & (start > 1.0)
+        return np.where(exact, start, 0.0)
+
+
+# Before any peak is seen the rule assumes this lag ratio (z0 - z_peak) / L (moving_steps)
+INITIAL_LAG_RATIO = 1.0
+
+
+class ConeCheck:
+    """The check of every cut (module docstring): the fronts of the live cuts, carried from
+    output to output through the measured wake."""
+
+    def __init__(self, cone):
+        self.cone = cone
+        self.origins, self.fronts = np.empty(0), np.empty(0)
+        self.wake = None  # the previous output's
+        self.worst_gap, self.rho_max = None, 1.0
+
+    def cut(self, z_b):
+        self.origins = np.append(self.origins, z_b)
+        self.fronts = np.append(self.fronts, z_b)
+
+    def step(self, span, first, needed, wake):
+        """Carry the fronts over the interval of length ``span`` that ends at this output,
+        whose wake is ``wake`` (None: the energy bound alone); return the gap between what is
+        measured from depth ``needed`` on and the farthest reach (None: no live cut). Retires
+        the cuts reaching no further than the window's ``first`` grain (1-based)."""
+        cone, fronts = self.cone, self.fronts
+        rho = None
+        if wake is not None and fronts.size:
+            depth = fronts - cone.lookback(span)
+            rho = wake.ratio(depth)
+            if self.wake is not None:
+                rho = np.maximum(rho, self.wake.ratio(depth))
+            self.rho_max = max(self.rho_max, float(rho.max()))
+        self.wake = wake
+        if not fronts.size:
+            return None
+        self.fronts = fronts = cone.front(fronts, span, rho)
+        reach = cone.reach(self.origins, fronts)
+        gap = float(needed - reach.max())
+        self.worst_gap = gap if self.worst_gap is None else min(self.worst_gap, gap)
+        live = reach >= first
+        self.origins, self.fronts = self.origins[live], fronts[live]
+        return gap
