@@ -235,7 +235,7 @@ nonlinear:
 # per-run step check (peak_tol) and contours, in the deep scene's column (its alpha = 1.5 run
 # is the linear prediction), under the steppers' moving window, until the velocity peak passes
 # stop_depth. Its cut follows the wake the run measures behind the pulse (solvers.step_cone),
-# which at eps >= 1e3 the solitary wave outruns: windows of 1700-3500 grains at every epsilon
+# which at eps >= 1e3 the solitary wave outruns: windows of 1300-3500 grains at every epsilon
 # (the energy's bound alone took 27 442 at 5000). Run times: docs/nonlinear.md.
 nonlinear_deep:
   n_grains: 1000000

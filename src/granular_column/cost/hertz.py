@@ -147,13 +147,14 @@ def damped_job(scene, epsilon, dt) -> dict:
 
 
 # The steppers' moving window, replayed: the cut rule's back edge at this many outputs
-# (interpolated between). The rule runs only when it pays and its lag ratio grows, so the runs
-# keep more grains than the replay: measured (N = 10^6, front to 9e5, rkn4 at 0.9 stable_dt,
-# every 10 T) the replay counted 0.74, 0.67, 0.63, 0.61 of the runs' grain-steps at epsilon =
-# 100, 1000, 3000, 1e4; MOVING_LEAD makes that 1.0 .. 1.22. Since the window's shorter lead
-# (moving_steps.AHEAD_AIRY) and its own step (window_step), the deep scene's run at eps = 100
-# computes 2.68e9 grain-steps (bench_hertz.py --deep-run), the replay 1.37 times that, the
-# request 2.26 times: generous at 10^6 grains (at N = 20 000, 1.05-1.11; tests/test_nonlinear_deep.py).
+# (interpolated between), in a wake at rest (step_cone.Wake: the static sound speed) and from
+# the linear front alone (no peak seen). The rule runs only when it pays and its lag ratio
+# grows, so the runs keep more grains than the replay; MOVING_LEAD covers that. Measured at
+# N = 20 000, front to 18 000, rkn4 at 0.9 stable_dt (tests/test_nonlinear_deep.py): the
+# replay counts 1.09, 1.04, 1.17 and 1.42 times the run's grain-steps at eps = 1, 100, 1e3 and
+# 1e4 (the solitary wave reaches 18 000 before the linear front). At 10^6 grains, eps = 100,
+# the run computes 2.47e9 grain-steps with its shadow (bench_hertz.py --deep-run) and the
+# replay 5.32e9: the deep scene's requests are 11-13 min per run against 0.6-2 min measured.
 REPLAY_POINTS = 200
 MOVING_LEAD = 1.75
 GUARD_GRAINS = 64  # the fewest grains a window computes (its guards)
