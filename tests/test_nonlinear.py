@@ -21,6 +21,7 @@ from granular_column.measure.peaks import peak_track
 from granular_column.models.hertz import HertzColumn
 from granular_column.report import impact_speeds
 from granular_column.scenes import nonlinear
+from granular_column.scenes.grid import interval_times
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -240,9 +241,18 @@ def test_resources_grow_with_the_work(scene):
     big = hertz_cost.scene_job({**scene, "n_grains": 10**6, "stop_depth": 9 * 10**5}, 1.0, 0.3)
     assert small["runtime"] >= 2 and big["mem_mb"] > small["mem_mb"] and big["runtime"] > small["runtime"]
     # the request is the policy's (cost.request) applied to the work model's seconds and arrays:
-    # no fields are stored, 26 arrays of N doubles (208 MB at N = 10^6) are held
-    seconds, _ = hertz_cost.run_cost(1.5, 10_000, 2370.0, 1.0, "rkn4", dt=0.3, output_every=1.0)
-    assert hertz_cost.scene_job(scene, 1.0, 0.3) == request(seconds, 26 * 10_000 * 8 / 1e6)
+    # the run (an output at every sample), its step check (dt / 2, 2 pulse_steps) and the
+    # sensors' run; no fields are stored, 26 arrays of N doubles (208 MB at N = 10^6) are held
+    k = scene["options"]["pulse_steps"]
+
+    def seconds(t_end, dt, k, every):
+        options = {"dt": dt, "output_every": every, "pulse_steps": k}
+        return hertz_cost.run_cost(1.5, 10_000, t_end, 1.0, "rkn4", **options)[0]
+
+    t_sensors = interval_times(10.0, nonlinear.sensor_stop_depth(scene["sensors"], 1.5), 1.5)[-1]
+    work = seconds(2370.0, 0.3, k, 1.0) + seconds(2370.0, 0.15, 2 * k, 1.0)
+    work += seconds(t_sensors, 0.3, k, scene["sensor_interval"])
+    assert hertz_cost.scene_job(scene, 1.0, 0.3) == request(work, 26 * 10_000 * 8 / 1e6)
     assert big["mem_mb"] == 600  # 250 MB + 1.5 x 208 MB, rounded up
 
 
