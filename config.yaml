@@ -240,8 +240,8 @@ nonlinear:
 nonlinear_deep:
   n_grains: 1000000
   # (not 30: from depth 2.9e5 its velocity peak jumps between two lobes as high, 87 grains
-  # apart: check_advancing refuses the track, and its lag ratio grows to 2.4, past the cut
-  # rule's prediction, so the cone check refuses the window at depth 6.7e5)
+  # apart: check_advancing refuses the track, and its peak falls back further than the cut
+  # rule predicts, so the cone check refuses the window at depth 6.7e5)
   # (not 1e5: its solitary wave, ~2 grains wide, needs more steps than pulse_steps gives: at
   # 16 and 20 the step check moved v_max by 1.0e-4 and 4.4e-4, an error made as the wave
   # forms at the top, where contacts open; at N = 2e4, 20 against 40 moved it by 1.4e-4,
