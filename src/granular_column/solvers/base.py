@@ -75,7 +75,7 @@ class Solver:
                 f"open and close); use one of {nonlinear}"
             )
         moving = self.moving_defaults if options.get("window") == "moving" else {}
-        stray = sorted(set(self.moving_defaults) & set(options) - set(moving))
+        stray = [] if moving else sorted(set(self.moving_defaults) & set(options))
         if stray:
             raise ConfigError(
                 f"options {stray} set the moving window, but method {self.name!r} runs with window="

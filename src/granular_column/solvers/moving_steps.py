@@ -60,7 +60,7 @@ from granular_column.solvers.window import GUARD, window_size
 RULE_COST = 1e5
 
 # The window ahead (grains of Airy tail per cube root of the reach; moving.py's AHEAD_AIRY is 8)
-# and the lag ratio (z0 - z_peak) / L assumed before any peak is seen. The guard redoes a span
+# and the lag ratio assumed before any peak is seen (step_cone.INITIAL_LAG_RATIO). The guard redoes a span
 # over which the window's end did not stay at rest, so a short margin ahead is exact too: at
 # N = 10^5, front to 9e4, rkn4, this margin and the lag ratio cut the grain-steps by 20 % at
 # eps = 100 (1.68e8 against 2.11e8 with AHEAD_AIRY = 8 and 2.0, the shadow included), 23 % at

@@ -50,6 +50,9 @@ from granular_column.solvers.moving import _OFFSETS, PEAK_SPAN
 # window's largest ratio (StepCone.back_edge)
 SPEED_SAFETY = 2.0
 EDGE_TRIES = 3
+# The lag ratio (z0 - z_peak) / L the rule assumes before any peak is seen (moving_steps.AHEAD_AIRY
+# says what it and the lead ahead saved)
+INITIAL_LAG_RATIO = 1.0
 # The static front from the peak of now, less this many pulse lengths: the peak may jump back
 # to a lobe behind it that has grown as high (at eps = 30, N = 10^6: 87 grains, 1.3 pulse
 # lengths, at depth 2.9e5)
@@ -175,10 +178,6 @@ class StepCone:
                 start = np.maximum(start, self.column.front_reach(z, -rho * tau, 0.0))
         exact = np.isfinite(start) & (start > 1.0)
         return np.where(exact, start, 0.0)
-
-
-# Before any peak is seen the rule assumes this lag ratio (z0 - z_peak) / L (moving_steps)
-INITIAL_LAG_RATIO = 1.0
 
 
 class ConeCheck:
