@@ -239,24 +239,29 @@ nonlinear:
 # (the energy's bound alone took 27 442 at 5000). Run times: docs/nonlinear.md.
 nonlinear_deep:
   n_grains: 1000000
-  # (not 30: from depth 2.9e5 its velocity peak jumps between two lobes as high, 87 grains
-  # apart: check_advancing refuses the track, and its peak falls back further than the cut
-  # rule predicts, so the cone check refuses the window at depth 6.7e5)
-  # (not 1e5: its solitary wave, ~2 grains wide, needs more steps than pulse_steps gives: at
-  # 16 and 20 the step check moved v_max by 1.0e-4 and 4.4e-4, an error made as the wave
-  # forms at the top, where contacts open; at N = 2e4, 20 against 40 moved it by 1.4e-4,
-  # 40 against 80 by 8.8e-6, so ~32 would pass, at ~13 min per run with its check)
-  # The half decades to 3e4, and between 100 and 5000 more points for the crossover fits
-  # n*(eps) (8 or more above the 10 % criterion's floor, depth 100)
-  epsilon: [1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2, 0.1, 0.3, 1.0, 3.0, 10.0, 100.0, 200.0, 300.0, 500.0, 700.0, 1000.0, 1500.0, 2000.0, 3000.0, 5000.0, 1.0e+4, 3.0e+4]
+  # The half decades from 1e-3 to 1e5, and between 100 and 5000 more points for the crossover
+  # fits n*(eps) (8 or more above the 10 % criterion's floor, depth 100)
+  epsilon: [1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2, 0.1, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0, 200.0, 300.0, 500.0, 700.0, 1000.0, 1500.0, 2000.0, 3000.0, 5000.0, 1.0e+4, 3.0e+4, 1.0e+5]
   stop_depth: 899000  # every peak within the linear run's track (deep.stop_depth)
   # sensors recorded while the pulse passes them, in a second run (scenes.nonlinear_deep)
   sensors: [10, 100, 1000, 10000, 100000]
   # the moving window; its step follows the window's own frequency bound (window_step: shallow
   # contacts are softer; 17 % fewer steps at 10^6 grains, every run still checked at dt/2);
   # 16 steps per solitary wave, not the 10^4 scene's 20: its runs meet peak_tol at 16 (1e4:
-  # 1.1e-5, 3e4: 2.2e-5 at dt/2)
-  options: {window: moving, window_step: true, pulse_steps: 16}
+  # 1.1e-5, 3e4: 2.2e-5 at dt/2); 128 while the pulse forms in the top grains, where contacts
+  # open (solvers.step_control.forming: at eps = 1e5, N = 2e4, the track's error at 32 falls
+  # from 2.5e-5 to 1.3e-6 with it; benchmarks/bench_window_cut.py --tables 5)
+  options: {window: moving, window_step: true, pulse_steps: 16, forming_steps: 128}
+  # single runs' options over those. eps = 30: at t = 4.3e4 (depth 2.9e5) its velocity peak
+  # jumps back 170 grains to a lobe behind that has grown as high (the lag ratio goes from
+  # 0.51 to 2.30 pulse lengths and stays), and at lag_safety 1.5 the cone check refuses the
+  # window at depth 6.7e5 (2: at 8.1e5); 3 passes, its cuts at least 69 grains behind the
+  # measured span (2.5 with speed_safety 3: 27)
+  # eps = 1e5: its solitary wave is 2 grains wide; at 16 steps per passage the step check
+  # moves v_max by 1.2e-4 (at t = 6.8e4), at 24 by 2.2e-5
+  epsilon_options:
+    - {epsilon: 30.0, options: {lag_safety: 3.0}}
+    - {epsilon: 1.0e+5, options: {pulse_steps: 24}}
 # Bead materials for a column with viscoelastic contact losses (Kuwabara-Kono: the force
 # gains A times its rate of change, granular_column.models.beads / .restitution): the elastic
 # constants E (Pa), nu, rho (kg/m^3), the diameter (m; the project's 10 mm for all, a choice,

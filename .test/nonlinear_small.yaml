@@ -51,3 +51,4 @@ nonlinear_deep:
   epsilon: [1.0, 100.0]
   stop_depth: 17800
   sensors: [10, 100, 1000, 10000]
+  epsilon_options: []  # config.yaml's name epsilons this scene does not run

@@ -9,9 +9,12 @@ nonlinear scene needs at large epsilon. Tables (markdown), everything pinned to 
 3. order: the deep scene's step at eps = 1e5, N = 2e4, pulse_steps 20, 40, 80 (dt, dt/2,
    dt/4): how far v_max moves between neighbours (peak_tol is 1e-4);
 4. opening: the 10^4 scene's runs at eps = 1e4 and 3e4 with their step check
-   (scenes.nonlinear.measure_peaks with peak_tol), at pulse_steps 16 and 20.
+   (scenes.nonlinear.measure_peaks with peak_tol), at pulse_steps 16 and 20;
+5. forming: eps = 1e5, N = 2e4, the deep scene's window and window_step: the peak track at
+   pulse_steps 16 and 32, with and without 8 times as many steps while the pulse forms
+   (forming_steps, solvers.step_control), against pulse_steps 128 and forming_steps 1024.
 
-    python benchmarks/bench_window_cut.py [--tables 1,2,3,4] [--cpu K]
+    python benchmarks/bench_window_cut.py [--tables 1,2,3,4,5] [--cpu K]
 """
 
 import os
@@ -121,14 +124,33 @@ def opening_table():
     print()
 
 
+def forming_table():
+    print("| pulse_steps | forming_steps | steps | largest relative deviation (z_w, w_max, z_v, v_max) |")
+    print("|---|---|---|---|")
+    n = 20_000
+    column = HertzColumn(1.5, n, 1e5)
+    times = np.arange(10.0, float(theory.front_arrival_time(0.9 * n, 1.5)), 10.0)
+    dt = 0.9 * stable_dt(column, "rkn4")
+    options = {"dt": dt, "window": "moving", "window_step": True}
+    reference = run(column, times, 0.9 * n, pulse_steps=128, forming_steps=1024, **options)
+    for k in (16, 32):
+        for forming in (0, 8 * k):
+            r = run(column, times, 0.9 * n, pulse_steps=k, forming_steps=forming, **options)
+            a, b = (x.results[0].to_numpy()[:, 1:] for x in (r, reference))
+            rows = min(len(a), len(b))  # the runs stop at the first output past 0.9 N
+            moved = np.max(np.abs(a[:rows] - b[:rows]) / np.abs(b[:rows]))
+            print(f"| {k} | {forming or '-'} | {r.work['steps']} | {moved:.2g} |", flush=True)
+    print()
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--tables", default="1,2,3,4", help="comma-separated table numbers")
+    parser.add_argument("--tables", default="1,2,3,4,5", help="comma-separated table numbers")
     parser.add_argument("--cpu", type=int, default=None, help="core to pin to (default: the first allowed)")
     args = parser.parse_args()
     cpu = args.cpu if args.cpu is not None else min(os.sched_getaffinity(0))
     os.sched_setaffinity(0, {cpu})
-    tables = {1: wake_table, 2: margin_table, 3: order_table, 4: opening_table}
+    tables = {1: wake_table, 2: margin_table, 3: order_table, 4: opening_table, 5: forming_table}
     for number in map(int, args.tables.split(",")):
         tables[number]()
 

@@ -8,7 +8,15 @@ import pytest
 
 from granular_column.measure.exponents import extrapolate, fit_exponent, local_exponents
 from granular_column.measure.observers import PeakTrack, Snapshots
-from granular_column.measure.peaks import TRACK_COLUMNS, check_inside, peak, peak_track, peaks
+from granular_column.measure.peaks import (
+    LOBE_JUMP,
+    TRACK_COLUMNS,
+    check_advancing,
+    check_inside,
+    peak,
+    peak_track,
+    peaks,
+)
 from granular_column.measure.pulses import reflection_time
 from granular_column.models import theory
 from granular_column.models.column import Column
@@ -204,6 +212,25 @@ def test_a_peak_that_jumps_to_another_feature_is_refused():
     w[3] += 2 * np.exp(-(((z - 120.0) / 5.0) ** 2))
     with pytest.raises(ValueError, match=r"peak of w does not advance: .* at t = 30, then .* at t = 40"):
         peak_track(times, w, w)
+
+
+def test_a_peak_may_fall_back_to_a_lobe_behind_within_lobe_jump_pulse_lengths():
+    # a nonlinear pulse at depth 3e5 whose peak trades places with a lobe behind it (eps = 30
+    # at N = 10^6: 87 grains back, 1.3 pulse lengths), then a fall back of 3 pulse lengths
+    alpha, depth = 1.5, 3e5
+    length = float(theory.pulse_length(depth, alpha))  # about 66 grains
+    z_v = depth + np.array([0.0, 90.0, 90.0 - 1.3 * length, 270.0, 360.0])
+    track = pd.DataFrame(
+        {"t": 10.0 * np.arange(5), "z_w": depth + 90.0 * np.arange(5), "w_max": 1.0, "z_v": z_v, "v_max": 1.0}
+    )
+    with pytest.raises(ValueError, match=r"peak of v does not advance: .* at t = 10, then .* at t = 20"):
+        check_advancing(track)
+    check_advancing(track, lobes=(alpha, LOBE_JUMP))
+    track.loc[4, "z_v"] = depth + 270.0 - 3.0 * length
+    with pytest.raises(
+        ValueError, match=r"peak of v does not advance: .* at t = 30, more than 2 pulse lengths behind"
+    ):
+        check_advancing(track, lobes=(alpha, LOBE_JUMP))
 
 
 def test_a_peak_ahead_of_the_front_is_refused():

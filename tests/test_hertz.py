@@ -391,3 +391,25 @@ def test_resource_estimate_scales_and_checks_input():
         run_cost(1.5, 10_000, 2400.0, 1.0, "chebyshev", dt=0.1)
     with pytest.raises(ValueError, match="epsilon=0"):
         run_cost(1.5, 10_000, 2400.0, 0, "verlet", dt=0.1)
+
+
+def test_front_reach_is_the_travel_table_read_both_ways():
+    # the lookup (numba, one pass) against numpy's: np.interp into the travel table and back,
+    # bit for bit, below grain 1, beyond the last grain, backwards in time, for nan and inf
+    column = HertzColumn(1.5, 5000, 100.0)
+    rng = np.random.default_rng(7)
+    z = np.concatenate([rng.uniform(-5.0, 1.2e4, 4000), [1.0, 2.0, 5000.0, 4999.5, np.inf, -np.inf, 1e12]])
+    t = rng.uniform(-800.0, 800.0, z.size)
+    for energy in (0.0, 0.5 * 1.05):
+        travel, grains = column._travel(energy)
+        expected = np.interp(np.interp(z, grains, travel) + t, travel, grains)
+        assert np.array_equal(column.front_reach(z, t, energy), expected)
+        assert np.isnan(column.front_reach(np.array([np.nan, 3.0]), np.array([1.0, np.nan]), energy)).all()
+        # broadcast, and a scalar for scalars; the flow composes: reach(reach(z, a), b) = reach(z, a + b)
+        assert column.front_reach(np.full((2, 3), 40.0), np.arange(3.0), energy).shape == (2, 3)
+        assert np.ndim(column.front_reach(40.0, 3.0, energy)) == 0
+        inner = z[(z > 1) & (z < 4000)][:50]
+        twice = column.front_reach(column.front_reach(inner, 30.0, energy), 20.0, energy)
+        assert twice == pytest.approx(column.front_reach(inner, 50.0, energy), rel=1e-12)
+        assert column.front_reach(np.array([40.0]), 3.0, energy).shape == (1,)
+        assert column.front_reach(np.empty(0), 3.0, energy).shape == (0,)

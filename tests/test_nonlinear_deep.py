@@ -18,7 +18,13 @@ from granular_column.measure.observers import PeakTrack
 from granular_column.scenes import nonlinear
 from granular_column.scenes.config import check_config
 from granular_column.scenes.grid import interval_times
-from granular_column.scenes.nonlinear_deep import deep_scene, linked, measure_passages, unlinked_reason
+from granular_column.scenes.nonlinear_deep import (
+    deep_scene,
+    linked,
+    measure_passages,
+    run_options,
+    unlinked_reason,
+)
 from granular_column.solvers.base import observe
 from granular_column.solvers.moving import _OFFSETS
 from granular_column.solvers.step_cone import StepCone
@@ -38,15 +44,35 @@ def test_the_shipped_scene_takes_the_nonlinear_scenes_method_and_tolerance(confi
     for key in ("alpha", "method", "dt_fraction", "peak_tol", "interval"):
         assert scene[key] == config["nonlinear"][key]
     # its own options over the nonlinear scene's: the moving window, and its own pulse_steps
-    deep = {"window": "moving", "window_step": True, "pulse_steps": 16}
+    deep = {"window": "moving", "window_step": True, "pulse_steps": 16, "forming_steps": 128}
     assert scene["options"] == {**config["nonlinear"]["options"], **deep} != config["nonlinear"]["options"]
     assert scene["n_grains"] == config["deep"]["n_grains"] == 1_000_000
+
+
+def test_a_run_takes_its_own_options_over_the_scenes(config):
+    scene = deep_scene(config)
+    listed = {float(entry["epsilon"]): entry["options"] for entry in scene["epsilon_options"]}
+    assert listed  # the shipped scene lists some
+    for epsilon in scene["epsilon"]:
+        options = run_options(scene, epsilon)
+        assert options == {**scene["options"], **listed.get(float(epsilon), {})}
+    epsilon, extra = next(iter(listed.items()))
+    assert run_options(scene, epsilon) != scene["options"]
+    assert all(run_options(scene, epsilon)[key] == value for key, value in extra.items())
 
 
 @pytest.mark.parametrize(
     "change, match",
     [
         (lambda c: c["nonlinear_deep"].update(stop_depth=899_990), r"\['stop_depth'\]=899990"),
+        (
+            lambda c: c["nonlinear_deep"]["epsilon_options"].append({"epsilon": 0.5, "options": {}}),
+            r"\['epsilon_options'\]: epsilon=0.5 must be one of",
+        ),
+        (
+            lambda c: c["nonlinear_deep"]["epsilon_options"].extend(c["nonlinear_deep"]["epsilon_options"]),
+            r"\['epsilon_options'\]: epsilon=30 must be one of .* \(each listed once\)",
+        ),
         (lambda c: c["nonlinear_deep"].update(sensors=[10, 899_000]), r"\['sensors'\]=\[10, 899000\]"),
         (lambda c: c["nonlinear_deep"].update(sensors=[100, 10]), r"\['sensors'\]=\[100, 10\]"),
     ],

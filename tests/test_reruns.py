@@ -135,8 +135,8 @@ def test_a_peak_change_reruns_every_run_that_measures_peaks(workflow, edit):
     # measure.peaks.peaks, so that module is part of every simulation's code
     edit("measure/peaks.py")
     counts = scheduled(workflow, "--config", "results_dir=results")
-    # nonlinear_simulate: the 10^4 scene's 15 epsilons and the 7 of the deep scene alone
-    assert counts["simulate"] == 19 and counts["track_deep"] == 6 and counts["nonlinear_simulate"] == 22
+    # nonlinear_simulate: the 10^4 scene's 15 epsilons and the 8 of the deep scene alone
+    assert counts["simulate"] == 19 and counts["track_deep"] == 6 and counts["nonlinear_simulate"] == 23
     assert counts["extract_peaks"] == 15 and counts["fit_exponents"] == 15
 
 
@@ -208,17 +208,32 @@ def test_other_beads_rerun_no_nonlinear_simulation(workflow, tmp_path):
 
 def test_other_sensors_rerun_the_sensors_not_the_peaks_downstream(workflow, tmp_path):
     # the sensors' run shares its rule with the peak track: every simulation reruns (its peak
-    # track comes out byte-identical), and what reads the sensors; 22 runs: the scene's 15 and
-    # the 10^4 runs of the deep scene's own 7 epsilons
+    # track comes out byte-identical), and what reads the sensors; 23 runs: the scene's 15 and
+    # the 10^4 runs of the deep scene's own 8 epsilons
     counts = with_config(workflow, tmp_path, lambda c: c["nonlinear"].update(sensors=[10, 300]))
     assert (
-        counts["nonlinear_simulate"] == 22 and counts["nonlinear_sensors"] == 1 and counts["plot_fig11"] == 1
+        counts["nonlinear_simulate"] == 23 and counts["nonlinear_sensors"] == 1 and counts["plot_fig11"] == 1
     )
     counts = with_config(workflow, tmp_path, lambda c: c["nonlinear"].update(figure_sensors=[1.0]))
     assert counts == {"plot_fig11": 1, "plot_fig11_deep": 1}
     # the deep scene's sensors: a second run of each epsilon, its peak tracks untouched
     counts = with_config(workflow, tmp_path, lambda c: c["nonlinear_deep"].update(sensors=[10, 1000]))
-    assert counts == {"nonlinear_deep_record": 21, "nonlinear_deep_sensors": 1, "plot_fig11_deep": 1}
+    assert counts == {"nonlinear_deep_record": 23, "nonlinear_deep_sensors": 1, "plot_fig11_deep": 1}
+
+
+def test_a_deep_runs_own_options_rerun_its_chain_alone(workflow, tmp_path):
+    def change(c):
+        c["nonlinear_deep"]["epsilon_options"][0]["options"]["lag_safety"] = 4.0
+
+    assert with_config(workflow, tmp_path, change) == {
+        "nonlinear_deep_simulate": 1,
+        "nonlinear_deep_record": 1,
+        "nonlinear_deep_sensors": 1,
+        "nonlinear_deep_validity": 1,
+        "plot_fig9_deep": 1,
+        "plot_fig10_deep": 1,
+        "plot_fig11_deep": 1,
+    }
 
 
 def test_a_deep_epsilon_runs_its_chain_and_its_opening_run_alone(workflow, tmp_path):

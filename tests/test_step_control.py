@@ -1,6 +1,7 @@
-"""The steppers' step control (solvers/step_control.py, option pulse_steps): the width it
-measures, that it is off by default, and that with it the scene's step meets its tolerance
-where the fixed step fails (epsilon = 1000 and 1e4) against a run at a 10x smaller step."""
+"""The steppers' step control (solvers/step_control.py, options pulse_steps and forming_steps):
+the width it measures, that it is off by default, the forming pulse's steps, and that with it
+the scene's step meets its tolerance where the fixed step fails (epsilon = 1000 and 1e4)
+against a run at a 10x smaller step."""
 
 import numpy as np
 import pytest
@@ -8,7 +9,7 @@ import pytest
 from granular_column import HertzColumn, simulate, stable_dt
 from granular_column.errors import StepTooCoarseError
 from granular_column.scenes.nonlinear import measure_peaks
-from granular_column.solvers.step_control import controlled_step, pulse_width
+from granular_column.solvers.step_control import FORMING_DEPTH, controlled_step, forming, pulse_width
 
 
 def test_the_width_of_a_gaussian_is_its_fwhm():
@@ -50,6 +51,35 @@ def test_off_by_default_bitwise():
 def test_a_bad_pulse_steps_names_the_option():
     with pytest.raises(ValueError, match="pulse_steps"):
         simulate(HertzColumn(1.5, 50, 1.0), [1.0], "rkn4", dt=0.1, pulse_steps=-1)
+    with pytest.raises(ValueError, match=r"forming_steps=-2"):
+        simulate(HertzColumn(1.5, 50, 1.0), [1.0], "rkn4", dt=0.1, forming_steps=-2)
+
+
+def test_forming_steps_take_over_while_the_peak_is_shallow():
+    v = np.zeros(300)
+    v[FORMING_DEPTH - 2] = 1.0  # grain FORMING_DEPTH - 1, 1-based
+    assert forming(0, v, 16, 128) == 128
+    assert forming(1, v, 16, 128) == 16  # the window starts one grain deeper: the peak at FORMING_DEPTH
+    assert forming(0, v, 16, 8) == 16  # never fewer than pulse_steps
+    assert forming(0, v, 16, 0) == 16
+
+
+def test_forming_steps_remove_the_error_made_where_contacts_open():
+    # eps = 1e5: the solitary wave forms in the top grains, where contacts open; at 32 steps
+    # per passage the error made there dominates the track (measured 3.5e-6 against 1.8e-7
+    # with 256 while forming, N = 3000, to depth 1800)
+    column = HertzColumn(1.5, 3000, 1e5)
+    times = np.arange(10.0, 240.0, 10.0)
+    dt = 0.9 * stable_dt(column, "rkn4")
+    cols = ["z_w", "w_max", "z_v", "v_max"]
+
+    def track(**options):
+        return measure_peaks(column, times, "rkn4", stop_depth=1800, dt=dt, **options)[0][cols].to_numpy()
+
+    reference = track(pulse_steps=128, forming_steps=1024)
+    plain = np.max(np.abs(track(pulse_steps=32) - reference) / np.abs(reference))
+    formed = np.max(np.abs(track(pulse_steps=32, forming_steps=256) - reference) / np.abs(reference))
+    assert plain > 1e-6 and formed < plain / 5
 
 
 @pytest.mark.parametrize("epsilon", [1000.0, 1e4])

@@ -55,7 +55,8 @@ NL_DEEP_LINKED = nonlinear_deep.linked(config)
 if not NL_DEEP_LINKED:
     logger.warning(f"nonlinear_deep left out: {nonlinear_deep.unlinked_reason(config)}")
 DEEP_EPSILONS = [nonlinear.epsilon_label(e) for e in NL_DEEP["epsilon"]]
-# what a deep run depends on: another epsilon, tolerance or axis material reruns none
+# what a deep run depends on (its options: deep_run): another epsilon, tolerance or axis
+# material reruns none
 DEEP_RUN = {
     k: NL_DEEP[k]
     for k in ("alpha", "n_grains", "interval", "stop_depth", "method", "dt_fraction")
@@ -185,14 +186,24 @@ def deep_step(epsilon):
     return nonlinear.scene_step(NL_DEEP, NL_EPSILON[epsilon])
 
 
+def deep_run(epsilon):
+    """What the deep run at one epsilon (label) depends on: DEEP_RUN with its options."""
+    return {**DEEP_RUN, "options": nonlinear_deep.run_options(NL_DEEP, NL_EPSILON[epsilon])}
+
+
+def deep_sensors(epsilon):
+    """What the deep sensors run at one epsilon (label) depends on."""
+    return {**DEEP_SENSORS, "options": deep_run(epsilon)["options"]}
+
+
 def deep_nonlinear_job(epsilon):
     """A nonlinear_deep_simulate job: the replayed moving window at the scene's step."""
-    return hertz_cost.deep_job(NL_DEEP, NL_EPSILON[epsilon], deep_step(epsilon))
+    return hertz_cost.deep_job(deep_run(epsilon), NL_EPSILON[epsilon], deep_step(epsilon))
 
 
 def deep_sensors_job(epsilon):
     """A nonlinear_deep_record job: the replayed moving window through the sensors' records."""
-    return hertz_cost.passage_job(NL_DEEP, NL_EPSILON[epsilon], deep_step(epsilon))
+    return hertz_cost.passage_job(deep_sensors(epsilon), NL_EPSILON[epsilon], deep_step(epsilon))
 
 
 # --- the damped runs of the nonlinear scene (rules in nonlinear.smk) ---

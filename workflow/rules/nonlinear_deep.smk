@@ -16,7 +16,7 @@ rule nonlinear_deep_simulate:
         **per_job(deep_nonlinear_job, "epsilon"),
     params:
         code=library_code("nonlinear_deep_simulate"),
-        scene=DEEP_RUN,
+        scene=lambda w: deep_run(w.epsilon),
         epsilon=lambda w: float(NL_EPSILON[w.epsilon]),
         dt=lambda w: deep_step(w.epsilon),
     script:
@@ -39,7 +39,7 @@ rule nonlinear_deep_record:
         **per_job(deep_sensors_job, "epsilon"),
     params:
         code=library_code("nonlinear_deep_record"),
-        scene=DEEP_SENSORS,
+        scene=lambda w: deep_sensors(w.epsilon),
         epsilon=lambda w: float(NL_EPSILON[w.epsilon]),
         dt=lambda w: deep_step(w.epsilon),
     script:

@@ -351,6 +351,16 @@ properties:
         items: {type: integer, minimum: 1}
         description: sensor grains (1-based), recorded while the pulse passes them
       options: {$ref: "#/definitions/options"}
+      epsilon_options:
+        type: array
+        description: options of single runs, over the scene's (each epsilon one of the scene's, listed once)
+        items:
+          type: object
+          additionalProperties: false
+          required: [epsilon, options]
+          properties:
+            epsilon: {type: number}
+            options: {$ref: "#/definitions/options"}
   materials:
     type: object
     description: >-

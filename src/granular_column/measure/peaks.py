@@ -55,23 +55,37 @@ def peak_track(times, w, v, alpha=None):
     return track
 
 
+# How far the peak of a nonlinear pulse may fall back to a lobe behind it that has grown as
+# high, in pulse lengths (at eps = 30, N = 10^6: 87 grains, 1.3 pulse lengths, at depth 2.9e5);
+# the moving window's cut rule allows for it too (solvers.step_cone)
+LOBE_JUMP = 2.0
+
 # The part of the pulse ahead of the front z0 that a measurement needs, in pulse lengths
 # theory.pulse_length(z0): the precursor is down by more than 1e-3 there (Fig 7, x = 4).
 PULSE_MARGIN = 4.0
 
 
-def check_advancing(track, alpha=None):
+def check_advancing(track, alpha=None, lobes=None):
     """Raise ValueError if a peak stops moving down (the largest value jumped to another
     feature, e.g. a reflected pulse), naming the time; with ``alpha``, also if a peak lies
-    further ahead of the front z0(t) than the pulse reaches (PULSE_MARGIN pulse lengths)."""
+    further ahead of the front z0(t) than the pulse reaches (PULSE_MARGIN pulse lengths).
+    With ``lobes = (alpha, LOBE_JUMP)``, a peak may fall back to a lobe of the pulse behind
+    it, no further than LOBE_JUMP pulse lengths behind the deepest it reached (a nonlinear
+    pulse: its lobes trade places as they grow and decay)."""
     t = np.asarray(track["t"], dtype=float)
     for field in ("w", "v"):
         z = np.asarray(track[f"z_{field}"], dtype=float)
-        back = np.flatnonzero(np.diff(z) <= 0)
+        if lobes is None:
+            back = np.flatnonzero(np.diff(z) <= 0)
+            behind = "then"
+        else:
+            deepest = np.maximum.accumulate(z)[:-1]
+            back = np.flatnonzero(z[1:] <= deepest - lobes[1] * theory.pulse_length(deepest, lobes[0]))
+            behind = f"more than {lobes[1]:g} pulse lengths behind the deepest it reached, then"
         if back.size:
             i = back[0]
             raise ValueError(
-                f"the peak of {field} does not advance: z = {z[i]:.2f} at t = {t[i]:g}, then "
+                f"the peak of {field} does not advance: z = {z[i]:.2f} at t = {t[i]:g}, {behind} "
                 f"z = {z[i + 1]:.2f} at t = {t[i + 1]:g}; the largest value jumped to another feature"
             )
         if alpha is not None:

@@ -100,7 +100,8 @@ class Column:
         group speed of the lattice, so dz/dt = z^(gamma/2).
         """
         p = 1 - self.gamma / 2
-        return (np.maximum(z, 1.0) ** p + p * t) ** (1 / p)
+        with np.errstate(invalid="ignore"):  # backwards beyond the top: nan
+            return (np.maximum(z, 1.0) ** p + p * t) ** (1 / p)
 
 
 def _is_real(x) -> bool:

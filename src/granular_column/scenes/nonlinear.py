@@ -26,7 +26,7 @@ import numpy as np
 
 from granular_column.errors import ConfigError, RunError, StepTooCoarseError
 from granular_column.measure.observers import BottomAtRest, MinOverlap, PeakTrack, Snapshots
-from granular_column.measure.peaks import PULSE_MARGIN, check_advancing
+from granular_column.measure.peaks import LOBE_JUMP, PULSE_MARGIN, check_advancing
 from granular_column.measure.sensors import Sensors, check_grains
 from granular_column.models import theory
 from granular_column.scenes.grid import interval_times
@@ -130,10 +130,11 @@ def measure_peaks(
       pulse has reached the wall and ``PulseAtBottomError`` says so.
 
     Returns (track, min_overlap): the peak table (t, z_w, w_max, z_v, v_max), which must
-    advance (``check_advancing``), and the smallest sampled overlap of each contact. The
-    track's ``attrs`` hold the run's ``steps``, its shortest step ``dt_min`` (a stepper's),
-    ``step_check``, the deviation ``check_step`` measured (None without ``peak_tol``), and
-    with a moving window its largest size ``window_max`` and its ``self_check`` deviation.
+    advance (``check_advancing``: it may fall back to a lobe behind, LOBE_JUMP), and the
+    smallest sampled overlap of each contact. The track's ``attrs`` hold the run's ``steps``,
+    its shortest step ``dt_min`` (a stepper's), ``step_check``, the deviation ``check_step``
+    measured (None without ``peak_tol``), and with a moving window its largest size
+    ``window_max`` and its ``self_check`` deviation.
     ``options`` are the method's.
     With ``peak_tol`` (a fixed-step method only), the run also checks its step
     (:func:`check_step`) and raises ``StepTooCoarseError`` above that tolerance.
@@ -146,7 +147,7 @@ def measure_peaks(
         observers.append(Snapshots([late]))
     run = observe(column, sample_times(times, samples), observers, method, progress=progress, **options)
     track, min_overlap = run.results[:2]
-    check_advancing(track)
+    check_advancing(track, lobes=(column.alpha, LOBE_JUMP))
     track.attrs.update(steps=run.work.get("steps"), dt_min=run.work.get("dt_min"), step_check=None)
     window = run.self_check  # empty unless the window moves
     track.attrs.update(window_max=window.get("window_max"), self_check=window.get("check_max_dev"))
@@ -181,8 +182,9 @@ def check_step(column, track, snapshot, method, peak_tol, **options):
     if "dt" not in options:
         raise ConfigError(f"peak_tol needs a fixed-step method with a dt option, got method={method!r}")
     half = {**options, "dt": 0.5 * options["dt"]}
-    if options.get("pulse_steps"):
-        half["pulse_steps"] = 2 * options["pulse_steps"]  # the step control's steps halved too
+    for key in ("pulse_steps", "forming_steps"):  # the step control's steps halved too
+        if options.get(key):
+            half[key] = 2 * options[key]
     if options.get("window") == "moving":
         # no shadow window: the run's own self-check bounds what its cuts change (1e-9), and
         # the rerun cuts by the same rule, so a cut error would show here, not hide

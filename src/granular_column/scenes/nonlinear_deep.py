@@ -6,6 +6,7 @@ Fig 10), in a column of ``n_grains`` under the steppers' moving window (``option
 the scene's), each epsilon followed until its velocity peak passes ``stop_depth``:
 
 * :func:`deep_scene`: that block, as ``scenes.nonlinear`` takes a scene;
+* :func:`run_options`: the options of one epsilon's run (``epsilon_options`` over the scene's);
 * :func:`linked`: whether the deep scene runs its column (else the workflow leaves this scene
   out and says so: a config that shrinks the deep scene, as .test/config.yaml does);
 * :func:`check_deep`: what a schema cannot check (ConfigError naming the key and the value).
@@ -63,7 +64,17 @@ def deep_scene(config):
     scene = {key: base[key] for key in SHARED if key in base}
     scene.update({key: deep[key] for key in ("n_grains", "epsilon", "stop_depth", "sensors")})
     scene["options"] = {**base.get("options", {}), **deep.get("options", {})}
+    scene["epsilon_options"] = deep.get("epsilon_options", [])
     return scene
+
+
+def run_options(scene, epsilon):
+    """The options of the run at ``epsilon``: the scene's, with that epsilon's entry of
+    ``epsilon_options`` (if any) over them."""
+    for entry in scene["epsilon_options"]:
+        if float(entry["epsilon"]) == float(epsilon):
+            return {**scene["options"], **entry["options"]}
+    return dict(scene["options"])
 
 
 def linked(config):
@@ -102,6 +113,13 @@ def check_deep(config):
             f"beyond the linear track (to config['deep']['stop_depth']={deep['stop_depth']}), or the "
             f"pulse reach the bottom (stop_depth must be <= {allowed}); lower it"
         )
+    listed = [float(entry["epsilon"]) for entry in scene["epsilon_options"]]
+    for value in listed:
+        if value not in map(float, scene["epsilon"]) or listed.count(value) > 1:
+            raise ConfigError(
+                f"{where}['epsilon_options']: epsilon={value:g} must be one of {where}['epsilon'] "
+                f"(each listed once), got {scene['epsilon_options']}"
+            )
     grains = check_grains(scene["sensors"], scene["n_grains"], f"{where}['sensors']")
     if sensor_stop_depth(grains, scene["alpha"]) > scene["stop_depth"]:
         raise ConfigError(

@@ -251,7 +251,10 @@ class SteppingRun:
         """The cone check of output j (step_cone.ConeCheck: the reach of every live cut against
         the measured span, from depth ``needed`` on); the cones see its wake and its peak."""
         needed = min(z_peak - PEAK_SPAN, self.protect[j])
-        wake = Wake(lo, self.column.sound_speed_ratio(w, lo), needed) if self.measures_wake else None
+        wake = None
+        if self.measures_wake:  # the ratios of the contacts behind the span alone
+            count = Wake.behind(lo, len(w), needed)
+            wake = Wake(lo, self.column.sound_speed_ratio(w[: count + 1], lo)[:count], needed)
         gap = self.cone_check.step(max(span, 0.0), lo + 1, needed, wake)
         self.cone.observe(j, z_peak, wake)
         self.shadow_cone.observe(j, z_peak, wake)

@@ -32,7 +32,7 @@ Two uses of the bound:
   times ``speed_safety``; the measured span of the future lies ahead of the larger of two
   predictions, each less its lag (``lag_safety`` times the largest lag ratio seen times the
   pulse length, plus PEAK_SPAN): the linear k=0 front z0(t_j), and the static front from
-  the peak of now less LOBE_LENGTHS pulse lengths (a solitary wave outruns the static sound
+  the peak of now less LOBE_JUMP pulse lengths (a solitary wave outruns the static sound
   speed; at eps = 5000 it leads z0 by 9000 grains at depth 9e5);
 * the check (:class:`ConeCheck`): every cut's front, carried through the speeds measured at
   every output (the larger of those at the two outputs around each interval), must stay
@@ -40,8 +40,11 @@ Two uses of the bound:
   grain is retired: what it disturbed is no longer computed.
 """
 
+import math
+
 import numpy as np
 
+from granular_column.measure.peaks import LOBE_JUMP
 from granular_column.models import theory
 from granular_column.solvers.moving import _OFFSETS, PEAK_SPAN
 
@@ -53,10 +56,6 @@ EDGE_TRIES = 3
 # The lag ratio (z0 - z_peak) / L the rule assumes before any peak is seen (moving_steps.AHEAD_AIRY
 # says what it and the lead ahead saved)
 INITIAL_LAG_RATIO = 1.0
-# The static front from the peak of now, less this many pulse lengths: the peak may jump back
-# to a lobe behind it that has grown as high (at eps = 30, N = 10^6: 87 grains, 1.3 pulse
-# lengths, at depth 2.9e5)
-LOBE_LENGTHS = 2.0
 
 
 class Wake:
@@ -65,15 +64,20 @@ class Wake:
     (a suffix maximum), at least 1. ``Wake(0, [1.0], 2)``: a wake at rest."""
 
     def __init__(self, lo, ratio, end):
-        count = int(np.clip(np.floor(end) - 1 - lo, 0, len(ratio)))  # contacts of depth < end
         self.lo = lo
+        count = self.behind(lo, len(ratio), end)
         behind = np.maximum(ratio[:count], 1.0) if count else np.ones(1)
         self.suffix = np.maximum.accumulate(behind[::-1])[::-1]
+
+    @staticmethod
+    def behind(lo, size, end):
+        """How many of the ``size`` contacts from lo on lie behind depth ``end``."""
+        return min(max(math.floor(end) - 1 - lo, 0), size) if end < np.inf else size
 
     def ratio(self, depth):
         """The largest ratio from ``depth`` (1-based, contact n between grains n and n + 1) on;
         behind the window: the window's largest, beyond the span: the ratio just behind it."""
-        i = np.clip(np.floor(depth) - 1 - self.lo, 0, len(self.suffix) - 1)  # also for +-inf
+        i = np.minimum(np.maximum(np.floor(depth) - 1 - self.lo, 0), len(self.suffix) - 1)  # also +-inf
         return self.suffix[i.astype(int)]
 
 
@@ -122,7 +126,7 @@ class StepCone:
         ahead = self.z0[idx]
         if self.peak is not None:  # the peak of now may be a lobe that one behind overtakes
             travel = self.column.front_reach(self.peak, self.times[idx] - self.t_peak, 0.0)
-            ahead = np.maximum(ahead, travel - self.stretch * LOBE_LENGTHS * self.length[idx])
+            ahead = np.maximum(ahead, travel - self.stretch * LOBE_JUMP * self.length[idx])
         return np.minimum(ahead - lag, self.protect[idx])
 
     def observe(self, j, z_peak, wake=None):
@@ -136,9 +140,10 @@ class StepCone:
         shallower. Tried from the ratio just behind the measured span (the deepest edge)
         down; if none of a few is valid, the window's largest ratio, valid everywhere."""
         n_out = len(self.times)
-        idx = i + _OFFSETS
+        idx = i + _OFFSETS[: np.searchsorted(_OFFSETS, n_out - i)]
         ends = self.span_ends[self.span_ends >= i]
-        idx = np.unique(np.concatenate([idx[idx < n_out], [n_out - 1], ends]))
+        if ends.size or idx[-1] != n_out - 1:
+            idx = np.unique(np.concatenate([idx, [n_out - 1], ends]))
         tau = self.times[idx] - t_c
         target = self.protected(idx)
         if self.wake is None:
@@ -172,12 +177,10 @@ class StepCone:
         ``tau`` (the flow backwards: the deeper of the two bounds'); 0 where none below grain
         1 does."""
         z = np.maximum(z, 1.0)
-        with np.errstate(invalid="ignore"):
-            start = np.asarray(self.column.front_reach(z, -tau, self.energy), dtype=float)
-            if rho is not None:
-                start = np.maximum(start, self.column.front_reach(z, -rho * tau, 0.0))
-        exact = np.isfinite(start) & (start > 1.0)
-        return np.where(exact, start, 0.0)
+        start = self.column.front_reach(z, -tau, self.energy)
+        if rho is not None:
+            start = np.maximum(start, self.column.front_reach(z, -rho * tau, 0.0))
+        return np.where(start > 1.0, start, 0.0)  # also 0 where nan
 
 
 class ConeCheck:

@@ -16,14 +16,22 @@ never overestimated). With ``pulse_steps = K`` each output interval is stepped a
 
 from the fields at its start (the first from the kick: one grain wide). As the pulse
 broadens with depth, the step grows back to ``dt``: the step is short only while and where
-the pulse is short. Nothing here makes the step right: a run with a tolerance checks it
-(``scenes.nonlinear.check_step``, which reruns at dt / 2 and 2 K).
+the pulse is short.
+
+While the velocity peak lies within the top FORMING_DEPTH grains, where the pulse forms and
+contacts open (the force is not smooth at an opening contact, and the steppers lose their
+order), ``forming_steps`` (if larger) takes K's place (:func:`forming`). Nothing here makes
+the step right: a run with a tolerance checks it (``scenes.nonlinear.check_step``, which
+reruns at dt / 2 with 2 K and twice forming_steps).
 """
 
 import numpy as np
 
 # The half-maximum of the velocity's main lobe (see passage_time)
 HALF = 0.5
+# The depth (grains) above which the pulse is forming (see forming): at eps = 1e5 contacts
+# open within the top ten grains
+FORMING_DEPTH = 100
 
 
 def pulse_width(v):
@@ -63,3 +71,12 @@ def controlled_step(column, first, v, energy, dt, pulse_steps):
     if not pulse_steps:
         return dt
     return min(dt, passage_time(column, first, v, energy) / pulse_steps)
+
+
+def forming(first, v, pulse_steps, forming_steps):
+    """The steps per passage of the next interval: ``forming_steps`` while the velocity peak
+    of ``v`` (grains first, first + 1, ..., 0-based) lies above FORMING_DEPTH, if larger,
+    else ``pulse_steps``."""
+    if forming_steps > pulse_steps and first + int(np.argmax(v)) + 1 < FORMING_DEPTH:
+        return forming_steps
+    return pulse_steps

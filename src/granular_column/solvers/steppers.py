@@ -66,7 +66,7 @@ from scipy.optimize import brentq
 from granular_column.errors import ConfigError
 from granular_column.solvers import moving_steps
 from granular_column.solvers.base import Solver, _pad, register
-from granular_column.solvers.step_control import controlled_step
+from granular_column.solvers.step_control import controlled_step, forming
 
 # Largest growth of a mode's amplitude per step that still counts as stable (see above).
 STEP_GROWTH = 1e-6
@@ -107,7 +107,8 @@ STEPPER_VARIANTS = (
 
 class Stepper(Solver):
     """A fixed-step method: ``dt`` is shortened to fit each output interval exactly; with
-    ``pulse_steps`` > 0 an interval's step is shorter where the pulse is short
+    ``pulse_steps`` > 0 an interval's step is shorter where the pulse is short, and with
+    ``forming_steps`` shorter still while the pulse forms at the top
     (:mod:`granular_column.solvers.step_control`).
 
     ``window="moving"`` also drops the grains behind the pulse that can no longer change the
@@ -118,7 +119,7 @@ class Stepper(Solver):
 
     explicit: ClassVar[bool] = True
     matvecs_per_step: ClassVar[int] = 1
-    defaults: ClassVar[dict] = {"dt": 0.01, "max_energy_growth": 0.05, "pulse_steps": 0}
+    defaults: ClassVar[dict] = {"dt": 0.01, "max_energy_growth": 0.05, "pulse_steps": 0, "forming_steps": 0}
     windows: ClassVar[tuple] = (True, False, "moving")
     moving_defaults: ClassVar[dict] = moving_steps.MOVING_DEFAULTS
     shape_options: ClassVar[tuple] = ()  # options that change the step matrix
@@ -130,9 +131,10 @@ class Stepper(Solver):
         growth = self.options["max_energy_growth"]
         if not growth > 0:
             raise ValueError(f"max_energy_growth must be > 0, got max_energy_growth={growth!r}")
-        pulse_steps = self.options["pulse_steps"]
-        if not (np.isfinite(pulse_steps) and pulse_steps >= 0):
-            raise ValueError(f"pulse_steps must be a finite number >= 0, got pulse_steps={pulse_steps!r}")
+        for key in ("pulse_steps", "forming_steps"):
+            steps = self.options[key]
+            if not (np.isfinite(steps) and steps >= 0):
+                raise ValueError(f"{key} must be a finite number >= 0, got {key}={steps!r}")
         self.work.update(steps=0, grain_steps=0, dt_min=float(dt))
         self._dt = dt  # the step of the next output interval (_control, follow_window)
         self._base_dt = dt  # its cap: dt, or with window_step the window's (follow_window)
@@ -164,8 +166,8 @@ class Stepper(Solver):
     def _control(self, first, v):
         """The step of the next output interval (:mod:`.step_control`, option pulse_steps)."""
         energy = self._energy0 * (1 + self.options["max_energy_growth"])
-        pulse_steps = self.options["pulse_steps"]
-        self._passage_step = controlled_step(self.column, first, v, energy, np.inf, pulse_steps)
+        steps = forming(first, v, self.options["pulse_steps"], self.options["forming_steps"])
+        self._passage_step = controlled_step(self.column, first, v, energy, np.inf, steps)
         self._set_step()
 
     def _set_step(self):
