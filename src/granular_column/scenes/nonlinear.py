@@ -166,6 +166,14 @@ def measure_peaks(
 STEP_CHECK_FRACTION = 1.0
 
 
+# The columns z_w and z_v of the track's values (t left out), the least jump (pulse lengths)
+# of a depth between the run and its rerun that is a tie between lobes, and the largest
+# fraction of a stretch's outputs that may tie (check_step; eps = 30, N = 10^6: 3 of 10 990)
+DEPTH_COLUMNS = [0, 2]
+LOBE_TIE = 0.5
+MAX_TIES = 0.01
+
+
 def check_step(column, track, snapshot, method, peak_tol, **options):
     """Rerun two stretches of a fixed-step run's peak ``track`` at half its ``dt`` and raise
     StepTooCoarseError if any column (z_w, w_max, z_v, v_max) moves by more than ``peak_tol``
@@ -178,6 +186,12 @@ def check_step(column, track, snapshot, method, peak_tol, **options):
       first stretch cannot (the deep pulse is longer and smoother, but the run is long).
     Between them the error of the whole track is bounded by the first stretch's plus the
     rate of the last times the time between: a sampling argument, not a proof.
+
+    Where two lobes of the pulse are as high (the peak falls back to a lobe behind, LOBE_JUMP),
+    the two runs may pick different lobes: an output where a depth moves by more than LOBE_TIE
+    pulse lengths is such a tie, not a step error, and is not compared (the value moves too,
+    by up to the parabola's correction, since the lobe is picked by its largest sample). At
+    most a fraction MAX_TIES of a stretch's outputs (or one) may tie, else StepTooCoarseError.
     """
     if "dt" not in options:
         raise ConfigError(f"peak_tol needs a fixed-step method with a dt option, got method={method!r}")
@@ -209,6 +223,16 @@ def check_step(column, track, snapshot, method, peak_tol, **options):
         rerun = observe(column, rerun_times, [PeakTrack(rerun_times)], method, w0, v0, **half).results[0]
         check = rerun[list(rerun.columns[1:])].to_numpy()
         deviation = np.abs(main[begin:end] - check) / np.maximum(np.abs(check), 1e-300)
+        depths = check[:, DEPTH_COLUMNS]
+        jumps = np.abs(main[begin:end, DEPTH_COLUMNS] - depths)
+        ties = np.any(jumps > LOBE_TIE * theory.pulse_length(np.abs(depths), column.alpha), axis=1)
+        if ties.sum() > max(1, MAX_TIES * len(ties)):
+            raise StepTooCoarseError(
+                f"{method} at dt={options['dt']:g}: the peak lies on another lobe when rerun at dt/2 at "
+                f"{int(ties.sum())} of {len(ties)} outputs (first t={t[begin + np.argmax(ties)]:g}), more "
+                f"than ties between lobes explain (MAX_TIES={MAX_TIES:g}); lower the step (dt_fraction)"
+            )
+        deviation[ties] = 0.0
         worst = max(worst, float(deviation.max()))
         if worst > peak_tol:
             row, col = np.unravel_index(np.argmax(deviation), deviation.shape)
