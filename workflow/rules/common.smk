@@ -188,7 +188,10 @@ def deep_step(epsilon):
 
 def deep_run(epsilon):
     """What the deep run at one epsilon (label) depends on: DEEP_RUN with its options."""
-    return {**DEEP_RUN, "options": nonlinear_deep.run_options(NL_DEEP, NL_EPSILON[epsilon])}
+    return {
+        **DEEP_RUN,
+        "options": nonlinear_deep.run_options(NL_DEEP, NL_EPSILON[epsilon]),
+    }
 
 
 def deep_sensors(epsilon):
@@ -198,12 +201,16 @@ def deep_sensors(epsilon):
 
 def deep_nonlinear_job(epsilon):
     """A nonlinear_deep_simulate job: the replayed moving window at the scene's step."""
-    return hertz_cost.deep_job(deep_run(epsilon), NL_EPSILON[epsilon], deep_step(epsilon))
+    return hertz_cost.deep_job(
+        deep_run(epsilon), NL_EPSILON[epsilon], deep_step(epsilon)
+    )
 
 
 def deep_sensors_job(epsilon):
     """A nonlinear_deep_record job: the replayed moving window through the sensors' records."""
-    return hertz_cost.passage_job(deep_sensors(epsilon), NL_EPSILON[epsilon], deep_step(epsilon))
+    return hertz_cost.passage_job(
+        deep_sensors(epsilon), NL_EPSILON[epsilon], deep_step(epsilon)
+    )
 
 
 # --- the damped runs of the nonlinear scene (rules in nonlinear.smk) ---
