@@ -12,9 +12,13 @@ nonlinear scene needs at large epsilon. Tables (markdown), everything pinned to 
    (scenes.nonlinear.measure_peaks with peak_tol), at pulse_steps 16 and 20;
 5. forming: eps = 1e5, N = 2e4, the deep scene's window and window_step: the peak track at
    pulse_steps 16 and 32, with and without 8 times as many steps while the pulse forms
-   (forming_steps, solvers.step_control), against pulse_steps 128 and forming_steps 1024.
+   (forming_steps, solvers.step_control), against pulse_steps 128 and forming_steps 1024;
+6. parts: where the moving run of bench_hertz.py --window-speedup (N = 1e5, eps = 100, rkn4)
+   spends its time, each part timed per call (three runs): the kernel, the rest of the advance,
+   the cut rule, the cone check with its wake, the energy check, the peaks; the shadow's
+   included.
 
-    python benchmarks/bench_window_cut.py [--tables 1,2,3,4,5] [--cpu K]
+    python benchmarks/bench_window_cut.py [--tables 1,2,3,4,5,6] [--cpu K]
 """
 
 import os
@@ -143,14 +147,65 @@ def forming_table():
     print()
 
 
+def parts_table():
+    import time
+    from collections import Counter
+
+    from granular_column.solvers import moving_steps, steppers
+
+    spent = Counter()
+
+    def timed(part, function):
+        def wrapper(*args, **kwargs):
+            start = time.perf_counter()
+            try:
+                return function(*args, **kwargs)
+            finally:
+                spent[part] += time.perf_counter() - start
+
+        return wrapper
+
+    run = moving_steps.SteppingRun
+    places = {
+        "kernel": (steppers._KickDrift, "step"),
+        "advance": (run, "_advance"),
+        "rule": (run, "_cut"),
+        "cone": (run, "_check_cone"),
+        "energy": (run, "_check"),
+        "peaks": (moving_steps, "window_peaks"),
+    }
+    originals = {part: getattr(owner, name) for part, (owner, name) in places.items()}
+    for part, (owner, name) in places.items():
+        setattr(owner, name, timed(part, originals[part]))
+    n = 100_000
+    column = HertzColumn(1.5, n, 100.0)
+    times = np.arange(10.0, float(theory.front_arrival_time(0.9 * n, 1.5)), 10.0)
+    dt = 0.9 * stable_dt(column, "rkn4")
+    print("| run | total s | kernel | rest of the advance | cut rule | cone check | energy check | peaks |")
+    print("|---|---|---|---|---|---|---|---|")
+    try:
+        observe(column, times[:2], [PeakTrack(times[:2])], "rkn4", dt=dt, window="moving")
+        for k in range(3):
+            spent.clear()
+            wall = observe(column, times, [PeakTrack(times)], "rkn4", dt=dt, window="moving").wall_time
+            spent["advance"] -= spent["kernel"]
+            cells = " | ".join(f"{spent[p]:.3f}" for p in places)
+            print(f"| {k + 1} | {wall:.2f} | {cells} |", flush=True)
+    finally:
+        for part, (owner, name) in places.items():
+            setattr(owner, name, originals[part])
+    print()
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--tables", default="1,2,3,4,5", help="comma-separated table numbers")
+    parser.add_argument("--tables", default="1,2,3,4,5,6", help="comma-separated table numbers")
     parser.add_argument("--cpu", type=int, default=None, help="core to pin to (default: the first allowed)")
     args = parser.parse_args()
     cpu = args.cpu if args.cpu is not None else min(os.sched_getaffinity(0))
     os.sched_setaffinity(0, {cpu})
-    tables = {1: wake_table, 2: margin_table, 3: order_table, 4: opening_table, 5: forming_table}
+    tables = [wake_table, margin_table, order_table, opening_table, forming_table, parts_table]
+    tables = dict(enumerate(tables, 1))
     for number in map(int, args.tables.split(",")):
         tables[number]()
 
