@@ -256,9 +256,10 @@ nonlinear_deep:
   # jumps back 170 grains to a lobe behind that has grown as high (the lag ratio goes from
   # 0.51 to 2.30 pulse lengths and stays), and at lag_safety 1.5 the cone check refuses the
   # window at depth 6.7e5 (2: at 8.1e5); 3 passes, its cuts at least 69 grains behind the
-  # measured span (2.5 with speed_safety 3: 27)
+  # measured span (2.5 with speed_safety 3: 27). Rerun one with these options changed:
+  # python benchmarks/bench_hertz.py --deep-run --epsilon 30 --cpu 1
   # eps = 1e5: its solitary wave is 2 grains wide; at 16 steps per passage the step check
-  # moves v_max by 1.2e-4 (at t = 6.8e4), at 24 by 2.2e-5
+  # moves v_max by 1.2e-4 (at t = 6.8e4), at 24 by 2.2e-5 (--deep-run --epsilon 1e5)
   epsilon_options:
     - {epsilon: 30.0, options: {lag_safety: 3.0}}
     - {epsilon: 1.0e+5, options: {pulse_steps: 24}}

@@ -249,20 +249,21 @@ def window_speedup(n, epsilon):
 def deep_run(n, epsilon):
     """One run of the deep nonlinear scene at its tolerance (config.yaml's ``nonlinear_deep``
     completed from ``nonlinear``, scenes.nonlinear_deep.deep_scene: method, dt_fraction,
-    options with the moving window and window_step, peak_tol), the front to 0.9 N, and its step
-    check (the run again at dt / 2, scenes.nonlinear.check_step)."""
+    options with the moving window and window_step, that epsilon's own options from
+    epsilon_options, peak_tol), the front to 0.9 N, and its step check (the run again at
+    dt / 2, scenes.nonlinear.check_step)."""
     import time
 
     import yaml
 
     from granular_column.measure.observers import PeakTrack
     from granular_column.scenes.nonlinear import check_step, scene_step
-    from granular_column.scenes.nonlinear_deep import deep_scene
+    from granular_column.scenes.nonlinear_deep import deep_scene, run_options
     from granular_column.solvers.base import observe
 
     config = yaml.safe_load(open(os.path.join(os.path.dirname(__file__), "..", "config.yaml")))
     scene = deep_scene(config)
-    method, options, peak_tol = scene["method"], scene["options"], scene["peak_tol"]
+    method, options, peak_tol = scene["method"], run_options(scene, epsilon), scene["peak_tol"]
     column = HertzColumn(scene["alpha"], n, epsilon)
     dt = scene_step({**scene, "n_grains": n}, epsilon)
     times = np.arange(10.0, float(theory.front_arrival_time(0.9 * n, scene["alpha"])), 10.0)
