@@ -91,14 +91,19 @@ def margin_table():
     print()
 
 
+def widest_kick(n=20_000):
+    """The column of tables 3 and 5 (eps = 1e5, N = n), its output times to the front at 0.9 n,
+    the stop depth, and rkn4's step at 0.9 stable_dt."""
+    column = HertzColumn(1.5, n, 1e5)
+    times = np.arange(10.0, float(theory.front_arrival_time(0.9 * n, 1.5)), 10.0)
+    return column, times, 0.9 * n, 0.9 * stable_dt(column, "rkn4")
+
+
 def order_table():
     print("| pulse_steps | dt | v_max moves against the next (relative, largest) |")
     print("|---|---|---|")
-    n = 20_000
-    column = HertzColumn(1.5, n, 1e5)
-    times = np.arange(10.0, float(theory.front_arrival_time(0.9 * n, 1.5)), 10.0)
-    dt = 0.9 * stable_dt(column, "rkn4")
-    runs = [run(column, times, 0.9 * n, dt=dt / f, pulse_steps=20 * f, window="moving") for f in (1, 2, 4)]
+    column, times, stop, dt = widest_kick()
+    runs = [run(column, times, stop, dt=dt / f, pulse_steps=20 * f, window="moving") for f in (1, 2, 4)]
     tracks = [r.results[0] for r in runs]
     for i in range(2):
         a, b, f = tracks[i], tracks[i + 1], 2**i
@@ -131,15 +136,12 @@ def opening_table():
 def forming_table():
     print("| pulse_steps | forming_steps | steps | largest relative deviation (z_w, w_max, z_v, v_max) |")
     print("|---|---|---|---|")
-    n = 20_000
-    column = HertzColumn(1.5, n, 1e5)
-    times = np.arange(10.0, float(theory.front_arrival_time(0.9 * n, 1.5)), 10.0)
-    dt = 0.9 * stable_dt(column, "rkn4")
+    column, times, stop, dt = widest_kick()
     options = {"dt": dt, "window": "moving", "window_step": True}
-    reference = run(column, times, 0.9 * n, pulse_steps=128, forming_steps=1024, **options)
+    reference = run(column, times, stop, pulse_steps=128, forming_steps=1024, **options)
     for k in (16, 32):
         for forming in (0, 8 * k):
-            r = run(column, times, 0.9 * n, pulse_steps=k, forming_steps=forming, **options)
+            r = run(column, times, stop, pulse_steps=k, forming_steps=forming, **options)
             a, b = (x.results[0].to_numpy()[:, 1:] for x in (r, reference))
             rows = min(len(a), len(b))  # the runs stop at the first output past 0.9 N
             moved = np.max(np.abs(a[:rows] - b[:rows]) / np.abs(b[:rows]))

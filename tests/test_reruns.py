@@ -221,32 +221,27 @@ def test_other_sensors_rerun_the_sensors_not_the_peaks_downstream(workflow, tmp_
     assert counts == {"nonlinear_deep_record": 23, "nonlinear_deep_sensors": 1, "plot_fig11_deep": 1}
 
 
+# One epsilon's chain in the deep scene: its 10^6 run and record, the deep tables and figures
+DEEP_CHAIN = {
+    "nonlinear_deep_simulate": 1,
+    "nonlinear_deep_record": 1,
+    "nonlinear_deep_sensors": 1,
+    "nonlinear_deep_validity": 1,
+    "plot_fig9_deep": 1,
+    "plot_fig10_deep": 1,
+    "plot_fig11_deep": 1,
+}
+
+
 def test_a_deep_runs_own_options_rerun_its_chain_alone(workflow, tmp_path):
     def change(c):
         c["nonlinear_deep"]["epsilon_options"][0]["options"]["lag_safety"] = 4.0
 
-    assert with_config(workflow, tmp_path, change) == {
-        "nonlinear_deep_simulate": 1,
-        "nonlinear_deep_record": 1,
-        "nonlinear_deep_sensors": 1,
-        "nonlinear_deep_validity": 1,
-        "plot_fig9_deep": 1,
-        "plot_fig10_deep": 1,
-        "plot_fig11_deep": 1,
-    }
+    assert with_config(workflow, tmp_path, change) == DEEP_CHAIN
 
 
 def test_a_deep_epsilon_runs_its_chain_and_its_opening_run_alone(workflow, tmp_path):
     # an epsilon of the deep scene alone: its 10^6 run and record, the 10^4 run that gives its
     # opening contacts, and the deep tables and figures; the 10^4 scene's stay as they are
     counts = with_config(workflow, tmp_path, lambda c: c["nonlinear_deep"]["epsilon"].append(150.0))
-    assert counts == {
-        "nonlinear_simulate": 1,
-        "nonlinear_deep_simulate": 1,
-        "nonlinear_deep_record": 1,
-        "nonlinear_deep_sensors": 1,
-        "nonlinear_deep_validity": 1,
-        "plot_fig9_deep": 1,
-        "plot_fig10_deep": 1,
-        "plot_fig11_deep": 1,
-    }
+    assert counts == {"nonlinear_simulate": 1, **DEEP_CHAIN}
