@@ -14,9 +14,11 @@ nonlinear scene needs at large epsilon. Tables (markdown), everything pinned to 
    pulse_steps 16 and 32, with and without 8 times as many steps while the pulse forms
    (forming_steps, solvers.step_control), against pulse_steps 128 and forming_steps 1024;
 6. parts: where the moving run of bench_hertz.py --window-speedup (N = 1e5, eps = 100, rkn4)
-   spends its time, each part timed per call (three runs): the kernel, the rest of the advance,
-   the cut rule, the cone check with its wake, the energy check, the peaks; the shadow's
-   included.
+   spends its time, each part timed per call: the kernel, the rest of the advance, the cut
+   rule, the cone check with its wake, the energy check, the peaks; the shadow's included.
+   Three runs with the rule's flows on the column's travel tables (solvers/cone_tables.py),
+   each followed by one on step_cone's numpy path (the same cuts, bit for bit), in one
+   process on one core, so that the two compare on the same machine state.
 
     python benchmarks/bench_window_cut.py [--tables 1,2,3,4,5,6] [--cpu K]
 """
@@ -153,7 +155,7 @@ def parts_table():
     import time
     from collections import Counter
 
-    from granular_column.solvers import moving_steps, steppers
+    from granular_column.solvers import moving_steps, step_cone, steppers
 
     spent = Counter()
 
@@ -183,17 +185,22 @@ def parts_table():
     column = HertzColumn(1.5, n, 100.0)
     times = np.arange(10.0, float(theory.front_arrival_time(0.9 * n, 1.5)), 10.0)
     dt = 0.9 * stable_dt(column, "rkn4")
-    print("| run | total s | kernel | rest of the advance | cut rule | cone check | energy check | peaks |")
-    print("|---|---|---|---|---|---|---|---|")
+    parts = "kernel | rest of the advance | cut rule | cone check | energy check | peaks"
+    print(f"| run | rule's flows | total s | {parts} |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    paths = {"travel tables": step_cone.Tables, "numpy": lambda column, energy: None}
     try:
         observe(column, times[:2], [PeakTrack(times[:2])], "rkn4", dt=dt, window="moving")
-        for k in range(3):
+        for k in range(6):
+            path = list(paths)[k % 2]
+            step_cone.Tables = paths[path]
             spent.clear()
             wall = observe(column, times, [PeakTrack(times)], "rkn4", dt=dt, window="moving").wall_time
             spent["advance"] -= spent["kernel"]
             cells = " | ".join(f"{spent[p]:.3f}" for p in places)
-            print(f"| {k + 1} | {wall:.2f} | {cells} |", flush=True)
+            print(f"| {k // 2 + 1} | {path} | {wall:.2f} | {cells} |", flush=True)
     finally:
+        step_cone.Tables = paths["travel tables"]
         for part, (owner, name) in places.items():
             setattr(owner, name, originals[part])
     print()

@@ -401,7 +401,7 @@ def test_front_reach_is_the_travel_table_read_both_ways():
     z = np.concatenate([rng.uniform(-5.0, 1.2e4, 4000), [1.0, 2.0, 5000.0, 4999.5, np.inf, -np.inf, 1e12]])
     t = rng.uniform(-800.0, 800.0, z.size)
     for energy in (0.0, 0.5 * 1.05):
-        travel, grains = column._travel(energy)
+        travel, grains = column.travel_table(energy)
         expected = np.interp(np.interp(z, grains, travel) + t, travel, grains)
         assert np.array_equal(column.front_reach(z, t, energy), expected)
         assert np.isnan(column.front_reach(np.array([np.nan, 3.0]), np.array([1.0, np.nan]), energy)).all()

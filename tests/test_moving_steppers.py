@@ -100,6 +100,31 @@ def test_the_cone_check_carries_a_front_through_the_measured_wake():
     assert gap > 0 and check.fronts.size == 0  # its reach lies behind grain 5000: retired
 
 
+@pytest.mark.parametrize("epsilon", [1.0, 1e4])
+def test_the_rule_on_travel_tables_cuts_as_its_numpy_form(epsilon, monkeypatch):
+    """cone_tables (numba, query by query) against step_cone's numpy path on the same run: the
+    same cuts, fronts and checks, bit for bit."""
+    from granular_column.solvers import step_cone
+
+    column = HertzColumn(1.5, 10_000, epsilon)
+    times = times_to(3000)
+    dt = 0.9 * stable_dt(column, "rkn4")
+    tables, run = track(column, times, "rkn4", dt=dt, window="moving")
+    monkeypatch.setattr(step_cone, "Tables", lambda column, energy: None)
+    numpy, numpy_run = track(column, times, "rkn4", dt=dt, window="moving")
+    assert np.array_equal(tables, numpy)
+    assert run.self_check == numpy_run.self_check and run.work == numpy_run.work
+    assert run.self_check["cone_worst_gap"] > 0 and run.self_check["first_grain_at_end"] > 1000
+
+
+def test_a_wake_reads_one_depth_as_it_reads_many():
+    from granular_column.solvers.step_cone import Wake
+
+    wake = Wake(40, np.random.default_rng(3).uniform(0.9, 1.2, 500), 600.0)
+    depths = np.concatenate([np.linspace(-50.0, 700.0, 3001), [np.inf, -np.inf]])
+    assert [wake.ratio(d) for d in depths] == list(wake.ratio(depths))
+
+
 def test_a_margin_too_small_trips_the_self_check():
     column = HertzColumn(1.5, 10_000, 1.0)
     times = times_to(3000)

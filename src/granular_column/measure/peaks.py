@@ -2,6 +2,7 @@
 
 import numpy as np
 import pandas as pd
+from numba import njit
 
 from granular_column.models import theory
 
@@ -28,18 +29,19 @@ def peaks(fields):
     return i + 1 + shift, value
 
 
+@njit(cache=True)
 def peak(field):
-    """:func:`peaks` of one row (a 1-D ``field``), as Python floats (z, value): the same
-    arithmetic on scalars, for the run loops, which take one peak per output (numpy's
+    """:func:`peaks` of one row (a 1-D ``field``) as floats (z, value): the same arithmetic on
+    scalars, in numba, for the run loops, which take a few peaks per output (numpy's
     per-call overhead on a few scalars costs more than the argmax)."""
-    i = int(np.argmax(field))
-    if 1 <= i <= len(field) - 2:
-        left, mid, right = float(field[i - 1]), float(field[i]), float(field[i + 1])
+    i = np.argmax(field)
+    if 1 <= i <= field.shape[0] - 2:
+        left, mid, right = field[i - 1], field[i], field[i + 1]
         curvature = left - 2 * mid + right
         if curvature < 0:
             shift = 0.5 * (left - right) / curvature
             return i + 1 + shift, mid - 0.25 * (left - right) * shift
-    return i + 1.0, float(field[i])
+    return i + 1.0, field[i]
 
 
 def peak_track(times, w, v, alpha=None):

@@ -75,12 +75,12 @@ from dataclasses import dataclass
 from functools import cached_property
 from typing import ClassVar
 
-import numba
 import numpy as np
 from scipy.special import binom
 
 from granular_column.errors import ConfigError
 from granular_column.models.column import _is_real
+from granular_column.models.travel import travel_reach
 
 # |x/s| below this: the Bregman term from its Taylor series (no cancellation)
 _SERIES_RADIUS = 0.05
@@ -241,7 +241,7 @@ class HertzColumn:
         fastest sound speed of each contact, sqrt(d_max(n)^(alpha - 1)) grains per unit time
         (a solitary wave is slower than the sound speed at its peak overlap); beyond the last
         grain at the last contact's speed."""
-        travel, grains = self._travel(float(energy))
+        travel, grains = self.travel_table(float(energy))
         z, t = np.asarray(z, dtype=float), np.asarray(t, dtype=float)
         shape = z.shape
         if t.shape != shape:  # a single value is broadcast in the lookup
@@ -250,12 +250,13 @@ class HertzColumn:
                 z, t = np.broadcast_arrays(z, t)
         if not z.size or not t.size:
             return np.empty(shape)
-        reach = _travel_reach(z.reshape(-1), t.reshape(-1), travel, grains)
+        reach = travel_reach(z.reshape(-1), t.reshape(-1), travel, grains)
         return reach.reshape(shape) if shape else reach[0]
 
-    def _travel(self, energy):
+    def travel_table(self, energy):
         """Travel time from grain 1 to grain n at the sound speed sqrt(d_max(n)^(alpha-1)),
-        and n, with one point far beyond the last grain (at its speed: interp extrapolates)."""
+        and n, with one point far beyond the last grain (at its speed: interp extrapolates):
+        the table that :meth:`front_reach` reads (:mod:`.travel`)."""
         cache = self.__dict__.setdefault("_travel_cache", {})
         if energy not in cache:
             speed = self.max_overlap(energy) ** ((self.alpha - 1) / 2)
@@ -264,70 +265,6 @@ class HertzColumn:
             travel = np.append(travel, travel[-1] + (far - self.n_grains) / speed[-1])
             cache[energy] = travel, np.append(np.arange(1.0, self.n_grains + 1), far + 0.0)
         return cache[energy]
-
-
-@numba.njit(cache=True)
-def _travel_reach(z, t, travel, grains):
-    """np.interp(np.interp(z, grains, travel) + t, travel, grains), elementwise (a single z or
-    t broadcast), for the grains 1 .. n and one far point (``_travel``): the same arithmetic
-    without numpy's per-call cost (the moving window's cut rule asks a few times per output;
-    the grains are unit-spaced up to n, so the first lookup needs no search)."""
-    n = grains.shape[0] - 1
-    size = max(z.shape[0], t.shape[0])
-    out = np.empty(size)
-    j = 0
-    for k in range(size):
-        x = z[k if z.shape[0] > 1 else 0]
-        dt = t[k if t.shape[0] > 1 else 0]
-        if x != x or dt != dt:
-            out[k] = np.nan
-            continue
-        if x <= 1.0:
-            tau = travel[0]
-        elif x < n:
-            i = int(x) - 1
-            tau = (travel[i + 1] - travel[i]) * (x - grains[i]) + travel[i]
-        elif x < grains[n]:
-            slope = (travel[n] - travel[n - 1]) / (grains[n] - grains[n - 1])
-            tau = slope * (x - grains[n - 1]) + travel[n - 1]
-        else:
-            tau = travel[n]
-        tau += dt
-        if tau <= travel[0]:
-            out[k] = grains[0]
-        elif tau >= travel[n]:
-            out[k] = grains[n]
-        else:
-            j = min(max(j, 0), n - 1)  # the guess: the last bracket, moved at its speed
-            ahead = (tau - travel[j]) / (travel[j + 1] - travel[j])
-            j = _bracket(travel, tau, j + int(max(min(ahead, n), -n)))
-            out[k] = (grains[j + 1] - grains[j]) / (travel[j + 1] - travel[j]) * (tau - travel[j]) + grains[j]
-    return out
-
-
-@numba.njit(cache=True)
-def _bracket(x, value, j):
-    """The j with x[j] <= value < x[j + 1] (x increasing, x[0] <= value < x[-1]), searched from
-    the guess ``j`` outwards (doubling the stride) and then by bisection: queries that follow
-    each other closely cost a few steps."""
-    last = x.shape[0] - 1
-    lo, hi, stride = min(max(j, 0), last - 1), 0, 1
-    if x[lo] <= value:
-        hi = lo + 1
-        while hi < last and x[hi] <= value:
-            lo, hi, stride = hi, min(hi + stride, last), 2 * stride
-    else:
-        hi = lo
-        lo = max(hi - stride, 0)
-        while lo > 0 and x[lo] > value:
-            hi, lo, stride = lo, max(lo - 2 * stride, 0), 2 * stride
-    while hi - lo > 1:  # x[lo] <= value < x[hi]
-        mid = (lo + hi) // 2
-        if x[mid] <= value:
-            lo = mid
-        else:
-            hi = mid
-    return lo
 
 
 def _checked_energy(energy) -> float:

@@ -9,6 +9,7 @@ import numpy as np
 
 from granular_column.errors import ConfigError, UnstableIntegrationError
 from granular_column.models.column import Column
+from granular_column.solvers.kernels import at_rest, moving_extent
 from granular_column.solvers.laws import ColumnModel, force_law
 from granular_column.solvers.window import GUARD, window_size
 
@@ -177,12 +178,11 @@ class Solver:
 
     def _edge(self, w, v):
         """Number of leading grains that hold every value above the rest level."""
-        moving = np.flatnonzero(np.maximum(np.abs(w), np.abs(v)) > self._rest)
-        return int(moving[-1]) + 1 if moving.size else 1
+        return moving_extent(w, v, self._rest)
 
     def _quiet(self, w, v):
-        tail = slice(max(0, len(w) - GUARD), len(w))
-        return max(np.abs(w[tail]).max(), np.abs(v[tail]).max()) <= self._rest
+        """Whether the last GUARD grains stay at the rest level."""
+        return at_rest(w, v, max(0, len(w) - GUARD), self._rest)
 
     def _advance_windowed(self, state, span):
         n = self.column.n_grains

@@ -1,5 +1,5 @@
-"""Numba kernels of the exact methods (the Chebyshev series, the Bessel sequence), and the
-flush of tiny values that every kernel shares.
+"""Numba kernels of the exact methods (the Chebyshev series, the Bessel sequence), the flush of
+tiny values that every kernel shares, and the windows' tests of the rest level.
 
 The steppers' kernels are written once over a force law in
 :mod:`granular_column.solvers.laws.stepping`; they use DEPTH, CHUNK and :func:`flush` from
@@ -26,6 +26,24 @@ def flush(x):
     """Set the entries of ``x`` below TINY in magnitude to zero (see TINY)."""
     for i in range(x.shape[0]):
         x[i] = x[i] if abs(x[i]) >= TINY else 0.0
+
+
+@njit(cache=True)
+def moving_extent(w, v, rest):
+    """The number of leading grains that hold every |w| or |v| above ``rest`` (at least 1)."""
+    for i in range(w.shape[0] - 1, -1, -1):
+        if abs(w[i]) > rest or abs(v[i]) > rest:
+            return i + 1
+    return 1
+
+
+@njit(cache=True)
+def at_rest(w, v, start, rest):
+    """Whether every |w| and |v| from grain ``start`` on is at most ``rest`` (not for nan)."""
+    for i in range(start, w.shape[0]):
+        if not (abs(w[i]) <= rest and abs(v[i]) <= rest):
+            return False
+    return True
 
 
 @njit(cache=True)

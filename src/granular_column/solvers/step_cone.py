@@ -38,6 +38,9 @@ Two uses of the bound:
   every output (the larger of those at the two outputs around each interval), must stay
   behind what each output measures. A cut whose whole reach falls behind the window's first
   grain is retired: what it disturbed is no longer computed.
+
+On a column with travel tables (the Hertz column) both flows run in numba on its tables
+(:mod:`.cone_tables`, the same arithmetic); on another (the linear column) in numpy here.
 """
 
 import math
@@ -46,6 +49,7 @@ import numpy as np
 
 from granular_column.measure.peaks import LOBE_JUMP
 from granular_column.models import theory
+from granular_column.solvers.cone_tables import Tables
 from granular_column.solvers.moving import _OFFSETS, PEAK_SPAN
 
 # The wake's measured excess over the static sound speed, times this, in the rule (the check
@@ -77,6 +81,10 @@ class Wake:
     def ratio(self, depth):
         """The largest ratio from ``depth`` (1-based, contact n between grains n and n + 1) on;
         behind the window: the window's largest, beyond the span: the ratio just behind it."""
+        if np.ndim(depth) == 0:  # the rule's queries: the same index, without numpy's per-call cost
+            if abs(depth) == np.inf:
+                return float(self.suffix[0 if depth < 0 else -1])
+            return float(self.suffix[min(max(math.floor(depth) - 1 - self.lo, 0), self.suffix.size - 1)])
         i = np.minimum(np.maximum(np.floor(depth) - 1 - self.lo, 0), len(self.suffix) - 1)  # also +-inf
         return self.suffix[i.astype(int)]
 
@@ -104,6 +112,8 @@ class StepCone:
         self.wake = None  # the wake of the last output (None: the energy bound alone)
         n = column.n_grains
         self.fastest = float(column.front_reach(n, 1.0, self.energy)) - n
+        # the flows on the column's travel tables in numba (the same arithmetic), if it has them
+        self.tables = Tables(column, self.energy) if hasattr(column, "travel_table") else None
 
     def front(self, z, tau, rho=None):
         """The front after ``tau`` of a wave from depth ``z``; with ``rho`` also under the wake
@@ -142,8 +152,8 @@ class StepCone:
         n_out = len(self.times)
         idx = i + _OFFSETS[: np.searchsorted(_OFFSETS, n_out - i)]
         ends = self.span_ends[self.span_ends >= i]
-        if ends.size or idx[-1] != n_out - 1:
-            idx = np.unique(np.concatenate([idx, [n_out - 1], ends]))
+        if ends.size or idx[-1] != n_out - 1:  # (an output listed twice gives the same edge twice)
+            idx = np.concatenate([idx, [n_out - 1], ends])
         tau = self.times[idx] - t_c
         target = self.protected(idx)
         if self.wake is None:
@@ -167,6 +177,8 @@ class StepCone:
         # the flow backwards (zero margin), then the margin taken off at its travel (an upper
         # bound on the travel from the shallower edge where the speed grows with depth; the
         # cone check tests the result)
+        if self.tables is not None:
+            return self.tables.edge(target, tau, rho, self.margin)
         z_free = self.back(target, tau, rho)
         edge = target - self.margin * np.cbrt(np.maximum(target - z_free, 0.0)) - 2 * self.margin
         z_b = np.where(edge > 1.0, self.back(edge, tau, rho), 0.0)
@@ -203,18 +215,24 @@ class ConeCheck:
         measured from depth ``needed`` on and the farthest reach (None: no live cut). Retires
         the cuts reaching no further than the window's ``first`` grain (1-based)."""
         cone, fronts = self.cone, self.fronts
-        rho = None
-        if wake is not None and fronts.size:
-            depth = fronts - cone.lookback(span)
-            rho = wake.ratio(depth)
-            if self.wake is not None:
-                rho = np.maximum(rho, self.wake.ratio(depth))
-            self.rho_max = max(self.rho_max, float(rho.max()))
-        self.wake = wake
+        previous, self.wake = self.wake, wake
         if not fronts.size:
             return None
-        self.fronts = fronts = cone.front(fronts, span, rho)
-        reach = cone.reach(self.origins, fronts)
+        if cone.tables is not None:
+            fronts, reach, rho_max = cone.tables.carry(
+                fronts, self.origins, span, cone.lookback(span), wake, previous, cone.margin
+            )
+            self.rho_max = max(self.rho_max, rho_max)
+        else:
+            rho = None
+            if wake is not None:
+                depth = fronts - cone.lookback(span)
+                rho = wake.ratio(depth)
+                if previous is not None:
+                    rho = np.maximum(rho, previous.ratio(depth))
+                self.rho_max = max(self.rho_max, float(rho.max()))
+            fronts = cone.front(fronts, span, rho)
+            reach = cone.reach(self.origins, fronts)
         gap = float(needed - reach.max())
         self.worst_gap = gap if self.worst_gap is None else min(self.worst_gap, gap)
         live = reach >= first

@@ -38,7 +38,10 @@ from granular_column.solvers.laws.stepping import ForceLaw
 
 
 class ColumnModel(Protocol):
-    """What the solvers use from a column (besides what its own law reads from it)."""
+    """What the solvers use from a column (besides what its own law reads from it). A column
+    whose ``front_reach`` reads a travel table may also give it, ``travel_table(energy)``
+    (:mod:`granular_column.models.travel`): the moving window's cut rule then reads it in
+    numba (:mod:`granular_column.solvers.cone_tables`)."""
 
     n_grains: int
     force_law: str  # a key of LAWS (a class attribute, or a property that picks one per column)
