@@ -41,18 +41,9 @@ def _suffix(wake):
 
 
 @njit(cache=True)
-def _ratio(suffix, lo, depth):
-    """Wake.ratio of one depth."""
-    i = min(max(np.floor(depth) - 1 - lo, 0.0), suffix.shape[0] - 1)
-    return suffix[int(i)]
-
-
-@njit(cache=True)
-def _larger(a, b):
-    """np.maximum of two floats (nan if either is)."""
-    if a != a or b != b:
-        return np.nan
-    return b if b > a else a
+def wake_ratio(suffix, lo, depth):
+    """step_cone.Wake.ratio of one depth (a wake's ``suffix`` and ``lo``; also +-inf)."""
+    return suffix[int(min(max(np.floor(depth) - 1 - lo, 0.0), suffix.shape[0] - 1))]
 
 
 @njit(cache=True)
@@ -60,12 +51,11 @@ def _back(z, tau, rho, tables, guess):
     """StepCone.back of one depth (rho < 0: the energy bound alone); ``guess`` holds the
     brackets of the last query in each table (see travel.reach), updated."""
     travel, grains, travel_0, grains_0 = tables
-    if z < 1.0:
-        z = 1.0
+    z = np.maximum(z, 1.0)
     start, guess[0] = reach(z, -tau, travel, grains, guess[0])
     if rho >= 0.0:
         static, guess[1] = reach(z, -rho * tau, travel_0, grains_0, guess[1])
-        start = _larger(start, static)
+        start = np.maximum(start, static)
     return start if start > 1.0 else 0.0
 
 
@@ -75,7 +65,7 @@ def _edge(target, tau, rho, margin, tables):
     z_b = np.inf
     for k in range(target.shape[0]):
         z_free = _back(target[k], tau[k], rho, tables, free)
-        edge = target[k] - margin * np.cbrt(_larger(target[k] - z_free, 0.0)) - 2 * margin
+        edge = target[k] - margin * np.cbrt(np.maximum(target[k] - z_free, 0.0)) - 2 * margin
         z = _back(edge, tau[k], rho, tables, cut) if edge > 1.0 else 0.0
         z_b = min(z_b, z)
     return z_b
@@ -91,15 +81,12 @@ def _carry(fronts, origins, span, lookback, now, lo, prev, prev_lo, margin, tabl
     for k in range(fronts.shape[0]):
         front, j = reach(fronts[k], span, travel, grains, j)
         if now.shape[0]:
-            rho = _ratio(now, lo, fronts[k] - lookback)
+            rho = wake_ratio(now, lo, fronts[k] - lookback)
             if prev.shape[0]:
-                rho = max(rho, _ratio(prev, prev_lo, fronts[k] - lookback))
+                rho = max(rho, wake_ratio(prev, prev_lo, fronts[k] - lookback))
             rho_max = max(rho_max, rho)
             static, j_0 = reach(fronts[k], rho * span, travel_0, grains_0, j_0)
-            if front != front or static != static:
-                front = np.nan
-            elif static < front:
-                front = static
+            front = np.minimum(front, static)
         new[k] = front
-        reaches[k] = front + margin * np.cbrt(_larger(front - origins[k], 0.0)) + 2 * margin
+        reaches[k] = front + margin * np.cbrt(np.maximum(front - origins[k], 0.0)) + 2 * margin
     return new, reaches, rho_max

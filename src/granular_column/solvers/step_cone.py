@@ -49,7 +49,7 @@ import numpy as np
 
 from granular_column.measure.peaks import LOBE_JUMP
 from granular_column.models import theory
-from granular_column.solvers.cone_tables import Tables
+from granular_column.solvers.cone_tables import Tables, wake_ratio
 from granular_column.solvers.moving import _OFFSETS, PEAK_SPAN
 
 # The wake's measured excess over the static sound speed, times this, in the rule (the check
@@ -81,10 +81,8 @@ class Wake:
     def ratio(self, depth):
         """The largest ratio from ``depth`` (1-based, contact n between grains n and n + 1) on;
         behind the window: the window's largest, beyond the span: the ratio just behind it."""
-        if np.ndim(depth) == 0:  # the rule's queries: the same index, without numpy's per-call cost
-            if abs(depth) == np.inf:
-                return float(self.suffix[0 if depth < 0 else -1])
-            return float(self.suffix[min(max(math.floor(depth) - 1 - self.lo, 0), self.suffix.size - 1)])
+        if np.ndim(depth) == 0:  # the rule's queries: without numpy's per-call cost
+            return float(wake_ratio(self.suffix, self.lo, float(depth)))
         i = np.minimum(np.maximum(np.floor(depth) - 1 - self.lo, 0), len(self.suffix) - 1)  # also +-inf
         return self.suffix[i.astype(int)]
 
