@@ -83,7 +83,21 @@ def test_csv_beyond_rtol_names_file_and_column(old, tmp_path, capsys):
 def test_csv_below_rtol_matches(old, tmp_path):
     new = _results(tmp_path / "new", factor=1 + 1e-9)
     assert main([str(old), str(new)]) == 0
-    assert main([str(old), str(tmp_path / "new"), "--rtol", "1e-12"]) == 1
+    assert main([str(old), str(tmp_path / "new"), "--rtol", "1e-12"]) == 0  # within scale_tol
+    assert main([str(old), str(tmp_path / "new"), "--rtol", "1e-12", "--scale-tol", "0"]) == 1
+
+
+def test_csv_small_entries_are_compared_on_their_column_scale(old, tmp_path):
+    new = _results(tmp_path / "new")
+    df = pd.read_csv(new / "peaks" / "peaks.csv")
+    df.loc[0, "speed"] = 2e-9  # a zero moved by less than 1e-9 of the column's largest (2.25)
+    df.to_csv(new / "peaks" / "peaks.csv", index=False)
+    assert compare_dirs(old, new) == []
+    assert len(compare_dirs(old, new, scale_tol=0.0)) == 1
+    df.loc[0, "speed"] = 3e-9
+    df.to_csv(new / "peaks" / "peaks.csv", index=False)
+    (d,) = compare_dirs(old, new)
+    assert "'speed'" in d.detail and "row 0" in d.detail
 
 
 def test_csv_nan_against_number_and_text_change(old, tmp_path):
@@ -147,3 +161,18 @@ def test_ignored_files_are_not_compared(tmp_path):
     (old / "timing_only_here.csv").write_text("a\n1\n")
     assert len(compare_dirs(old, new)) == 2
     assert compare_dirs(old, new, ignore=("work_precision.csv", "timing_*")) == []
+
+
+def test_a_window_size_may_move_by_a_grain_and_no_more(tmp_path):
+    old, new = tmp_path / "old", tmp_path / "new"
+    for d, window, check in ((old, 663, 6.8542e-06), (new, 664, 6.8544e-06)):
+        d.mkdir()
+        pd.DataFrame({"epsilon": [1.0], "window_max": [window], "step_check": [check]}).to_csv(
+            d / "run.csv", index=False
+        )
+    assert compare_dirs(old, new) == []  # a grain, and 2e-10 of a step check
+    pd.DataFrame({"epsilon": [1.0], "window_max": [665], "step_check": [6.8544e-06]}).to_csv(
+        new / "run.csv", index=False
+    )
+    (d,) = compare_dirs(old, new)
+    assert "'window_max'" in d.detail

@@ -408,6 +408,9 @@ def test_front_reach_is_the_travel_table_read_both_ways():
         # broadcast, and a scalar for scalars; the flow composes: reach(reach(z, a), b) = reach(z, a + b)
         assert column.front_reach(np.full((2, 3), 40.0), np.arange(3.0), energy).shape == (2, 3)
         assert np.ndim(column.front_reach(40.0, 3.0, energy)) == 0
+        # one query (the windows' path, without arrays) reads as the many do
+        assert [column.front_reach(a, b, energy) for a, b in zip(z, t, strict=True)] == list(expected)
+        assert np.isnan(column.front_reach(np.nan, 1.0, energy))
         inner = z[(z > 1) & (z < 4000)][:50]
         twice = column.front_reach(column.front_reach(inner, 30.0, energy), 20.0, energy)
         assert twice == pytest.approx(column.front_reach(inner, 50.0, energy), rel=1e-12)

@@ -125,6 +125,32 @@ def test_a_wake_reads_one_depth_as_it_reads_many():
     assert [wake.ratio(d) for d in depths] == list(wake.ratio(depths))
 
 
+def test_a_wake_is_the_suffix_maximum_of_its_ratios():
+    from granular_column.solvers.step_cone import Wake
+
+    ratio = np.random.default_rng(4).uniform(0.9, 1.2, 500)
+    ratio[[17, 230]] = 0.0, np.nan  # an open contact, and a NaN that propagates as in numpy
+    for end in (600.0, 300.0, 41.0, np.inf):
+        count = Wake.behind(40, ratio.size, end)
+        expected = np.maximum.accumulate(np.maximum(ratio[:count], 1.0)[::-1])[::-1] if count else [1.0]
+        assert np.array_equal(Wake(40, ratio, end).suffix, expected, equal_nan=True)
+
+
+def test_the_outputs_the_rule_protects():
+    from granular_column.solvers.cone_tables import later_outputs
+    from granular_column.solvers.moving import _OFFSETS
+
+    def numpy_form(i, n_out, span_ends):
+        idx = i + _OFFSETS[: np.searchsorted(_OFFSETS, n_out - i)]
+        ends = span_ends[span_ends >= i]
+        return np.concatenate([idx, [n_out - 1], ends]) if ends.size or idx[-1] != n_out - 1 else idx
+
+    cases = ((40, np.empty(0, np.int64)), (5000, np.array([3, 900, 4000])), (33, np.array([32])))
+    for n_out, ends in cases:
+        for i in range(0, n_out, 7):
+            assert np.array_equal(later_outputs(i, n_out, _OFFSETS, ends), numpy_form(i, n_out, ends))
+
+
 def test_a_margin_too_small_trips_the_self_check():
     column = HertzColumn(1.5, 10_000, 1.0)
     times = times_to(3000)

@@ -26,6 +26,27 @@ def test_the_width_of_the_kick_is_one_grain_and_the_main_lobe_only():
     assert pulse_width(v) == pytest.approx(2 * 0.5 / 0.8)  # the half crossings at 3.375 and 4.625
 
 
+def test_the_width_is_the_half_crossings_searched_with_numpy():
+    # the numba pass against the same definition written with numpy's searches, bit for bit
+    def numpy_width(v):
+        i = int(np.argmax(v))
+        half = 0.5 * v[i]
+        if not half > 0:
+            return 1.0
+        left, right = np.flatnonzero(v[:i] < half), np.flatnonzero(v[i:] < half)
+        x_left = left[-1] + (half - v[left[-1]]) / (v[left[-1] + 1] - v[left[-1]]) if left.size else -0.5
+        hi = i + right[0] if right.size else None
+        x_right = hi - 1 + (v[hi - 1] - half) / (v[hi - 1] - v[hi]) if right.size else len(v) - 0.5
+        return max(float(x_right - x_left), 1.0)
+
+    rng = np.random.default_rng(5)
+    pulses = [rng.normal(size=n) for n in (1, 2, 5, 40, 300)]
+    pulses += [np.exp(-0.5 * ((np.arange(60.0) - c) / 4.0) ** 2) for c in (0.0, 29.3, 59.0)]  # at the ends
+    pulses += [-np.ones(4), np.array([0.2, np.nan, 1.0])]
+    for v in pulses:
+        assert pulse_width(v) == numpy_width(v)
+
+
 def test_the_step_follows_the_pulse_and_never_exceeds_dt():
     column = HertzColumn(1.5, 1000, 1e4)
     narrow, broad = np.zeros(1000), np.zeros(1000)
@@ -62,6 +83,8 @@ def test_forming_steps_take_over_while_the_peak_is_shallow():
     assert forming(1, v, 16, 128) == 16  # the window starts one grain deeper: the peak at FORMING_DEPTH
     assert forming(0, v, 16, 8) == 16  # never fewer than pulse_steps
     assert forming(0, v, 16, 0) == 16
+    assert forming(FORMING_DEPTH - 2, v[FORMING_DEPTH - 2 :], 16, 128) == 128  # the peak at the window's top
+    assert forming(FORMING_DEPTH - 1, v, 16, 128) == 16  # from there on the peak lies deeper
 
 
 def test_forming_steps_remove_the_error_made_where_contacts_open():

@@ -80,7 +80,7 @@ from scipy.special import binom
 
 from granular_column.errors import ConfigError
 from granular_column.models.column import _is_real
-from granular_column.models.travel import travel_reach
+from granular_column.models.travel import reach, travel_reach
 
 # |x/s| below this: the Bregman term from its Taylor series (no cancellation)
 _SERIES_RADIUS = 0.05
@@ -242,6 +242,8 @@ class HertzColumn:
         (a solitary wave is slower than the sound speed at its peak overlap); beyond the last
         grain at the last contact's speed."""
         travel, grains = self.travel_table(float(energy))
+        if np.ndim(z) == 0 and np.ndim(t) == 0:  # one query (the windows' rules): no array plumbing
+            return np.float64(reach(float(z), float(t), travel, grains, 0)[0])
         z, t = np.asarray(z, dtype=float), np.asarray(t, dtype=float)
         shape = z.shape
         if t.shape != shape:  # a single value is broadcast in the lookup
@@ -250,8 +252,8 @@ class HertzColumn:
                 z, t = np.broadcast_arrays(z, t)
         if not z.size or not t.size:
             return np.empty(shape)
-        reach = travel_reach(z.reshape(-1), t.reshape(-1), travel, grains)
-        return reach.reshape(shape) if shape else reach[0]
+        out = travel_reach(z.reshape(-1), t.reshape(-1), travel, grains)
+        return out.reshape(shape) if shape else out[0]
 
     def travel_table(self, energy):
         """Travel time from grain 1 to grain n at the sound speed sqrt(d_max(n)^(alpha-1)),

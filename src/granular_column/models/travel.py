@@ -37,7 +37,7 @@ def reach(x, dt, travel, grains, j):
         tau = travel[0]
     elif x < n:
         i = int(x) - 1
-        tau = (travel[i + 1] - travel[i]) * (x - grains[i]) + travel[i]
+        tau = (travel[i + 1] - travel[i]) * (x - (i + 1.0)) + travel[i]  # grains[i] = i + 1
     elif x < grains[n]:
         slope = (travel[n] - travel[n - 1]) / (grains[n] - grains[n - 1])
         tau = slope * (x - grains[n - 1]) + travel[n - 1]
@@ -51,6 +51,8 @@ def reach(x, dt, travel, grains, j):
     j = min(max(j, 0), n - 1)  # the guess, moved at the speed of its bracket
     ahead = (tau - travel[j]) / (travel[j + 1] - travel[j])
     j = _bracket(travel, tau, j + int(max(min(ahead, n), -n)))
+    if j < n - 1:  # unit-spaced: grains[j + 1] - grains[j] = 1 (no load of the grains)
+        return 1.0 / (travel[j + 1] - travel[j]) * (tau - travel[j]) + (j + 1.0), j
     return (grains[j + 1] - grains[j]) / (travel[j + 1] - travel[j]) * (tau - travel[j]) + grains[j], j
 
 

@@ -3,7 +3,7 @@
 Usage::
 
     python -m granular_column.pipeline.compare OLD NEW [--diff-dir DIR] [--rms-tol X] [--rtol Y] [--atol Z]
-                                              [--ignore GLOB ...]
+                                              [--scale-tol S] [--ignore GLOB ...]
 
 Both trees are walked recursively and files are matched by their path relative to OLD / NEW.
 
@@ -17,11 +17,23 @@ Both trees are walked recursively and files are matched by their path relative t
   relative path; the default diff directory is ``compare-diff`` next to NEW (``NEW/../compare-diff``).
 * ``*.csv`` -- read with pandas; the column names (in order) and the shape must agree, non-numeric
   columns must agree exactly, and numeric columns must satisfy
-  ``|new - old| <= atol + rtol * |old|`` (:func:`numpy.isclose`, OLD as reference) with NaN equal
-  to NaN in the same place.  Defaults: ``--rtol 1e-6`` -- the pipeline is deterministic, so a rerun
-  differs only by floating-point reassociation (different CPU, BLAS, numba/LLVM version), which is
-  orders of magnitude smaller, while any change of physics or parameters is far larger;
-  ``--atol 1e-12`` so that exact zeros next to round-off residues do not count as differences.
+  ``|new - old| <= atol + rtol * |old| + scale_tol * max|old|`` (OLD as reference, the maximum
+  over the column's finite values) with NaN equal to NaN in the same place.  The pipeline is
+  deterministic: on one machine a rerun gives the same bytes.  Another CPU moves the last bits
+  (numpy dispatches its float64 ``power``, ``cbrt``, ``exp``, ``log`` to other code where the CPU
+  has AVX-512), and quantities that are differences or ratios of nearly equal numbers carry that
+  further: on an AVX2-only CPU the committed baselines came out with an extrapolation's error bar
+  ``beta1_err`` off by 1.6e-6 relative and a sensor's force 4e-7 (the force beyond a static load
+  of 10^4, in a column whose peak is 1) by 1.1e-11, while every peak track stayed within 1e-9
+  (docs/reproducibility.md).  Defaults: ``--rtol 1e-5``, above that, while any
+  change of physics or parameters is far larger; ``--atol 1e-12`` so that exact zeros next to
+  round-off residues do not count as differences; ``--scale-tol 1e-9``, the round-off of a
+  column's small entries beside its large ones.  COLUMN_ATOL gives a column its own absolute
+  tolerance: ``window_max``, a moving window's largest size in grains, moved by a grain there
+  (where a value crosses the rest level), and ``step_check``, the largest deviation of a
+  windowed run from its rerun at half the step, by 2e-10 (3e-5 relative): each of the two runs
+  is within the window's check_tol of 1e-9 of its full column, so their difference is known to
+  that, not better.
   The worst relative difference ``|new - old| / |old|`` is reported with its column and row
   (0-based data row, header excluded).
 * Every other file (``*.md``, ``*.pdf``, ``*.html``, logs, ...) is ignored: PDFs embed creation dates
@@ -50,8 +62,13 @@ from matplotlib.testing.compare import compare_images
 from matplotlib.testing.exceptions import ImageComparisonFailure
 
 RMS_TOL = 2.0
-RTOL = 1e-6
+RTOL = 1e-5
 ATOL = 1e-12
+SCALE_TOL = 1e-9
+# columns with their own absolute tolerance (module docstring): a moving window's size in
+# grains, and a run's step-check deviation, the difference of two windowed runs, each within
+# the window's check_tol (1e-9) of its full column
+COLUMN_ATOL = {"window_max": 1.0, "step_check": 1e-9}
 COMPARED = (".png", ".csv")
 
 
@@ -123,7 +140,9 @@ def _read_csv(path: Path) -> pd.DataFrame:
         return pd.DataFrame()
 
 
-def compare_csv(old: Path, new: Path, rtol: float = RTOL, atol: float = ATOL) -> str | None:
+def compare_csv(
+    old: Path, new: Path, rtol: float = RTOL, atol: float = ATOL, scale_tol: float = SCALE_TOL
+) -> str | None:
     """Return a description of the first structural or the worst numeric difference, else None."""
     a, b = _read_csv(old), _read_csv(new)
     if list(a.columns) != list(b.columns):
@@ -140,7 +159,9 @@ def compare_csv(old: Path, new: Path, rtol: float = RTOL, atol: float = ATOL) ->
         x, y = a[col], b[col]
         if pd.api.types.is_numeric_dtype(x) and pd.api.types.is_numeric_dtype(y):
             xv, yv = x.to_numpy(float), y.to_numpy(float)
-            bad = ~np.isclose(yv, xv, rtol=rtol, atol=atol, equal_nan=True)
+            finite = np.abs(xv[np.isfinite(xv)])
+            floor = COLUMN_ATOL.get(col, atol) + scale_tol * (finite.max() if finite.size else 0.0)
+            bad = ~np.isclose(yv, xv, rtol=rtol, atol=floor, equal_nan=True)
             if not bad.any():
                 continue
             with np.errstate(divide="ignore", invalid="ignore"):
@@ -160,7 +181,8 @@ def compare_csv(old: Path, new: Path, rtol: float = RTOL, atol: float = ATOL) ->
     rel, col, i, xo, yn = worst
     return (
         f"worst relative difference {rel:.3g} in column {col!r}, row {i} "
-        f"(OLD {xo!r}, NEW {yn!r}); {n_bad} value(s) beyond rtol {rtol:g} / atol {atol:g}"
+        f"(OLD {xo!r}, NEW {yn!r}); {n_bad} value(s) beyond rtol {rtol:g} / atol {atol:g} / "
+        f"scale_tol {scale_tol:g}"
     )
 
 
@@ -176,6 +198,7 @@ def compare_dirs(
     rtol: float = RTOL,
     atol: float = ATOL,
     ignore: tuple[str, ...] = (),
+    scale_tol: float = SCALE_TOL,
 ) -> list[Difference]:
     """Compare the png and csv files of two results trees; see the module docstring.
 
@@ -199,7 +222,7 @@ def compare_dirs(
                 _diff_panel(po, pn, diff_dir / rel)
                 diffs.append(Difference(rel, res[0], f"{res[1]}; diff image {diff_dir / rel}"))
         else:
-            detail = compare_csv(po, pn, rtol, atol)
+            detail = compare_csv(po, pn, rtol, atol, scale_tol)
             if detail is not None:
                 diffs.append(Difference(rel, "csv", detail))
     diffs.sort(key=lambda d: d.path)
@@ -220,6 +243,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--rtol", type=float, default=RTOL, help=f"csv relative tolerance (default {RTOL:g})")
     ap.add_argument("--atol", type=float, default=ATOL, help=f"csv absolute tolerance (default {ATOL:g})")
     ap.add_argument(
+        "--scale-tol",
+        type=float,
+        default=SCALE_TOL,
+        help=f"csv tolerance relative to a column's largest value (default {SCALE_TOL:g})",
+    )
+    ap.add_argument(
         "--ignore",
         action="append",
         default=[],
@@ -233,7 +262,9 @@ def main(argv: list[str] | None = None) -> int:
             return 2
     diff_dir = args.diff_dir if args.diff_dir is not None else default_diff_dir(args.new)
     ignore = tuple(args.ignore)
-    diffs = compare_dirs(args.old, args.new, diff_dir, args.rms_tol, args.rtol, args.atol, ignore)
+    diffs = compare_dirs(
+        args.old, args.new, diff_dir, args.rms_tol, args.rtol, args.atol, ignore, args.scale_tol
+    )
     n = len(_files(args.old, diff_dir.resolve(), ignore) | _files(args.new, diff_dir.resolve(), ignore))
     if not diffs:
         print(f"{n} files compared, all match")

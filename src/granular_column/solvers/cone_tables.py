@@ -13,7 +13,9 @@ which was most of the rule's. Another column (the linear one: a closed form) tak
 import numpy as np
 from numba import njit
 
+from granular_column.measure.peaks import LOBE_JUMP
 from granular_column.models.travel import reach
+from granular_column.solvers.moving import PEAK_SPAN
 
 
 class Tables:
@@ -34,6 +36,11 @@ class Tables:
         now, prev = (_suffix(x) for x in (wake, previous))
         return _carry(fronts, origins, span, lookback, *now, *prev, margin, self.tables)
 
+    def protected(self, idx, z0, length, protect, times, seen, peak, t_peak, stretch, lag_safety, lag_ratio):
+        """StepCone.protected (``seen``: a peak was seen, at depth ``peak`` and time ``t_peak``)."""
+        args = (z0, length, protect, times, seen, peak, t_peak, stretch, lag_safety, lag_ratio)
+        return _protected(idx, *args, self.tables)
+
 
 def _suffix(wake):
     """(suffix, lo) of a Wake; an empty suffix for None."""
@@ -44,6 +51,52 @@ def _suffix(wake):
 def wake_ratio(suffix, lo, depth):
     """step_cone.Wake.ratio of one depth (a wake's ``suffix`` and ``lo``; also +-inf)."""
     return suffix[int(min(max(np.floor(depth) - 1 - lo, 0.0), suffix.shape[0] - 1))]
+
+
+@njit(cache=True)
+def suffix_max(ratio, count):
+    """step_cone.Wake's suffix: the largest of max(ratio, 1) from each of the first ``count``
+    contacts on (NaN propagates, as in numpy); [1.0] if count is 0."""
+    if count == 0:
+        return np.ones(1)
+    out = np.empty(count)
+    out[count - 1] = np.maximum(ratio[count - 1], 1.0)
+    for k in range(count - 2, -1, -1):
+        out[k] = np.maximum(out[k + 1], np.maximum(ratio[k], 1.0))
+    return out
+
+
+@njit(cache=True)
+def later_outputs(i, n_out, offsets, span_ends):
+    """The outputs the rule protects from output i on (StepCone.back_edge): i + offsets below
+    n_out, then, if any protected span ends from i on or the last output is not among them, the
+    last output and those ends (an output listed twice gives the same edge twice)."""
+    count = np.searchsorted(offsets, n_out - i)
+    ends = span_ends[span_ends >= i]
+    idx = i + offsets[:count]
+    if ends.shape[0] or idx[-1] != n_out - 1:
+        out = np.empty(count + 1 + ends.shape[0], np.int64)
+        out[:count] = idx
+        out[count] = n_out - 1
+        out[count + 1 :] = ends
+        return out
+    return idx
+
+
+@njit(cache=True)
+def _protected(idx, z0, length, protect, times, seen, peak, t_peak, stretch, lag_safety, lag_ratio, tables):
+    travel_0, grains_0 = tables[2], tables[3]
+    out = np.empty(idx.shape[0])
+    j = 0
+    for k in range(idx.shape[0]):
+        n = idx[k]
+        lag = stretch * (lag_safety * lag_ratio * length[n] + PEAK_SPAN)
+        ahead = z0[n]
+        if seen:  # the peak of now may be a lobe that one behind overtakes
+            travel, j = reach(peak, times[n] - t_peak, travel_0, grains_0, j)
+            ahead = np.maximum(ahead, travel - stretch * LOBE_JUMP * length[n])
+        out[k] = np.minimum(ahead - lag, protect[n])
+    return out
 
 
 @njit(cache=True)

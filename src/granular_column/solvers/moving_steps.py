@@ -120,6 +120,13 @@ class _Window:
 
     def __init__(self, lo, state):
         self.lo, self.state = lo, state
+        self._law = None
+
+    def law(self, base):
+        """The WindowLaw of ``base`` on these grains (made again once lo has moved)."""
+        if self._law is None or self._law.lo != self.lo:
+            self._law = WindowLaw(base, self.lo)
+        return self._law
 
 
 class SteppingRun:
@@ -161,7 +168,7 @@ class SteppingRun:
         shadow takes the main window's: the same front). Returns where it ended."""
         solver, n, base = self.solver, self.column.n_grains, self.solver.law
         w, v = solver.fields(win.state)
-        solver.law = WindowLaw(base, win.lo)
+        solver.law = win.law(base)
         widen = 1.0
         try:
             while True:
@@ -193,7 +200,7 @@ class SteppingRun:
     def _check(self, win, t):
         """The driver's energy check on the window's own energy."""
         base = self.solver.law
-        self.solver.law = WindowLaw(base, win.lo)
+        self.solver.law = win.law(base)
         try:
             self.solver.check(*self.solver.fields(win.state), t)
         finally:

@@ -49,7 +49,7 @@ import numpy as np
 
 from granular_column.measure.peaks import LOBE_JUMP
 from granular_column.models import theory
-from granular_column.solvers.cone_tables import Tables, wake_ratio
+from granular_column.solvers.cone_tables import Tables, later_outputs, suffix_max, wake_ratio
 from granular_column.solvers.moving import _OFFSETS, PEAK_SPAN
 
 # The wake's measured excess over the static sound speed, times this, in the rule (the check
@@ -69,9 +69,7 @@ class Wake:
 
     def __init__(self, lo, ratio, end):
         self.lo = lo
-        count = self.behind(lo, len(ratio), end)
-        behind = np.maximum(ratio[:count], 1.0) if count else np.ones(1)
-        self.suffix = np.maximum.accumulate(behind[::-1])[::-1]
+        self.suffix = suffix_max(np.asarray(ratio, dtype=float), self.behind(lo, len(ratio), end))
 
     @staticmethod
     def behind(lo, size, end):
@@ -130,6 +128,11 @@ class StepCone:
         return self.fastest * span
 
     def protected(self, idx):
+        if self.tables is not None:
+            seen = self.peak is not None
+            peak = (float(self.peak), self.t_peak) if seen else (0.0, 0.0)
+            args = (self.z0, self.length, self.protect, self.times, seen, *peak)
+            return self.tables.protected(idx, *args, self.stretch, self.lag_safety, self.lag_ratio)
         lag = self.stretch * (self.lag_safety * self.lag_ratio * self.length[idx] + PEAK_SPAN)
         ahead = self.z0[idx]
         if self.peak is not None:  # the peak of now may be a lobe that one behind overtakes
@@ -147,11 +150,7 @@ class StepCone:
         (it falls with depth), so z_b is valid if the edge found with that ratio lies no
         shallower. Tried from the ratio just behind the measured span (the deepest edge)
         down; if none of a few is valid, the window's largest ratio, valid everywhere."""
-        n_out = len(self.times)
-        idx = i + _OFFSETS[: np.searchsorted(_OFFSETS, n_out - i)]
-        ends = self.span_ends[self.span_ends >= i]
-        if ends.size or idx[-1] != n_out - 1:  # (an output listed twice gives the same edge twice)
-            idx = np.concatenate([idx, [n_out - 1], ends])
+        idx = later_outputs(i, len(self.times), _OFFSETS, self.span_ends)
         tau = self.times[idx] - t_c
         target = self.protected(idx)
         if self.wake is None:

@@ -26,6 +26,7 @@ reruns at dt / 2 with 2 K and twice forming_steps).
 """
 
 import numpy as np
+from numba import njit
 
 # The half-maximum of the velocity's main lobe (see passage_time)
 HALF = 0.5
@@ -37,32 +38,34 @@ FORMING_DEPTH = 100
 def pulse_width(v):
     """Full width at half maximum (grains) of the main lobe of ``v`` around its largest value,
     interpolated linearly between grains; a lobe that reaches an end of ``v`` is cut there."""
-    i = int(np.argmax(v))
+    return _pulse_width(np.asarray(v, dtype=float), int(np.argmax(v)))
+
+
+@njit(cache=True)
+def _pulse_width(v, i):
+    """pulse_width of the lobe around v[i] (the largest): one pass out from i each way."""
     half = HALF * v[i]
     if not half > 0:
         return 1.0
-    below = v < half
-    left = np.flatnonzero(below[:i])
-    right = np.flatnonzero(below[i:])
-    if left.size:
-        lo = left[-1]
-        x_left = lo + (half - v[lo]) / (v[lo + 1] - v[lo])
-    else:
-        x_left = -0.5
-    if right.size:
-        hi = i + right[0]
-        x_right = hi - 1 + (v[hi - 1] - half) / (v[hi - 1] - v[hi])
-    else:
-        x_right = len(v) - 0.5
-    return max(float(x_right - x_left), 1.0)
+    x_left, x_right = -0.5, v.shape[0] - 0.5
+    for lo in range(i - 1, -1, -1):  # the last grain below half before i
+        if v[lo] < half:
+            x_left = lo + (half - v[lo]) / (v[lo + 1] - v[lo])
+            break
+    for hi in range(i, v.shape[0]):  # the first from i on
+        if v[hi] < half:
+            x_right = hi - 1 + (v[hi - 1] - half) / (v[hi - 1] - v[hi])
+            break
+    return max(x_right - x_left, 1.0)
 
 
 def passage_time(column, first, v, energy):
     """The time the velocity pulse in ``v`` (grains first .. first + len(v) - 1, 0-based)
     takes to pass a grain: its width over the column's signal-speed bound at its peak."""
-    z = first + int(np.argmax(v)) + 1.0
+    i = int(np.argmax(v))
+    z = first + i + 1.0
     speed = float(column.front_reach(z, 1.0, energy)) - z
-    return pulse_width(v) / speed
+    return _pulse_width(np.asarray(v, dtype=float), i) / speed
 
 
 def controlled_step(column, first, v, energy, dt, pulse_steps):
@@ -77,6 +80,8 @@ def forming(first, v, pulse_steps, forming_steps):
     """The steps per passage of the next interval: ``forming_steps`` while the velocity peak
     of ``v`` (grains first, first + 1, ..., 0-based) lies above FORMING_DEPTH, if larger,
     else ``pulse_steps``."""
-    if forming_steps > pulse_steps and first + int(np.argmax(v)) + 1 < FORMING_DEPTH:
+    if forming_steps <= pulse_steps or first + 1 >= FORMING_DEPTH:  # the peak lies deeper than first
+        return pulse_steps
+    if first + int(np.argmax(v)) + 1 < FORMING_DEPTH:
         return forming_steps
     return pulse_steps

@@ -139,6 +139,7 @@ class Stepper(Solver):
         self._dt = dt  # the step of the next output interval (_control, follow_window)
         self._base_dt = dt  # its cap: dt, or with window_step the window's (follow_window)
         self._passage_step = np.inf  # the step control's (pulse_steps)
+        self._window_depth = None  # the depth of the last follow_window
         self.self_check = {}
 
     def stream(self, w0, v0, times):
@@ -161,6 +162,7 @@ class Stepper(Solver):
 
     def _start_run(self, w0, v0):
         super()._start_run(w0, v0)
+        self._window_depth = None  # follow_window's bound depends on the run's energy
         self._control(0, v0)
 
     def _control(self, first, v):
@@ -180,9 +182,11 @@ class Stepper(Solver):
         contact, where the frequency bound sits) to the whole column's, at the run's energy
         bound. The window's own energy never exceeds the column's, and grains below it are at
         rest, so the window is as stable at that step as the column is at dt."""
-        energy = self._energy0 * (1 + self.options["max_energy_growth"])
-        omega = self.column.omega_bound(energy, depth)
-        self._base_dt = self.options["dt"] * (self.step_interval(omega) / omega) / self._stable_dt
+        if depth != self._window_depth:  # (a shadow window asks again for the same depth)
+            energy = self._energy0 * (1 + self.options["max_energy_growth"])
+            omega = self.column.omega_bound(energy, depth)
+            self._base_dt = self.options["dt"] * (self.step_interval(omega) / omega) / self._stable_dt
+            self._window_depth = depth
         self._set_step()
 
     def drop(self, state, k):
