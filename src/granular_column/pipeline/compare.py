@@ -24,8 +24,9 @@ Both trees are walked recursively and files are matched by their path relative t
   has AVX-512), and quantities that are differences or ratios of nearly equal numbers carry that
   further: on an AVX2-only CPU the committed baselines came out with an extrapolation's error bar
   ``beta1_err`` off by 1.6e-6 relative and a sensor's force 4e-7 (the force beyond a static load
-  of 10^4, in a column whose peak is 1) by 1.1e-11, while every peak track stayed within 1e-9
-  (docs/reproducibility.md).  Defaults: ``--rtol 1e-5``, above that, while any
+  of 10^4, in a column whose peak is 1) by 1.1e-11, while every peak track of the CI-size scenes
+  stayed within 1e-9 (docs/reproducibility.md; the 10^6-grain Hertz runs at small epsilon
+  differ by more, 2.6e-8 / epsilon, and are not diffed).  Defaults: ``--rtol 1e-5``, above that, while any
   change of physics or parameters is far larger; ``--atol 1e-12`` so that exact zeros next to
   round-off residues do not count as differences; ``--scale-tol 1e-9``, the round-off of a
   column's small entries beside its large ones.  COLUMN_ATOL gives a column its own absolute
