@@ -139,7 +139,6 @@ class Stepper(Solver):
         self._dt = dt  # the step of the next output interval (_control, follow_window)
         self._base_dt = dt  # its cap: dt, or with window_step the window's (follow_window)
         self._passage_step = np.inf  # the step control's (pulse_steps)
-        self._window_depth = None  # the depth of the last follow_window
         self.self_check = {}
 
     def stream(self, w0, v0, times):
@@ -162,7 +161,7 @@ class Stepper(Solver):
 
     def _start_run(self, w0, v0):
         super()._start_run(w0, v0)
-        self._window_depth = None  # follow_window's bound depends on the run's energy
+        self._window_depth = None  # the depth of the last follow_window (its bound: this run's energy)
         self._control(0, v0)
 
     def _control(self, first, v):
