@@ -18,9 +18,13 @@ nonlinear scene needs at large epsilon. Tables (markdown), everything pinned to 
    rule, the cone check with its wake, the energy check, the peaks; the shadow's included.
    Three runs with the rule's flows on the column's travel tables (solvers/cone_tables.py),
    each followed by one on step_cone's numpy path (the same cuts, bit for bit), in one
-   process on one core, so that the two compare on the same machine state.
+   process on one core, so that the two compare on the same machine state;
+7. ahead: the lead of the window ahead of the energy bound's reach (moving_steps.AHEAD_AIRY,
+   grains per cube root of the reach), 2 (its previous value) against 0, N = 1e5, front to
+   9e4, rkn4 and verlet at 0.9 stable_dt: grain-steps, steps (a redone interval adds its
+   steps) and the track's largest relative deviation from the one with lead 2.
 
-    python benchmarks/bench_window_cut.py [--tables 1,2,3,4,5,6] [--cpu K]
+    python benchmarks/bench_window_cut.py [--tables 1,2,3,4,5,6,7] [--cpu K]
 """
 
 import os
@@ -206,14 +210,42 @@ def parts_table():
     print()
 
 
+def ahead_table():
+    from granular_column.solvers import moving_steps
+
+    print("| method | epsilon | lead | grain-steps | steps | deviation from lead 2 |")
+    print("|---|---|---|---|---|---|")
+    n = 100_000
+    times = np.arange(10.0, float(theory.front_arrival_time(0.9 * n, 1.5)), 10.0)
+    lead = moving_steps.AHEAD_AIRY
+    try:
+        for method in ("rkn4", "verlet"):
+            for epsilon in (1e-3, 1.0, 100.0, 1e4):
+                column = HertzColumn(1.5, n, epsilon)
+                dt = 0.9 * stable_dt(column, method)
+                reference = None
+                for moving_steps.AHEAD_AIRY in (2.0, 0.0):
+                    result = observe(column, times, [PeakTrack(times)], method, dt=dt, window="moving")
+                    reference = reference or result
+                    print(
+                        f"| {method} | {epsilon:g} | {moving_steps.AHEAD_AIRY:g} | "
+                        f"{result.work['grain_steps']:.4e} | {result.work['steps']} | "
+                        f"{deviation(result, reference):.2g} |",
+                        flush=True,
+                    )
+    finally:
+        moving_steps.AHEAD_AIRY = lead
+    print()
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--tables", default="1,2,3,4,5,6", help="comma-separated table numbers")
+    parser.add_argument("--tables", default="1,2,3,4,5,6,7", help="comma-separated table numbers")
     parser.add_argument("--cpu", type=int, default=None, help="core to pin to (default: the first allowed)")
     args = parser.parse_args()
     cpu = args.cpu if args.cpu is not None else min(os.sched_getaffinity(0))
     os.sched_setaffinity(0, {cpu})
-    tables = [wake_table, margin_table, order_table, opening_table, forming_table, parts_table]
+    tables = [wake_table, margin_table, order_table, opening_table, forming_table, parts_table, ahead_table]
     tables = dict(enumerate(tables, 1))
     for number in map(int, args.tables.split(",")):
         tables[number]()

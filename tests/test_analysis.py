@@ -13,6 +13,7 @@ from granular_column.measure.peaks import (
     TRACK_COLUMNS,
     check_advancing,
     check_inside,
+    field_peaks,
     peak,
     peak_track,
     peaks,
@@ -281,3 +282,10 @@ def test_table_one_deep_adds_the_model_error_in_quadrature():
     assert "0.1360 ± 0.0050" in text and "0.1320 ± 0.0030" in text
     assert "0.1675 ± 0 (fit only)" in text  # alpha = 3: a zero spread, shown as exactly zero
     assert "not in deep.alpha" in text and "nan" not in text
+
+
+def test_both_fields_peaks_in_one_call_are_each_fields_peak():
+    rng = np.random.default_rng(11)
+    for n in (1, 2, 3, 40):
+        w, v = rng.normal(size=n), rng.normal(size=n)
+        assert field_peaks(w, v) == (*peak(w), *peak(v))

@@ -416,3 +416,24 @@ def test_front_reach_is_the_travel_table_read_both_ways():
         assert twice == pytest.approx(column.front_reach(inner, 50.0, energy), rel=1e-12)
         assert column.front_reach(np.array([40.0]), 3.0, energy).shape == (1,)
         assert column.front_reach(np.empty(0), 3.0, energy).shape == (0,)
+
+
+@pytest.mark.parametrize("alpha", [1.5, 2.0, 1.3])
+def test_sound_speed_ratio_is_the_stiffness_ratio_to_rounding(alpha):
+    # the numba pass against its formula in numpy, (d/s)^((alpha-1)/2), within two ulps (at
+    # alpha = 3/2 two square roots against numpy's power 1/4; else libm's pow against numpy's),
+    # and against the stiffness itself; 0 where a contact opens, NaN where a displacement is
+    column = HertzColumn(alpha, 2000, 100.0)
+    w = np.random.default_rng(5).normal(0.0, 0.05, 700) * np.linspace(0.0, 1.0, 700)
+    w[300] = 40.0  # contact 300 closes hard, 299 opens (x = -eps * 40 beyond its overlap)
+    first = 900
+    s = column.static_overlap[first : first + 700]
+    expected = (np.maximum(s + column.overlap_change(w), 0.0) / s) ** ((alpha - 1) / 2)
+    ratio = column.sound_speed_ratio(w, first)
+    np.testing.assert_allclose(ratio, expected, rtol=4.5e-16, atol=0)
+    stiffness = np.concatenate([np.zeros(first), w, np.zeros(2000 - first - 700)])
+    stiffness = column.stiffness(stiffness)[first : first + 700] / s ** (alpha - 1)
+    np.testing.assert_allclose(ratio**2, stiffness, rtol=1e-14, atol=0)
+    assert ratio[299] == 0.0 and ratio[300] > 1.5 and np.all(ratio[:299] > 0.9)
+    w[10] = np.nan
+    assert np.isnan(column.sound_speed_ratio(w, first)[9:11]).all()

@@ -104,7 +104,7 @@ def test_the_request_replays_the_window_from_above(epsilon):
     dt = 0.9 * stable_dt(column, "rkn4")
     run = observe(column, times, [PeakTrack(times)], "rkn4", dt=dt, window="moving")
     ratio = moving_grain_steps(column, times, 1.0 / dt) / run.work["grain_steps"]
-    assert 1.0 <= ratio <= 1.5, ratio  # measured 1.08, 1.11, 1.05
+    assert 1.0 <= ratio <= 1.5, ratio  # measured 1.16, 1.10, 1.21
     assert np.isfinite(ratio)
 
 

@@ -151,12 +151,18 @@ def damped_job(scene, epsilon, dt) -> dict:
 # the linear front alone (no peak seen). The rule runs only when it pays and its lag ratio
 # grows, so the runs keep more grains than the replay; MOVING_LEAD covers that. Measured at
 # N = 20 000, front to 18 000, rkn4 at 0.9 stable_dt (tests/test_nonlinear_deep.py): the
-# replay counts 1.09, 1.04, 1.17 and 1.42 times the run's grain-steps at eps = 1, 100, 1e3 and
-# 1e4 (the solitary wave reaches 18 000 before the linear front). At 10^6 grains, eps = 100,
+# replay counts 1.16, 1.10 and 1.21 times the run's grain-steps at eps = 1, 100 and 1e3 (and
+# 1.42 at 1e4 in an earlier measurement, the run then with a lead ahead: the solitary wave
+# reaches 18 000 before the linear front). At 10^6 grains, eps = 100,
 # the run computes 2.47e9 grain-steps with its shadow (bench_hertz.py --deep-run) and the
 # replay 5.32e9: the deep scene's requests are 11-13 min per run against 0.6-2 min measured.
 REPLAY_POINTS = 200
 MOVING_LEAD = 1.75
+# The replay's window ahead starts from the linear front z0, behind the run's (the last grain
+# of the precursor above the rest level): 2 grains of Airy tail per cube root of the reach
+# (window.window_size) cover the difference where the run itself needs no lead
+# (moving_steps.AHEAD_AIRY)
+REPLAY_AIRY = 2.0
 GUARD_GRAINS = 64  # the fewest grains a window computes (its guards)
 
 
@@ -168,7 +174,6 @@ def moving_grain_steps(
     replayed without the dynamics (``StepCone.back_edge`` at the kick's energy bound, the
     initial lag ratio, no protected observer) behind the growing window's front at the linear
     front; the steps as :func:`window_grain_steps`."""
-    from granular_column.solvers.moving_steps import AHEAD_AIRY
     from granular_column.solvers.step_cone import StepCone, Wake
 
     times = np.asarray(times, dtype=float)
@@ -176,7 +181,7 @@ def moving_grain_steps(
     spans = times - starts
     energy = 0.5 * (1 + 0.05)  # the kick's, times the steppers' default max_energy_growth
     z0 = np.maximum(theory.front_position(starts, column.alpha), 1.0)
-    front = window_size(column, z0, spans, energy, airy=AHEAD_AIRY)
+    front = window_size(column, z0, spans, energy, airy=REPLAY_AIRY)
     sampled = np.unique(np.linspace(0, len(times) - 1, min(REPLAY_POINTS, len(times))).astype(int))
     if pulse_steps:
         speed = column.front_reach(z0, 1.0, energy) - z0

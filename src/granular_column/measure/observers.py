@@ -15,7 +15,7 @@ import numpy as np
 import pandas as pd
 
 from granular_column.errors import PulseAtBottomError
-from granular_column.measure.peaks import TRACK_COLUMNS, peak
+from granular_column.measure.peaks import TRACK_COLUMNS, field_peaks
 from granular_column.solvers.window import GUARD
 
 
@@ -31,7 +31,7 @@ class PeakTrack:
         self.count = 0
 
     def observe(self, t, first, w, v):
-        (z_w, w_max), (z_v, v_max) = peak(w), peak(v)
+        z_w, w_max, z_v, v_max = field_peaks(w, v)
         self.rows[self.count] = (t, z_w + first, w_max, z_v + first, v_max)
         self.count += 1
         return self.stop_depth is not None and bool(z_v + first > self.stop_depth)

@@ -112,3 +112,12 @@ def check_inside(track, n_grains, alpha, margin=PULSE_MARGIN):
             f"at t = {t_last:g} the front is at z0 = {z0:.0f} and the pulse reaches {reach:.0f}, beyond the "
             f"bottom of the column (n_grains = {n_grains}): the track includes the reflected wave"
         )
+
+
+@njit(cache=True)
+def field_peaks(w, v):
+    """(z_w, w_max, z_v, v_max): :func:`peak` of ``w`` and of ``v`` in one call (a run loop
+    takes both at every output)."""
+    z_w, w_max = peak(w)
+    z_v, v_max = peak(v)
+    return z_w, w_max, z_v, v_max

@@ -104,5 +104,10 @@ class Column:
             return (np.maximum(z, 1.0) ** p + p * t) ** (1 / p)
 
 
+# A single real number (testing it costs far less than np.ndim(x) == 0, whose asarray costs
+# about a microsecond: the run loops ask at every output)
+NUMBER = (int, float, np.integer, np.floating)
+
+
 def _is_real(x) -> bool:
-    return isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, bool)
+    return isinstance(x, NUMBER) and not isinstance(x, bool)

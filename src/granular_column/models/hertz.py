@@ -76,10 +76,11 @@ from functools import cached_property
 from typing import ClassVar
 
 import numpy as np
+from numba import njit
 from scipy.special import binom
 
 from granular_column.errors import ConfigError
-from granular_column.models.column import _is_real
+from granular_column.models.column import NUMBER, _is_real
 from granular_column.models.travel import reach, travel_reach
 
 # |x/s| below this: the Bregman term from its Taylor series (no cancellation)
@@ -200,10 +201,13 @@ class HertzColumn:
 
     def sound_speed_ratio(self, w: np.ndarray, first: int = 0) -> np.ndarray:
         """sqrt of :meth:`stiffness` over its static value for the contacts first ..
-        first + len(w) - 1, ``w`` the displacements of those grains (the grain below at rest):
-        the ratio of each contact's sound speed to its value at rest (0 where it is open)."""
-        s = self.static_overlap[first : first + np.shape(w)[-1]]
-        return (np.maximum(s + self.overlap_change(w), 0.0) / s) ** ((self.alpha - 1) / 2)
+        first + len(w) - 1, ``w`` (1-D) the displacements of those grains (the grain below at
+        rest): the ratio of each contact's sound speed to its value at rest (0 where it is
+        open). In numba (a moving window asks at every output): at alpha = 3/2 the power 1/4
+        is two square roots (IEEE: the same bits on every CPU), else libm's pow."""
+        w = np.asarray(w, dtype=float)
+        s = self.static_overlap[first : first + w.shape[-1]]
+        return _speed_ratio(w, s, self.epsilon, (self.alpha - 1) / 2, self.three_halves)
 
     def max_overlap(self, energy: float) -> np.ndarray:
         """d_max(n): the largest overlap contact n can reach with this energy, the root
@@ -242,7 +246,7 @@ class HertzColumn:
         (a solitary wave is slower than the sound speed at its peak overlap); beyond the last
         grain at the last contact's speed."""
         travel, grains = self.travel_table(float(energy))
-        if np.ndim(z) == 0 and np.ndim(t) == 0:  # one query (the windows' rules): no array plumbing
+        if isinstance(z, NUMBER) and isinstance(t, NUMBER):  # one query (the windows'): no array plumbing
             return np.float64(reach(float(z), float(t), travel, grains, 0)[0])
         z, t = np.asarray(z, dtype=float), np.asarray(t, dtype=float)
         shape = z.shape
@@ -267,6 +271,20 @@ class HertzColumn:
             travel = np.append(travel, travel[-1] + (far - self.n_grains) / speed[-1])
             cache[energy] = travel, np.append(np.arange(1.0, self.n_grains + 1), far + 0.0)
         return cache[energy]
+
+
+@njit(cache=True, error_model="numpy")
+def _speed_ratio(w, s, eps, exponent, three_halves):
+    """HertzColumn.sound_speed_ratio: ([s_n + x_n]_+ / s_n)^exponent, x_n = eps (w_n - w_{n+1})
+    (the last grain's w_{n+1} = 0), at exponent 1/4 as sqrt(sqrt(.)) if ``three_halves``
+    (NaN propagates; s = 0 gives inf or NaN, as in numpy)."""
+    n = w.shape[0]
+    out = np.empty(n)
+    for i in range(n):
+        x = eps * (w[i] - w[i + 1]) if i < n - 1 else eps * w[i]
+        r = np.maximum(s[i] + x, 0.0) / s[i]
+        out[i] = np.sqrt(np.sqrt(r)) if three_halves else r**exponent
+    return out
 
 
 def _checked_energy(energy) -> float:

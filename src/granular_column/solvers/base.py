@@ -9,7 +9,7 @@ import numpy as np
 
 from granular_column.errors import ConfigError, UnstableIntegrationError
 from granular_column.models.column import Column
-from granular_column.solvers.kernels import at_rest, moving_extent
+from granular_column.solvers.kernels import at_rest, moving_extent, padded
 from granular_column.solvers.laws import ColumnModel, force_law
 from granular_column.solvers.window import GUARD, window_size
 
@@ -216,6 +216,8 @@ class Solver:
 
 def _pad(x, m):
     """``x`` cut or padded with zeros (grains at rest) along its last axis to length ``m``."""
+    if x.ndim == 1 and x.dtype == np.float64:
+        return padded(x, m)
     if x.shape[-1] >= m:
         return x[..., :m].copy()
     out = np.zeros(x.shape[:-1] + (m,))

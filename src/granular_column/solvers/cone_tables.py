@@ -3,8 +3,9 @@
 A column with ``travel_table(energy)`` (the Hertz column: its ``front_reach`` is that table
 read both ways, :mod:`granular_column.models.travel`) gives the rule the tables of its two
 bounds, the energy bound at the run's energy and the static sound speed (energy 0). The
-functions here are :class:`.step_cone.StepCone`'s ``_edge`` and :class:`.step_cone.ConeCheck`'s
-carry of the fronts with the same arithmetic, query by query: the same results bit for bit
+functions here are :class:`.step_cone.StepCone`'s ``back_edge`` (with its ``protected`` and
+``_edge``) and :class:`.step_cone.ConeCheck`'s carry of the fronts, each in one call, with the
+same arithmetic, query by query: the same results bit for bit
 (tests/test_moving_steppers.py compares them), without numpy's per-call cost on a few values,
 which was most of the rule's. Another column (the linear one: a closed form) takes
 :mod:`.step_cone`'s numpy path.
@@ -17,6 +18,9 @@ from granular_column.measure.peaks import LOBE_JUMP
 from granular_column.models.travel import reach
 from granular_column.solvers.moving import PEAK_SPAN
 
+# The edges StepCone.back_edge tries before it takes the window's largest ratio
+EDGE_TRIES = 3
+
 
 class Tables:
     """The travel tables of the rule's two bounds: at the run's ``energy`` and static."""
@@ -24,22 +28,26 @@ class Tables:
     def __init__(self, column, energy):
         self.tables = (*column.travel_table(energy), *column.travel_table(0.0))
 
-    def edge(self, target, tau, rho, margin):
-        """StepCone._edge (``rho`` None: the energy bound alone)."""
-        return _edge(target, tau, -1.0 if rho is None else rho, margin, self.tables)
-
-    def carry(self, fronts, origins, span, lookback, wake, previous, margin):
-        """ConeCheck.step's fronts after ``span`` and their reaches, each front at the larger
-        ratio of ``wake`` and ``previous`` (step_cone.Wake; None: the energy bound alone, or
-        no previous output) from ``lookback`` behind it on; and the largest ratio used (1.0
-        without a wake)."""
+    def carry(self, fronts, origins, span, lookback, wake, previous, margin, first):
+        """ConeCheck.step's carry: each front after ``span``, at the larger ratio of ``wake``
+        and ``previous`` (step_cone.Wake; None: the energy bound alone, or no previous output)
+        from ``lookback`` behind it on. Returns the fronts and origins of the cuts whose reach
+        is ``first`` or deeper (the live ones), the farthest reach of all (NaN propagates) and
+        the largest ratio used (1.0 without a wake)."""
         now, prev = (_suffix(x) for x in (wake, previous))
-        return _carry(fronts, origins, span, lookback, *now, *prev, margin, self.tables)
+        return _carry(fronts, origins, span, lookback, *now, *prev, margin, first, self.tables)
 
-    def protected(self, idx, z0, length, protect, times, seen, peak, t_peak, stretch, lag_safety, lag_ratio):
-        """StepCone.protected (``seen``: a peak was seen, at depth ``peak`` and time ``t_peak``)."""
-        args = (z0, length, protect, times, seen, peak, t_peak, stretch, lag_safety, lag_ratio)
-        return _protected(idx, *args, self.tables)
+    def back_edge(self, i, t_c, offsets, span_ends, protected, edge):
+        """StepCone.back_edge in one call. ``protected``: (z0, length, protect, times, seen,
+        peak, t_peak, stretch, lag_safety, lag_ratio), StepCone.protected's arguments (``seen``:
+        a peak was seen, at depth ``peak`` and time ``t_peak``); ``edge``: (margin, wake,
+        speed_safety, fastest), the margin, the Wake of now (None: the energy bound alone), and
+        the factors of StepCone.predicted and StepCone.lookback."""
+        margin, wake, speed_safety, fastest = edge
+        suffix, lo = _suffix(wake)
+        return _back_edge(
+            i, t_c, offsets, span_ends, *protected, margin, suffix, lo, speed_safety, fastest, self.tables
+        )
 
 
 def _suffix(wake):
@@ -125,12 +133,34 @@ def _edge(target, tau, rho, margin, tables):
 
 
 @njit(cache=True)
-def _carry(fronts, origins, span, lookback, now, lo, prev, prev_lo, margin, tables):
+def _back_edge(
+    i, t_c, offsets, span_ends, z0, length, protect, times, seen, peak, t_peak, stretch, lag_safety,
+    lag_ratio, margin, suffix, lo, speed_safety, fastest, tables,
+):  # fmt: skip
+    idx = later_outputs(i, times.shape[0], offsets, span_ends)
+    tau = times[idx] - t_c
+    args = (z0, length, protect, times, seen, peak, t_peak, stretch, lag_safety, lag_ratio)
+    target = _protected(idx, *args, tables)
+    if not suffix.shape[0]:
+        return _edge(target, tau, -1.0, margin, tables)
+    back = fastest * (times[i] - t_c)  # StepCone.lookback of the span to output i
+    rho = wake_ratio(suffix, lo, np.inf)
+    for _ in range(EDGE_TRIES):
+        z_b = _edge(target, tau, 1.0 + speed_safety * (rho - 1.0), margin, tables)
+        measured = wake_ratio(suffix, lo, z_b - back)
+        if measured <= rho:
+            return z_b
+        rho = measured
+    return _edge(target, tau, 1.0 + speed_safety * (wake_ratio(suffix, lo, -np.inf) - 1.0), margin, tables)
+
+
+@njit(cache=True)
+def _carry(fronts, origins, span, lookback, now, lo, prev, prev_lo, margin, first, tables):
     travel, grains, travel_0, grains_0 = tables
     new = np.empty_like(fronts)
-    reaches = np.empty_like(fronts)
-    rho_max = 1.0
-    j, j_0 = 0, 0
+    kept = np.empty_like(origins)
+    rho_max, farthest = 1.0, -np.inf
+    j, j_0, live = 0, 0, 0
     for k in range(fronts.shape[0]):
         front, j = reach(fronts[k], span, travel, grains, j)
         if now.shape[0]:
@@ -140,6 +170,9 @@ def _carry(fronts, origins, span, lookback, now, lo, prev, prev_lo, margin, tabl
             rho_max = max(rho_max, rho)
             static, j_0 = reach(fronts[k], rho * span, travel_0, grains_0, j_0)
             front = np.minimum(front, static)
-        new[k] = front
-        reaches[k] = front + margin * np.cbrt(np.maximum(front - origins[k], 0.0)) + 2 * margin
-    return new, reaches, rho_max
+        reached = front + margin * np.cbrt(np.maximum(front - origins[k], 0.0)) + 2 * margin
+        farthest = np.maximum(farthest, reached)
+        if reached >= first:
+            new[live], kept[live] = front, origins[k]
+            live += 1
+    return new[:live], kept[:live], farthest, rho_max

@@ -1,5 +1,5 @@
 """Numba kernels of the exact methods (the Chebyshev series, the Bessel sequence), the flush of
-tiny values that every kernel shares, and the windows' tests of the rest level.
+tiny values that every kernel shares, and the windows' tests of the rest level and copies.
 
 The steppers' kernels are written once over a force law in
 :mod:`granular_column.solvers.laws.stepping`; they use DEPTH, CHUNK and :func:`flush` from
@@ -35,6 +35,16 @@ def moving_extent(w, v, rest):
         if abs(w[i]) > rest or abs(v[i]) > rest:
             return i + 1
     return 1
+
+
+@njit(cache=True)
+def padded(x, m):
+    """A copy of the first ``m`` entries of ``x``, padded with zeros if it has fewer (a
+    window's fields before each interval: numba's one call costs less than numpy's two)."""
+    out = np.zeros(m)
+    k = min(m, x.shape[0])
+    out[:k] = x[:k]
+    return out
 
 
 @njit(cache=True)

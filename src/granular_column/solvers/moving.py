@@ -63,7 +63,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from granular_column.errors import MovingWindowError
-from granular_column.measure.peaks import TRACK_COLUMNS, peak
+from granular_column.measure.peaks import TRACK_COLUMNS, field_peaks
 from granular_column.models import theory
 from granular_column.solvers.base import _pad
 from granular_column.solvers.window import GUARD, window_size
@@ -360,17 +360,18 @@ def record_deviation(report, main, check):
     """Count one output of the self-check in ``report``: the relative deviation of each peak
     column of ``main`` (z_w, w_max, z_v, v_max) from ``check``, and the largest so far."""
     report["check_outputs"] += 1
+    devs = report["check_dev"]
     for name, a, b in zip(TRACK_COLUMNS[1:], main, check, strict=True):
         dev = abs(a - b) / max(abs(b), 1e-300)
-        if dev > report["check_dev"].get(name, 0.0):
-            report["check_dev"][name] = dev
-        report["check_max_dev"] = max(report["check_max_dev"], dev)
+        if dev > devs.get(name, 0.0):  # (check_max_dev is the largest of devs)
+            devs[name] = dev
+            report["check_max_dev"] = max(report["check_max_dev"], dev)
 
 
 def window_peaks(lo, w, v):
     """(z_w, w_max, z_v, v_max) of the grains lo .. lo + len(w) - 1, the depths counted from
     the column's top."""
-    (z_w, w_max), (z_v, v_max) = peak(w), peak(v)
+    z_w, w_max, z_v, v_max = field_peaks(w, v)
     return z_w + lo, w_max, z_v + lo, v_max
 
 

@@ -59,15 +59,16 @@ from granular_column.solvers.window import GUARD, window_size
 # made) and at most doubles the sum of both costs.
 RULE_COST = 1e5
 
-# The window ahead (grains of Airy tail per cube root of the reach; moving.py's AHEAD_AIRY is 8)
-# and the lag ratio assumed before any peak is seen (step_cone.INITIAL_LAG_RATIO). The guard redoes a span
-# over which the window's end did not stay at rest, so a short margin ahead is exact too: at
-# N = 10^5, front to 9e4, rkn4, this margin and the lag ratio cut the grain-steps by 20 % at
-# eps = 100 (1.68e8 against 2.11e8 with AHEAD_AIRY = 8 and 2.0, the shadow included), 23 % at
-# 1e-3, 9 % at 1000 and 4 % at 3000, every peak within 2.2e-16 of the full column at 100 (the
-# largest lag ratio seen is 1.36 at 1e-3 and below 1.0 at eps >= 100, whose pulse outruns the
-# linear front; the cone check tests every cut). Settings of bench_hertz.py --window-speedup.
-AHEAD_AIRY = 2.0
+# The window ahead: grains of Airy tail per cube root of the reach beyond the reach itself
+# (moving.py's AHEAD_AIRY is 8). Here none: the energy bound's reach over one interval outruns
+# the tail (it bounds every contact's speed), and the guard redoes an interval over which the
+# window's end did not stay at the rest level, so the window stays exact to that level. At
+# N = 10^5, front to 9e4 (bench_window_cut.py --tables 7), no interval was redone at
+# eps = 1e-3, 1, 100 or 1e4 without a lead, in 6-8 % fewer grain-steps than with 2 (its
+# previous value); rkn4's tracks came out the same bit for bit, verlet's within 4.2e-12 (at
+# the rest level: window_tol, 1e-13 of the kick's velocity). With window_step the lead also moves the step
+# (the window's deepest contact sets it): the track then changes within the step tolerance.
+AHEAD_AIRY = 0.0
 
 MOVING_DEFAULTS: dict = {
     "back_margin": 8.0,
@@ -90,10 +91,16 @@ class WindowLaw(ForceLaw):
         super().__init__(law.column)
         self.base, self.lo, self.kernels = law, int(lo), law.kernels
         self._series = _series(law.column.alpha) if isinstance(law, hertz.HertzLaw) else None
+        self._last = (None, None)  # (m, arguments): the step and the energy check ask for the same m
 
     def arguments(self, m):
-        lo = self.lo
-        return tuple(a[lo : lo + m] if isinstance(a, np.ndarray) else a for a in self.base.arguments(lo + m))
+        if m != self._last[0]:
+            lo = self.lo
+            window = tuple(
+                a[lo : lo + m] if isinstance(a, np.ndarray) else a for a in self.base.arguments(lo + m)
+            )
+            self._last = (m, window)
+        return self._last[1]
 
     def energy(self, w, v):
         """The window's energy: the law's, with the dropped grains at rest beside grain lo
@@ -163,9 +170,10 @@ class SteppingRun:
 
     def _advance(self, win, span, end=None):
         """Advance over ``span``; ahead, the window ends as moving.py's does: the reach of the
-        last moving grain, AHEAD_AIRY of its Airy tail and the guard (the interval redone with twice the
-        span ahead until the guard stays at rest), or first at ``end`` where given (the
-        shadow takes the main window's: the same front). Returns where it ended."""
+        last moving grain, AHEAD_AIRY of its Airy tail (here none) and the guard (the interval
+        redone with twice the span ahead until the guard stays at rest), or first at ``end``
+        where given (the shadow takes the main window's: the same front). Returns where it
+        ended."""
         solver, n, base = self.solver, self.column.n_grains, self.solver.law
         w, v = solver.fields(win.state)
         solver.law = win.law(base)

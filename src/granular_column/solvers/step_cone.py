@@ -49,16 +49,18 @@ import numpy as np
 
 from granular_column.measure.peaks import LOBE_JUMP
 from granular_column.models import theory
-from granular_column.solvers.cone_tables import Tables, later_outputs, suffix_max, wake_ratio
+from granular_column.models.column import NUMBER
+from granular_column.solvers.cone_tables import EDGE_TRIES, Tables, later_outputs, suffix_max, wake_ratio
 from granular_column.solvers.moving import _OFFSETS, PEAK_SPAN
 
 # The wake's measured excess over the static sound speed, times this, in the rule (the check
-# takes the measured speeds as they come), and the edges the rule tries before it takes the
-# window's largest ratio (StepCone.back_edge)
+# takes the measured speeds as they come)
 SPEED_SAFETY = 2.0
-EDGE_TRIES = 3
-# The lag ratio (z0 - z_peak) / L the rule assumes before any peak is seen (moving_steps.AHEAD_AIRY
-# says what it and the lead ahead saved)
+# The lag ratio (z0 - z_peak) / L the rule assumes before any peak is seen: with 2.0 the
+# windows of bench_hertz.py --window-speedup computed 20 % more grain-steps at eps = 100 (with
+# the lead ahead then 8: 2.11e8 against 1.68e8, the shadow included), 23 % more at 1e-3, 9 %
+# at 1000 and 4 % at 3000; the largest lag ratio seen is 1.36 at 1e-3 and below 1.0 at
+# eps >= 100, whose pulse outruns the linear front (the cone check tests every cut)
 INITIAL_LAG_RATIO = 1.0
 
 
@@ -79,7 +81,7 @@ class Wake:
     def ratio(self, depth):
         """The largest ratio from ``depth`` (1-based, contact n between grains n and n + 1) on;
         behind the window: the window's largest, beyond the span: the ratio just behind it."""
-        if np.ndim(depth) == 0:  # the rule's queries: without numpy's per-call cost
+        if isinstance(depth, NUMBER):  # one query: without numpy's per-call cost
             return float(wake_ratio(self.suffix, self.lo, float(depth)))
         i = np.minimum(np.maximum(np.floor(depth) - 1 - self.lo, 0), len(self.suffix) - 1)  # also +-inf
         return self.suffix[i.astype(int)]
@@ -128,11 +130,8 @@ class StepCone:
         return self.fastest * span
 
     def protected(self, idx):
-        if self.tables is not None:
-            seen = self.peak is not None
-            peak = (float(self.peak), self.t_peak) if seen else (0.0, 0.0)
-            args = (self.z0, self.length, self.protect, self.times, seen, *peak)
-            return self.tables.protected(idx, *args, self.stretch, self.lag_safety, self.lag_ratio)
+        """P_j, where the measured span of each later output ``idx`` is predicted to start
+        (module docstring; cone_tables._protected is the same in numba)."""
         lag = self.stretch * (self.lag_safety * self.lag_ratio * self.length[idx] + PEAK_SPAN)
         ahead = self.z0[idx]
         if self.peak is not None:  # the peak of now may be a lobe that one behind overtakes
@@ -150,6 +149,13 @@ class StepCone:
         (it falls with depth), so z_b is valid if the edge found with that ratio lies no
         shallower. Tried from the ratio just behind the measured span (the deepest edge)
         down; if none of a few is valid, the window's largest ratio, valid everywhere."""
+        if self.tables is not None:  # the same in one numba call
+            seen = self.peak is not None
+            peak = (float(self.peak), self.t_peak) if seen else (0.0, 0.0)
+            args = (self.z0, self.length, self.protect, self.times, seen, *peak)
+            args += (self.stretch, self.lag_safety, self.lag_ratio)
+            edge = (self.margin, self.wake, self.speed_safety, self.fastest)
+            return self.tables.back_edge(i, t_c, _OFFSETS, self.span_ends, args, edge)
         idx = later_outputs(i, len(self.times), _OFFSETS, self.span_ends)
         tau = self.times[idx] - t_c
         target = self.protected(idx)
@@ -173,9 +179,7 @@ class StepCone:
     def _edge(self, target, tau, rho):
         # the flow backwards (zero margin), then the margin taken off at its travel (an upper
         # bound on the travel from the shallower edge where the speed grows with depth; the
-        # cone check tests the result)
-        if self.tables is not None:
-            return self.tables.edge(target, tau, rho, self.margin)
+        # cone check tests the result; cone_tables._edge is the same in numba)
         z_free = self.back(target, tau, rho)
         edge = target - self.margin * np.cbrt(np.maximum(target - z_free, 0.0)) - 2 * self.margin
         z_b = np.where(edge > 1.0, self.back(edge, tau, rho), 0.0)
@@ -216,8 +220,8 @@ class ConeCheck:
         if not fronts.size:
             return None
         if cone.tables is not None:
-            fronts, reach, rho_max = cone.tables.carry(
-                fronts, self.origins, span, cone.lookback(span), wake, previous, cone.margin
+            self.fronts, self.origins, farthest, rho_max = cone.tables.carry(
+                fronts, self.origins, span, cone.lookback(span), wake, previous, cone.margin, first
             )
             self.rho_max = max(self.rho_max, rho_max)
         else:
@@ -230,8 +234,8 @@ class ConeCheck:
                 self.rho_max = max(self.rho_max, float(rho.max()))
             fronts = cone.front(fronts, span, rho)
             reach = cone.reach(self.origins, fronts)
-        gap = float(needed - reach.max())
+            farthest, live = reach.max(), reach >= first
+            self.origins, self.fronts = self.origins[live], fronts[live]
+        gap = float(needed - farthest)
         self.worst_gap = gap if self.worst_gap is None else min(self.worst_gap, gap)
-        live = reach >= first
-        self.origins, self.fronts = self.origins[live], fronts[live]
         return gap

@@ -57,6 +57,7 @@ velocity), rk4 keeps 4, gear5 has 5 with either corrector (3/20 loses its sixth 
 contacts that open and clamp, rk4 2-3.5, gear5 1.5-2.5 (erratic), verlet and rkn4 stay at 1.
 """
 
+import math
 from functools import cache
 from typing import ClassVar
 
@@ -239,7 +240,7 @@ class Stepper(Solver):
             )
 
     def advance(self, state, span):
-        n_steps = int(np.ceil(span / self._dt * (1 - 1e-12)))
+        n_steps = math.ceil(span / self._dt * (1 - 1e-12))
         dt = span / n_steps
         m = self.fields(state)[0].shape[-1]
         state, matvecs = self.step(state, dt, n_steps)

@@ -1,7 +1,11 @@
 """The active window's rule: how many grains an output interval computes (the solvers' and the
 cost models' one copy)."""
 
+import math
+
 import numpy as np
+
+from granular_column.models.column import NUMBER
 
 # Grains at the window's end that must stay at rest over an interval (else it is redone on a
 # larger window), and that a measured run keeps clear of the pulse.
@@ -23,6 +27,12 @@ def window_size(column, edge, span, energy=None, airy=None, widen=1.0):
     arrays (the cost models); the result is a float (array) of whole grains.
     """
     reach = column.front_reach(edge, span) if energy is None else column.front_reach(edge, span, energy)
+    if isinstance(reach, NUMBER) and isinstance(edge, NUMBER) and math.isfinite(reach):  # one query:
+        if airy is None:  # the same arithmetic without numpy's per-call cost
+            size = math.ceil(REACH_MARGIN * reach) + 2 * GUARD
+        else:
+            size = math.ceil(edge + widen * (reach - edge + airy * math.cbrt(reach) + 2 * GUARD))
+        return float(min(column.n_grains, size))
     if airy is None:
         size = np.ceil(REACH_MARGIN * reach) + 2 * GUARD
     else:
