@@ -369,6 +369,32 @@ def test_window_matches_full_column(method, options):
         assert windowed.active[0] < windowed.active[-1]
 
 
+@pytest.mark.parametrize("airy", [None, 0.0, 2.0])
+def test_a_window_of_one_query_is_sized_as_many_are(airy):
+    # the run loop's path (plain numbers, math) against the cost models' (arrays, numpy)
+    from granular_column import HertzColumn
+    from granular_column.solvers.window import window_size
+
+    rng = np.random.default_rng(3)
+    edges, spans = rng.uniform(1.0, 2500.0, 300), rng.uniform(0.0, 40.0, 300)
+    for column, energy in ((Column(1.5, 2000), None), (HertzColumn(1.5, 2000, 100.0), 0.5)):
+        many = window_size(column, edges, spans, energy, airy=airy, widen=2.0)
+        pairs = zip(edges, spans, strict=True)
+        one = [window_size(column, e, s, energy, airy=airy, widen=2.0) for e, s in pairs]
+        assert isinstance(one[0], float) and one == list(many) and many.max() == 2000
+
+
+def test_a_padded_copy_is_numpys():
+    from granular_column.solvers.base import _pad
+
+    x = np.random.default_rng(2).normal(size=7)
+    for m in (3, 7, 10):
+        copy = _pad(x, m)
+        assert np.array_equal(copy, np.concatenate([x, np.zeros(3)])[:m]) and copy.base is not x
+    stacked = np.arange(12.0).reshape(2, 6)
+    assert np.array_equal(_pad(stacked, 8), np.pad(stacked, ((0, 0), (0, 2))))
+
+
 # --- results, determinism, work -------------------------------------------------------------
 def test_result_and_determinism():
     column = Column(2.0, 300)
