@@ -437,3 +437,5 @@ def test_sound_speed_ratio_is_the_stiffness_ratio_to_rounding(alpha):
     assert ratio[299] == 0.0 and ratio[300] > 1.5 and np.all(ratio[:299] > 0.9)
     w[10] = np.nan
     assert np.isnan(column.sound_speed_ratio(w, first)[9:11]).all()
+    with pytest.raises(ValueError, match="first=1500"):  # contacts beyond the last
+        column.sound_speed_ratio(w, 1500)

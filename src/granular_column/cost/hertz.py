@@ -153,9 +153,10 @@ def damped_job(scene, epsilon, dt) -> dict:
 # N = 20 000, front to 18 000, rkn4 at 0.9 stable_dt (tests/test_nonlinear_deep.py): the
 # replay counts 1.16, 1.10 and 1.21 times the run's grain-steps at eps = 1, 100 and 1e3 (and
 # 1.42 at 1e4 in an earlier measurement, the run then with a lead ahead: the solitary wave
-# reaches 18 000 before the linear front). At 10^6 grains, eps = 100,
-# the run computes 2.47e9 grain-steps with its shadow (bench_hertz.py --deep-run) and the
-# replay 5.32e9: the deep scene's requests are 11-13 min per run against 0.6-2 min measured.
+# reaches 18 000 before the linear front). At 10^6 grains, eps = 100, the run computes
+# 2.29e9 grain-steps with its shadow (bench_hertz.py --deep-run; 2.47e9 with a lead ahead) and
+# the replay 5.32e9: the deep scene's requests are 11-13 min per run (22 at eps = 1e5)
+# against 0.6-1.9 min measured (4.9 at 1e5; snakemake all in this change's session).
 REPLAY_POINTS = 200
 MOVING_LEAD = 1.75
 # The replay's window ahead starts from the linear front z0, behind the run's (the last grain

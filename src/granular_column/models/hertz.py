@@ -207,6 +207,11 @@ class HertzColumn:
         is two square roots (IEEE: the same bits on every CPU), else libm's pow."""
         w = np.asarray(w, dtype=float)
         s = self.static_overlap[first : first + w.shape[-1]]
+        if w.ndim != 1 or first < 0 or len(s) != len(w):
+            raise ValueError(
+                f"sound_speed_ratio needs the displacements of contacts first .. first + len(w) - 1 "
+                f"of the {self.n_grains} (1-D), got shape {w.shape} from first={first}"
+            )
         return _speed_ratio(w, s, self.epsilon, (self.alpha - 1) / 2, self.three_halves)
 
     def max_overlap(self, energy: float) -> np.ndarray:

@@ -66,8 +66,9 @@ RULE_COST = 1e5
 # N = 10^5, front to 9e4 (bench_window_cut.py --tables 7), no interval was redone at
 # eps = 1e-3, 1, 100 or 1e4 without a lead, in 6-8 % fewer grain-steps than with 2 (its
 # previous value); rkn4's tracks came out the same bit for bit, verlet's within 4.2e-12 (at
-# the rest level: window_tol, 1e-13 of the kick's velocity). With window_step the lead also moves the step
-# (the window's deepest contact sets it): the track then changes within the step tolerance.
+# the rest level: window_tol, 1e-13 of the kick's velocity). With window_step the lead also
+# moves the step (the window's deepest contact sets it): the track then changes within the
+# step tolerance.
 AHEAD_AIRY = 0.0
 
 MOVING_DEFAULTS: dict = {
