@@ -56,11 +56,12 @@ from granular_column.solvers.moving import _OFFSETS, PEAK_SPAN
 # The wake's measured excess over the static sound speed, times this, in the rule (the check
 # takes the measured speeds as they come)
 SPEED_SAFETY = 2.0
-# The lag ratio (z0 - z_peak) / L the rule assumes before any peak is seen: with 2.0 the
-# windows of bench_hertz.py --window-speedup computed 20 % more grain-steps at eps = 100 (with
-# the lead ahead then 8: 2.11e8 against 1.68e8, the shadow included), 23 % more at 1e-3, 9 %
-# at 1000 and 4 % at 3000; the largest lag ratio seen is 1.36 at 1e-3 and below 1.0 at
-# eps >= 100, whose pulse outruns the linear front (the cone check tests every cut)
+# The lag ratio (z0 - z_peak) / L the rule assumes before any peak is seen. Taken together
+# with a lead ahead of 2 in place of 8 (moving_steps.AHEAD_AIRY, since lowered to 0), 1.0 in
+# place of 2.0 cut the grain-steps of bench_hertz.py --window-speedup by 20 % at eps = 100
+# (1.68e8 against 2.11e8, the shadow included), 23 % at 1e-3, 9 % at 1000 and 4 % at 3000;
+# the largest lag ratio seen is 1.36 at 1e-3 and below 1.0 at eps >= 100, whose pulse outruns
+# the linear front (the cone check tests every cut)
 INITIAL_LAG_RATIO = 1.0
 
 
