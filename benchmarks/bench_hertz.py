@@ -30,7 +30,7 @@ moving window with window_step), N = 10^6, epsilon = 100, front to 0.9 N, then i
 ``--window-speedup``: the moving window (window="moving", its self-check included) against
 the growing window (which keeps every grain behind the pulse: the scene's run), N = 10^5,
 alpha = 3/2, epsilon = 100, rkn4 at the scene's step (0.9 stable_dt), the peaks every 10 time
-units until the linear front reaches 0.9 N; the moving window's median of 3 (and its ns per
+units until the linear front reaches 0.9 N; the moving window's median of 5 (and its ns per
 computed grain-step) for rkn4 and verlet, the growing window once (rkn4), after a warm-up.
 """
 
@@ -214,9 +214,10 @@ def window_speedup(n, epsilon):
         dt = 0.9 * stable_dt(column, method)
         observe(column, times[:2], [PeakTrack(times[:2])], method, dt=dt)  # warm-up: load the kernels
         observe(column, times[:2], [PeakTrack(times[:2])], method, dt=dt, window="moving")
-        # the moving window: median of 3; the growing window (~30 s for rkn4): once, rkn4 only
+        # the moving window (about a second a run): the median of 5, which a burst of the shared
+        # machine's load moves less than one of 3; the growing window (~25 s for rkn4): once, rkn4 only
         movings = [
-            observe(column, times, [PeakTrack(times)], method, dt=dt, window="moving") for _ in range(3)
+            observe(column, times, [PeakTrack(times)], method, dt=dt, window="moving") for _ in range(5)
         ]
         moving = movings[0]
         wall = statistics.median(r.wall_time for r in movings)
@@ -224,7 +225,7 @@ def window_speedup(n, epsilon):
         check = moving.self_check
         print(
             f"{method}: N={n}, epsilon={epsilon:g}, {len(times)} outputs to t={times[-1]:g}, dt={dt:.4g}: "
-            f"moving {wall:.2f} s (median of 3), {steps:.3e} grain-steps (self-check and its shadow "
+            f"moving {wall:.2f} s (median of 5), {steps:.3e} grain-steps (self-check and its shadow "
             f"included), {wall / steps * 1e9:.2f} ns per computed grain-step; window at the end "
             f"{check['window_at_end']} grains from grain {check['first_grain_at_end'] + 1}, self-check "
             f"{check['check_max_dev']:.2g}",

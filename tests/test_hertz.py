@@ -439,3 +439,27 @@ def test_sound_speed_ratio_is_the_stiffness_ratio_to_rounding(alpha):
     assert np.isnan(column.sound_speed_ratio(w, first)[9:11]).all()
     with pytest.raises(ValueError, match="first=1500"):  # contacts beyond the last
         column.sound_speed_ratio(w, 1500)
+
+
+@pytest.mark.parametrize("alpha", [1.5, 2.0])
+def test_sound_speed_suffix_is_the_suffix_maximum_of_the_ratios_bit_for_bit(alpha):
+    # the moving window's one pass against the ratios and step_cone's suffix_max, for a count
+    # short of the window, the whole window (the last contact rests on the grain below), and
+    # none; with an open contact and a NaN, which propagates to every contact above it
+    from granular_column.solvers.cone_tables import suffix_max
+
+    column = HertzColumn(alpha, 2000, 100.0)
+    w = np.random.default_rng(6).normal(0.0, 0.05, 700) * np.linspace(1.0, 0.0, 700)
+    w[300] = 40.0
+    first = 900
+    for count in (0, 1, 450, 699, 700):
+        expected = suffix_max(column.sound_speed_ratio(w[: count + 1], first)[:count], count)
+        assert np.array_equal(column.sound_speed_suffix(w, first, count), expected)
+    assert column.sound_speed_suffix(w, first, 700)[0] > 1.5  # contact 300's speed, from above it
+    w[10] = np.nan
+    suffix = column.sound_speed_suffix(w, first, 450)
+    assert np.isnan(suffix[:11]).all() and not np.isnan(suffix[11:]).any()
+    with pytest.raises(ValueError, match="count=701"):
+        column.sound_speed_suffix(w, first, 701)
+    with pytest.raises(ValueError, match="first=1500"):  # contacts beyond the last
+        column.sound_speed_suffix(w, 1500, 600)

@@ -136,6 +136,18 @@ def test_a_wake_is_the_suffix_maximum_of_its_ratios():
         assert np.array_equal(Wake(40, ratio, end).suffix, expected, equal_nan=True)
 
 
+def test_a_measured_wake_is_the_wake_of_the_columns_ratios():
+    from granular_column.solvers.step_cone import Wake
+
+    column = HertzColumn(1.5, 2000, 100.0)
+    w = np.random.default_rng(7).normal(0.0, 0.05, 600)
+    for end in (1300.0, 1001.5, 900.0, np.inf):
+        count = Wake.behind(1000, w.size, end)
+        ratio = column.sound_speed_ratio(w[: count + 1], 1000)[:count]
+        measured = Wake.measured(column, 1000, w, end)
+        assert measured.lo == 1000 and np.array_equal(measured.suffix, Wake(1000, ratio, end).suffix)
+
+
 def test_the_outputs_the_rule_protects():
     from granular_column.solvers.cone_tables import later_outputs
     from granular_column.solvers.moving import _OFFSETS

@@ -7,6 +7,7 @@ analytic step matrices that the stability bounds come from.
 """
 
 import re
+import warnings
 
 import numpy as np
 import pytest
@@ -245,6 +246,17 @@ def test_gear_top_mode_growth_matches_the_bound(corrector):
         predicted = steppers.Gear5.spectral_radius(column.omega_max * dt, corrector=corrector) - 1
         assert growth[factor] == pytest.approx(predicted, rel=1e-2)
     assert 0 < growth[0.98] <= steppers.STEP_GROWTH < growth[1.05]
+
+
+def test_an_overflow_is_reported_as_the_instability_without_a_warning():
+    # one output after 500 steps at 1.5 times the bound: the fields reach ~1e200, and the
+    # overflow of numpy's energy (a linear law's) is the check's failure, not a RuntimeWarning
+    column = Column(2.0, 200)
+    dt = 1.5 * stable_dt(column, "verlet")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(UnstableIntegrationError, match="energy inf"):
+            simulate(column, [500 * dt], "verlet", dt=dt, window=False)
 
 
 def test_unstable_error_message():

@@ -77,6 +77,7 @@ from typing import ClassVar
 
 import numpy as np
 from numba import njit
+from numba.extending import register_jitable
 from scipy.special import binom
 
 from granular_column.errors import ConfigError
@@ -214,6 +215,21 @@ class HertzColumn:
             )
         return _speed_ratio(w, s, self.epsilon, (self.alpha - 1) / 2, self.three_halves)
 
+    def sound_speed_suffix(self, w: np.ndarray, first: int, count: int) -> np.ndarray:
+        """For each of the contacts first .. first + count - 1, the largest of 1 and the
+        :meth:`sound_speed_ratio` of every contact from it to the last of them (a suffix
+        maximum; [1.0] for count 0), ``w`` (1-D, at least ``count`` grains) the displacements
+        of grains first, first + 1, ... (the grain below at rest): the bound a moving window
+        puts on a front's speed through the wake (``solvers.step_cone.Wake``). One numba pass:
+        bit for bit the suffix maximum of :meth:`sound_speed_ratio`."""
+        s = self.static_overlap[first : first + count]
+        if w.ndim != 1 or first < 0 or not 0 <= count <= len(w) or len(s) != count:
+            raise ValueError(
+                f"sound_speed_suffix needs count <= len(w) contacts from first on, within the "
+                f"{self.n_grains}, got shape {w.shape}, first={first}, count={count}"
+            )
+        return _speed_suffix(w, s, self.epsilon, (self.alpha - 1) / 2, self.three_halves, count)
+
     def max_overlap(self, energy: float) -> np.ndarray:
         """d_max(n): the largest overlap contact n can reach with this energy, the root
         d > s_n of B(d, s_n) = alpha epsilon^2 energy (:func:`excursion_bound`)."""
@@ -278,17 +294,35 @@ class HertzColumn:
         return cache[energy]
 
 
+@register_jitable
+def _contact_speed_ratio(w, s, eps, exponent, three_halves, i):
+    """([s_i + x_i]_+ / s_i)^exponent, x_i = eps (w_i - w_{i+1}) (w of the grain below the last
+    is 0), at exponent 1/4 as sqrt(sqrt(.)) if ``three_halves`` (NaN propagates; s = 0 gives
+    inf or NaN, as in numpy, under the callers' error_model)."""
+    x = eps * (w[i] - w[i + 1]) if i < w.shape[0] - 1 else eps * w[i]
+    r = np.maximum(s[i] + x, 0.0) / s[i]
+    return np.sqrt(np.sqrt(r)) if three_halves else r**exponent
+
+
 @njit(cache=True, error_model="numpy")
 def _speed_ratio(w, s, eps, exponent, three_halves):
-    """HertzColumn.sound_speed_ratio: ([s_n + x_n]_+ / s_n)^exponent, x_n = eps (w_n - w_{n+1})
-    (the last grain's w_{n+1} = 0), at exponent 1/4 as sqrt(sqrt(.)) if ``three_halves``
-    (NaN propagates; s = 0 gives inf or NaN, as in numpy)."""
-    n = w.shape[0]
-    out = np.empty(n)
-    for i in range(n):
-        x = eps * (w[i] - w[i + 1]) if i < n - 1 else eps * w[i]
-        r = np.maximum(s[i] + x, 0.0) / s[i]
-        out[i] = np.sqrt(np.sqrt(r)) if three_halves else r**exponent
+    """HertzColumn.sound_speed_ratio of every contact of ``w``."""
+    out = np.empty(w.shape[0])
+    for i in range(w.shape[0]):
+        out[i] = _contact_speed_ratio(w, s, eps, exponent, three_halves, i)
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def _speed_suffix(w, s, eps, exponent, three_halves, count):
+    """HertzColumn.sound_speed_suffix: step_cone's suffix_max of the ratios, in the same pass."""
+    if count == 0:
+        return np.ones(1)
+    out = np.empty(count)
+    for i in range(count):  # the ratios first: this loop vectorises, the suffix's cannot
+        out[i] = np.maximum(_contact_speed_ratio(w, s, eps, exponent, three_halves, i), 1.0)
+    for k in range(count - 2, -1, -1):
+        out[k] = np.maximum(out[k + 1], out[k])
     return out
 
 

@@ -1,6 +1,7 @@
 """The shared machinery of every method: options, the active window, checks, the run loop
 (:func:`observe`: one run, measured by observers while it goes) and results."""
 
+import math
 import time
 from dataclasses import dataclass, field
 from typing import ClassVar
@@ -9,7 +10,7 @@ import numpy as np
 
 from granular_column.errors import ConfigError, UnstableIntegrationError
 from granular_column.models.column import Column
-from granular_column.solvers.kernels import at_rest, moving_extent, padded
+from granular_column.solvers.kernels import at_rest, moving_extent, padded, padded_pair
 from granular_column.solvers.laws import ColumnModel, force_law
 from granular_column.solvers.window import GUARD, window_size
 
@@ -106,7 +107,8 @@ class Solver:
         return state
 
     def resize(self, state, m):
-        return tuple(_pad(x, m) for x in state)
+        """A copy of ``state`` on ``m`` grains (cut, or padded with grains at rest)."""
+        return padded_pair(*state, m)  # the plain state: (w, v), 1-D float arrays
 
     def copy(self, state):
         return tuple(x.copy() for x in state)
@@ -189,7 +191,7 @@ class Solver:
         edge = self._edge(*self.fields(state))
         m = max(int(window_size(self.column, edge, span, self._energy0)), len(self.fields(state)[0]))
         while True:
-            new = self.advance(self.resize(self.copy(state), m), span)
+            new = self.advance(self.resize(state, m), span)
             if m == n or self._quiet(*self.fields(new)):
                 return new
             m = min(n, 2 * m)
@@ -198,10 +200,13 @@ class Solver:
         """Explicit methods: fail loudly on non-finite fields or energy growth."""
         if not self.explicit:
             return
-        with np.errstate(over="ignore", invalid="ignore"):
+        if self.law.energy_warns:  # numpy arithmetic: its overflow is the failure reported below
+            with np.errstate(over="ignore", invalid="ignore"):
+                energy = self.law.energy(w, v)
+        else:
             energy = self.law.energy(w, v)
         bound = (1 + self.options["max_energy_growth"]) * self._energy0
-        if not np.isfinite(energy) or energy > bound:
+        if not (math.isfinite(energy) and energy <= bound):
             dt = self.options["dt"]
             omega = self.column.omega_bound(bound)
             interval = self.step_interval(omega)

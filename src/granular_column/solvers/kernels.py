@@ -48,6 +48,12 @@ def padded(x, m):
 
 
 @njit(cache=True)
+def padded_pair(w, v, m):
+    """(padded(w, m), padded(v, m)): a plain state's resize in one call."""
+    return padded(w, m), padded(v, m)
+
+
+@njit(cache=True)
 def at_rest(w, v, start, rest):
     """Whether every |w| and |v| from grain ``start`` on is at most ``rest`` (not for nan)."""
     for i in range(start, w.shape[0]):

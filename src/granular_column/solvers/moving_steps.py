@@ -91,6 +91,7 @@ class WindowLaw(ForceLaw):
     def __init__(self, law, lo):
         super().__init__(law.column)
         self.base, self.lo, self.kernels = law, int(lo), law.kernels
+        self.energy_warns = law.energy_warns  # the window's energy is its law's arithmetic
         self._series = _series(law.column.alpha) if isinstance(law, hertz.HertzLaw) else None
         self._last = (None, None)  # (m, arguments): the step and the energy check ask for the same m
 
@@ -163,7 +164,7 @@ class SteppingRun:
         self.cone = StepCone(*args, speed_safety=safety)
         self.shadow_cone = StepCone(*args, stretch=2.0, speed_safety=safety)
         self.cone_check = ConeCheck(self.cone)
-        self.measures_wake = hasattr(self.column, "sound_speed_ratio")
+        self.measures_wake = hasattr(self.column, "sound_speed_suffix")
         n_check = int(np.ceil(opts["check_fraction"] * len(self.times)))
         enough = n_check and len(self.times) >= 3
         self.fork = len(self.times) - max(n_check, 2) if enough else len(self.times)
@@ -269,8 +270,7 @@ class SteppingRun:
         needed = min(z_peak - PEAK_SPAN, self.protect[j])
         wake = None
         if self.measures_wake:  # the ratios of the contacts behind the span alone
-            count = Wake.behind(lo, len(w), needed)
-            wake = Wake(lo, self.column.sound_speed_ratio(w[: count + 1], lo)[:count], needed)
+            wake = Wake.measured(self.column, lo, w, needed)
         gap = self.cone_check.step(max(span, 0.0), lo + 1, needed, wake)
         self.cone.observe(j, z_peak, wake)
         self.shadow_cone.observe(j, z_peak, wake)

@@ -15,7 +15,7 @@ wherever both hold:
   linear column, which has only this one, z^(gamma/2)). Rigorous, but deep down it lets the
   whole energy sit in one contact: at eps = 1e4 it outruns the solitary wave by 3-50 %,
   so its cone catches the pulse from 5e4 grains behind over a run of 1e5 time units;
-* the wake bound (a column with ``sound_speed_ratio``: the Hertz column): the contacts a
+* the wake bound (a column with ``sound_speed_suffix``: the Hertz column): the contacts a
   cut's front crosses lie behind the pulse, in its wake, where the column is near its static
   state. Each output measures the ratio rho of each such contact's sound speed to its static
   one (1.0003 from 10 grains behind a solitary wave at eps = 1e4, N = 2e4; up to 1.07 in a
@@ -73,6 +73,16 @@ class Wake:
     def __init__(self, lo, ratio, end):
         self.lo = lo
         self.suffix = suffix_max(np.asarray(ratio, dtype=float), self.behind(lo, len(ratio), end))
+
+    @classmethod
+    def measured(cls, column, lo, w, end):
+        """The wake of a window on ``column`` whose grains lo, lo + 1, ... are displaced by
+        ``w``, behind the span that starts at depth ``end``: the column's
+        ``sound_speed_suffix``, the ratios and their suffix maximum in one pass."""
+        wake = cls.__new__(cls)
+        wake.lo = lo
+        wake.suffix = column.sound_speed_suffix(w, lo, cls.behind(lo, len(w), end))
+        return wake
 
     @staticmethod
     def behind(lo, size, end):

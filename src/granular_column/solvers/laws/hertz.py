@@ -109,6 +109,7 @@ class HertzLaw(ForceLaw):
 
     name = "hertz"
     linear = False
+    energy_warns = False  # a numba pass
 
     def __init__(self, column):
         super().__init__(column)

@@ -320,6 +320,9 @@ class ForceLaw:
     linear: ClassVar[bool]
     kernels: Kernels
     damping: float = 0.0
+    # energy() does numpy arithmetic, which warns on overflow (the driver's check quiets it);
+    # False for a numba pass, which does not
+    energy_warns: ClassVar[bool] = True
 
     def __init__(self, column):
         self.column = column
