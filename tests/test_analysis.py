@@ -41,7 +41,7 @@ def test_peak_interpolation_is_exact_on_a_parabola():
 def test_the_one_row_peak_is_bitwise_the_rows_peaks():
     rng = np.random.default_rng(7)
     for k in range(3000):
-        n = int(rng.integers(3, 60))
+        n = int(rng.integers(1, 60))  # 1 and 2 grains: no neighbours to interpolate with
         x = rng.normal(size=n) if k % 2 else np.exp(-0.5 * ((np.arange(n) - rng.uniform(0, n)) / 2.0) ** 2)
         (z,), (value,) = peaks(x)
         assert peak(x) == (z, value)
@@ -50,6 +50,10 @@ def test_the_one_row_peak_is_bitwise_the_rows_peaks():
 def test_peak_on_the_boundary_is_taken_as_it_is():
     depth, value = peaks(np.array([[5.0, 4.0, 1.0, 0.0]]))
     assert depth[0] == 1 and value[0] == 5.0
+    depth, value = peaks(np.array([[1.0], [3.0]]))  # one grain per row
+    assert list(depth) == [1.0, 1.0] and list(value) == [1.0, 3.0]
+    depth, value = peaks(np.array([[1.0, 0.5], [0.5, 2.0]]))
+    assert list(depth) == [1.0, 2.0] and list(value) == [1.0, 2.0]
 
 
 def test_the_peak_observer_sees_windows_as_peak_track_sees_the_column():

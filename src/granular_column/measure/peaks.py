@@ -20,6 +20,8 @@ def peaks(fields):
     fields = np.atleast_2d(fields)
     rows = np.arange(fields.shape[0])
     i = np.argmax(fields, axis=1)
+    if fields.shape[1] < 3:  # no grain has two neighbours
+        return i + 1.0, fields[rows, i]
     inner = np.clip(i, 1, fields.shape[1] - 2)
     left, mid, right = (fields[rows, inner + s] for s in (-1, 0, 1))
     curvature = left - 2 * mid + right
