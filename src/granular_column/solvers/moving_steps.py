@@ -231,15 +231,15 @@ class SteppingRun:
                 forces = span / solver.options["dt"] * solver.matvecs_per_step
                 waste += (self.cone.z0[i] - self.cone.z0[last_cut]) * forces
                 cut = waste >= RULE_COST
-                if cut:
+                if cut:  # both windows' rules one after the other, while the tables are in cache
                     last_cut, waste = i, 0.0
                     z_b = self._cut(win, self.cone, i, t_now)
                     if z_b is not None:
                         self.cone_check.cut(z_b)
+                    if shadow is not None:
+                        self._cut(shadow, self.shadow_cone, i, t_now)
                 end = self._advance(win, span)
                 if shadow is not None:
-                    if cut:
-                        self._cut(shadow, self.shadow_cone, i, t_now)
                     self._advance(shadow, span, end)
                 t_now = t
             w, v = solver.fields(win.state)
