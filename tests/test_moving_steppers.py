@@ -100,6 +100,45 @@ def test_the_cone_check_carries_a_front_through_the_measured_wake():
     assert gap > 0 and check.fronts.size == 0  # its reach lies behind grain 5000: retired
 
 
+@pytest.mark.parametrize("epsilon", [1e-3, 100.0, 1e4])
+def test_below_the_speed_floor_the_wakes_flow_alone_gives_the_same_fronts_and_edges(epsilon):
+    """cone_tables skips the energy bound's lookup where the wake's ratio lies below the least
+    ratio of the two bounds' speeds (Tables.speed_floor): the carry, the flow back and the edge
+    come out as when both flows are taken, below the floor and above it."""
+    from granular_column.solvers.cone_tables import Tables, _back, _edge
+    from granular_column.solvers.step_cone import Wake
+
+    column = HertzColumn(1.5, 20_000, epsilon)
+    tables = Tables(column, 0.525)
+    travel, _, travel_0, _ = tables.tables
+    least = np.min(np.diff(travel_0) / np.diff(travel))
+    assert tables.speed_floor == pytest.approx(least, rel=2e-6) and tables.speed_floor < least
+    rng = np.random.default_rng(8)
+    fronts = rng.uniform(100.0, 15_000.0, 300)
+    origins = fronts - rng.uniform(0.0, 5000.0, 300)
+    target, tau = np.sort(rng.uniform(2000.0, 19_000.0, 40)), rng.uniform(10.0, 3000.0, 40)
+    floor = tables.speed_floor
+    below = [rho for rho in (1.0, (1.0 + floor) / 2) if rho < floor]
+    assert len(below) == (2 if epsilon > 1e-3 else 0)  # at 1e-3 the bounds differ by 2.5e-9
+    for rho in (*below, max(floor, 1.0) * 1.001, 1.2):
+        wake = Wake(0, np.full(19_000, rho), 19_500.0)
+        carried, edges = [], []
+        for speed_floor in (floor, 0.0):  # 0: both flows everywhere
+            tables.speed_floor = speed_floor
+            carried.append(tables.carry(fronts, origins, 10.0, 50.0, wake, wake, 8.0, 0.0))  # all live
+            starts = [
+                _back(z, t, rho, tables.tables, np.zeros(2, np.int64), speed_floor)
+                for z, t in zip(target, tau, strict=True)
+            ]
+            edges.append(
+                [*starts, *(_edge(target, tau, r, 8.0, tables.tables, speed_floor) for r in (rho, -1.0))]
+            )
+        tables.speed_floor = floor
+        assert all(np.array_equal(a, b) for a, b in zip(*carried, strict=True)) and edges[0] == edges[1]
+        if rho < floor:  # the energy bound alone would have reached farther
+            assert np.all(carried[0][0] < column.front_reach(fronts, 10.0, 0.525))
+
+
 @pytest.mark.parametrize("epsilon", [1.0, 1e4])
 def test_the_rule_on_travel_tables_cuts_as_its_numpy_form(epsilon, monkeypatch):
     """cone_tables (numba, query by query) against step_cone's numpy path on the same run: the

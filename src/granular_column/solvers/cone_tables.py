@@ -20,6 +20,9 @@ from granular_column.solvers.moving import PEAK_SPAN
 
 # The edges StepCone.back_edge tries before it takes the window's largest ratio
 EDGE_TRIES = 3
+# Relative margin below the least ratio of the two bounds' speeds under which the wake's flow
+# alone is taken (Tables.speed_floor): far above the tables' rounding (~1e-16 relative)
+FLOOR_MARGIN = 1e-6
 
 
 class Tables:
@@ -27,6 +30,15 @@ class Tables:
 
     def __init__(self, column, energy):
         self.tables = (*column.travel_table(energy), *column.travel_table(0.0))
+        # The least ratio, over the tables' segments (every contact, and beyond the last), of
+        # the energy bound's speed to the static one, less FLOOR_MARGIN. A wake ratio rho below
+        # it moves a front slower than the energy bound on every contact, so the wake's flow is
+        # the nearer of the two (the farther back, backwards), and the energy bound's lookup
+        # can be skipped: the same result. (1.00026 at eps = 100, N = 1e6, where rho is
+        # 1.00001-1.00002 behind the pulse; 1 + 2.6e-9 at eps = 1e-3.)
+        travel, _, travel_0, _ = self.tables
+        ratio = np.diff(travel_0) / np.diff(travel)
+        self.speed_floor = float(ratio.min()) / (1 + FLOOR_MARGIN)
 
     def carry(self, fronts, origins, span, lookback, wake, previous, margin, first):
         """ConeCheck.step's carry: each front after ``span``, at the larger ratio of ``wake``
@@ -35,7 +47,9 @@ class Tables:
         is ``first`` or deeper (the live ones), the farthest reach of all (NaN propagates) and
         the largest ratio used (1.0 without a wake)."""
         now, prev = (_suffix(x) for x in (wake, previous))
-        return _carry(fronts, origins, span, lookback, *now, *prev, margin, first, self.tables)
+        return _carry(
+            fronts, origins, span, lookback, *now, *prev, margin, first, self.tables, self.speed_floor
+        )
 
     def back_edge(self, i, t_c, offsets, span_ends, protected, edge):
         """StepCone.back_edge in one call. ``protected``: (z0, length, protect, times, seen,
@@ -46,8 +60,9 @@ class Tables:
         margin, wake, speed_safety, fastest = edge
         suffix, lo = _suffix(wake)
         return _back_edge(
-            i, t_c, offsets, span_ends, *protected, margin, suffix, lo, speed_safety, fastest, self.tables
-        )
+            i, t_c, offsets, span_ends, *protected, margin, suffix, lo, speed_safety, fastest, self.tables,
+            self.speed_floor,
+        )  # fmt: skip
 
 
 def _suffix(wake):
@@ -108,26 +123,30 @@ def _protected(idx, z0, length, protect, times, seen, peak, t_peak, stretch, lag
 
 
 @njit(cache=True)
-def _back(z, tau, rho, tables, guess):
+def _back(z, tau, rho, tables, guess, floor):
     """StepCone.back of one depth (rho < 0: the energy bound alone); ``guess`` holds the
-    brackets of the last query in each table (see travel.reach), updated."""
+    brackets of the last query in each table (see travel.reach), updated. Below ``floor``
+    (Tables.speed_floor) the wake's flow is the deeper start: the energy bound's is skipped."""
     travel, grains, travel_0, grains_0 = tables
     z = np.maximum(z, 1.0)
-    start, guess[0] = reach(z, -tau, travel, grains, guess[0])
     if rho >= 0.0:
-        static, guess[1] = reach(z, -rho * tau, travel_0, grains_0, guess[1])
-        start = np.maximum(start, static)
+        start, guess[1] = reach(z, -rho * tau, travel_0, grains_0, guess[1])
+        if not rho < floor:
+            energy, guess[0] = reach(z, -tau, travel, grains, guess[0])
+            start = np.maximum(energy, start)
+    else:
+        start, guess[0] = reach(z, -tau, travel, grains, guess[0])
     return start if start > 1.0 else 0.0
 
 
 @njit(cache=True)
-def _edge(target, tau, rho, margin, tables):
+def _edge(target, tau, rho, margin, tables, floor):
     free, cut = np.zeros(2, np.int64), np.zeros(2, np.int64)  # the brackets of the two flows
     z_b = np.inf
     for k in range(target.shape[0]):
-        z_free = _back(target[k], tau[k], rho, tables, free)
+        z_free = _back(target[k], tau[k], rho, tables, free, floor)
         edge = target[k] - margin * np.cbrt(np.maximum(target[k] - z_free, 0.0)) - 2 * margin
-        z = _back(edge, tau[k], rho, tables, cut) if edge > 1.0 else 0.0
+        z = _back(edge, tau[k], rho, tables, cut, floor) if edge > 1.0 else 0.0
         z_b = min(z_b, z)
     return z_b
 
@@ -135,41 +154,45 @@ def _edge(target, tau, rho, margin, tables):
 @njit(cache=True)
 def _back_edge(
     i, t_c, offsets, span_ends, z0, length, protect, times, seen, peak, t_peak, stretch, lag_safety,
-    lag_ratio, margin, suffix, lo, speed_safety, fastest, tables,
+    lag_ratio, margin, suffix, lo, speed_safety, fastest, tables, floor,
 ):  # fmt: skip
     idx = later_outputs(i, times.shape[0], offsets, span_ends)
     tau = times[idx] - t_c
     args = (z0, length, protect, times, seen, peak, t_peak, stretch, lag_safety, lag_ratio)
     target = _protected(idx, *args, tables)
     if not suffix.shape[0]:
-        return _edge(target, tau, -1.0, margin, tables)
+        return _edge(target, tau, -1.0, margin, tables, floor)
     back = fastest * (times[i] - t_c)  # StepCone.lookback of the span to output i
     rho = wake_ratio(suffix, lo, np.inf)
     for _ in range(EDGE_TRIES):
-        z_b = _edge(target, tau, 1.0 + speed_safety * (rho - 1.0), margin, tables)
+        z_b = _edge(target, tau, 1.0 + speed_safety * (rho - 1.0), margin, tables, floor)
         measured = wake_ratio(suffix, lo, z_b - back)
         if measured <= rho:
             return z_b
         rho = measured
-    return _edge(target, tau, 1.0 + speed_safety * (wake_ratio(suffix, lo, -np.inf) - 1.0), margin, tables)
+    largest = 1.0 + speed_safety * (wake_ratio(suffix, lo, -np.inf) - 1.0)
+    return _edge(target, tau, largest, margin, tables, floor)
 
 
 @njit(cache=True)
-def _carry(fronts, origins, span, lookback, now, lo, prev, prev_lo, margin, first, tables):
+def _carry(fronts, origins, span, lookback, now, lo, prev, prev_lo, margin, first, tables, floor):
     travel, grains, travel_0, grains_0 = tables
     new = np.empty_like(fronts)
     kept = np.empty_like(origins)
     rho_max, farthest = 1.0, -np.inf
     j, j_0, live = 0, 0, 0
     for k in range(fronts.shape[0]):
-        front, j = reach(fronts[k], span, travel, grains, j)
         if now.shape[0]:
             rho = wake_ratio(now, lo, fronts[k] - lookback)
             if prev.shape[0]:
                 rho = max(rho, wake_ratio(prev, prev_lo, fronts[k] - lookback))
             rho_max = max(rho_max, rho)
-            static, j_0 = reach(fronts[k], rho * span, travel_0, grains_0, j_0)
-            front = np.minimum(front, static)
+            front, j_0 = reach(fronts[k], rho * span, travel_0, grains_0, j_0)
+            if not rho < floor:  # else the wake's flow is the nearer: the energy bound's is skipped
+                energy, j = reach(fronts[k], span, travel, grains, j)
+                front = np.minimum(energy, front)
+        else:
+            front, j = reach(fronts[k], span, travel, grains, j)
         reached = front + margin * np.cbrt(np.maximum(front - origins[k], 0.0)) + 2 * margin
         farthest = np.maximum(farthest, reached)
         if reached >= first:
