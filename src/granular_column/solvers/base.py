@@ -3,6 +3,7 @@
 
 import math
 import time
+from contextlib import nullcontext
 from dataclasses import dataclass, field
 from typing import ClassVar
 
@@ -200,10 +201,9 @@ class Solver:
         """Explicit methods: fail loudly on non-finite fields or energy growth."""
         if not self.explicit:
             return
-        if self.law.energy_warns:  # numpy arithmetic: its overflow is the failure reported below
-            with np.errstate(over="ignore", invalid="ignore"):
-                energy = self.law.energy(w, v)
-        else:
+        # numpy arithmetic warns on overflow, which is the failure reported below; numba does not
+        quiet = np.errstate(over="ignore", invalid="ignore") if self.law.energy_warns else nullcontext()
+        with quiet:
             energy = self.law.energy(w, v)
         bound = (1 + self.options["max_energy_growth"]) * self._energy0
         if not (math.isfinite(energy) and energy <= bound):
