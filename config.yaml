@@ -243,6 +243,11 @@ nonlinear_deep:
   # fits n*(eps) (8 or more above the 10 % criterion's floor, depth 100)
   epsilon: [1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2, 0.1, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0, 200.0, 300.0, 500.0, 700.0, 1000.0, 1500.0, 2000.0, 3000.0, 5000.0, 1.0e+4, 3.0e+4, 1.0e+5]
   stop_depth: 899000  # every peak within the linear run's track (deep.stop_depth)
+  # impact speeds (m/s) of the axis material's beads run at their own epsilon: their cells of
+  # impact_speeds.md read these runs. Between the grid's eps = 3 and 100 the depth of the 1 %
+  # decay law is not monotone in eps (depth 100 at 3, beyond the column at 10 and 30, 959 at
+  # 100), so interpolating between grid points cannot answer there.
+  speed_runs: [3.0e-3, 1.0e-2, 3.0e-2]
   # sensors recorded while the pulse passes them, in a second run (scenes.nonlinear_deep)
   sensors: [10, 100, 1000, 10000, 100000]
   # the moving window; its step follows the window's own frequency bound (window_step: shallow
@@ -263,6 +268,7 @@ nonlinear_deep:
   epsilon_options:
     - {epsilon: 30.0, options: {lag_safety: 3.0}}
     - {epsilon: 1.0e+5, options: {pulse_steps: 24}}
+    - {speed: 3.0e-2, options: {lag_safety: 3.0}}  # eps = 44.4: as eps = 30 (1.5 fails at t = 9.5e4)
 # Bead materials for a column with viscoelastic contact losses (Kuwabara-Kono: the force
 # gains A times its rate of change, granular_column.models.beads / .restitution): the elastic
 # constants E (Pa), nu, rho (kg/m^3), the diameter (m; the project's 10 mm for all, a choice,

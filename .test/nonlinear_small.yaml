@@ -52,3 +52,4 @@ nonlinear_deep:
   stop_depth: 17800
   sensors: [10, 100, 1000, 10000]
   epsilon_options: []  # config.yaml's name epsilons this scene does not run
+  speed_runs: [1.0e-2]  # one speed at its own epsilon (14.7964 on steel), a deep-only epsilon

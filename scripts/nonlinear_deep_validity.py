@@ -24,10 +24,13 @@ log.info("crossover n*(epsilon):\n%s", fits.to_string())
 units = bead_units(**p.beads)
 speeds = impact_speeds.speed_table(table, units.velocity, p.speeds, p.tolerances)
 log.info("%s beads:\n%s", p.axis_material, speeds.to_string())
+own = f"runs at their own ε: {', '.join(f'{s:g}' for s in p.speed_runs)} m/s; " if p.speed_runs else ""
 heading = (
     f"**{p.axis_material}** ({1000 * p.beads['diameter']:g} mm beads; Δ₁/T = {1000 * units.velocity:.3g} "
-    f"mm/s): the conservative column followed to depth {table['deepest'].min():.0f} (the contact losses, "
-    "near the top: results/nonlinear/impact_speeds.md)\n\n"
+    f"mm/s): the conservative column followed to depth {table['deepest'].min():.0f} ({own}the other "
+    "speeds interpolated between the runs at the ε around them; where the decay law does not hold "
+    "within the column, by how much it misses over the deepest decade. The contact losses, near the "
+    "top: results/nonlinear/impact_speeds.md)\n\n"
 )
 write_csv(compared, snakemake.output.compared)
 write_csv(table, snakemake.output.validity)

@@ -254,3 +254,19 @@ def test_largest_front_depth_keeps_the_front_and_its_span_inside():
         assert z + 10 * theory.pulse_length(z, alpha) == pytest.approx(10**6, rel=1e-9)
     infinity = float("inf")
     assert scenes.alpha_label(infinity) == "inf" and float(scenes.alpha_label(infinity)) == infinity
+
+
+@pytest.mark.parametrize(
+    "entry",
+    [
+        {"epsilon": 30.0, "speed": 0.03, "options": {}},
+        {"options": {"lag_safety": 3.0}},
+        {"speed": -0.1, "options": {}},
+    ],
+)
+def test_schema_takes_a_deep_runs_options_by_its_epsilon_or_its_speed(config, entry):
+    validate(copy.deepcopy(config), SCHEMA)  # the shipped entries name one each
+    config["nonlinear_deep"]["epsilon_options"].append(entry)
+    with pytest.raises(WorkflowError) as error:
+        validate(config, SCHEMA)
+    assert "epsilon_options" in str(error.value)

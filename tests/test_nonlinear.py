@@ -270,3 +270,40 @@ def test_speed_markdown_names_every_case():
     assert rows[0] == "| 0.001 | 1.5 | everywhere | everywhere |"
     assert rows[1] == "| 0.1 | 150 | 108 | > 8998 |"
     assert rows[2] == "| 10 | 1.5e+04 | outside the ε range | outside the ε range |"
+
+
+def test_a_decay_law_that_never_holds_says_by_how_much_it_misses():
+    speeds = pd.DataFrame(
+        {
+            "speed_m_s": [0.01, 0.1],
+            "epsilon": [14.8, 150.0],
+            "decay_depth_0.01": [np.inf, np.inf],
+            "depth_0.01": [np.inf, np.inf],
+            "decay_error_tail": [0.01525, np.nan],  # no run at 150: interpolated, nothing to say
+        }
+    )
+    rows = impact_speeds.speed_markdown(speeds, [0.01], 898854.0).strip().splitlines()[2:]
+    assert rows == [
+        "| 0.01 | 14.8 | > 898854 (off by 1.5 %) | > 898854 |",
+        "| 0.1 | 150 | > 898854 | > 898854 |",
+    ]
+
+
+def test_the_decay_error_tail_is_the_largest_over_the_deepest_decade():
+    z = np.geomspace(10.0, 1e5, 41)
+    error = np.where(z < 1e4, 0.5, 0.01 + 1e-3 * np.sin(z))  # large above the deepest decade only
+    compared = pd.DataFrame({"z_v": z, "error": 0.0, "decay_error": error, "ratio": 1.0, "v_max": 1.0})
+    row = validity.validity_table([(10.0, compared, 0)], tolerances=(0.01,)).iloc[0]
+    deep = z >= validity.TAIL_FRACTION * z[-1]
+    assert row["decay_error_tail"] == error[deep].max() and 0.01 < row["decay_error_tail"] < 0.011
+    assert row["decay_depth_0.01"] == np.inf
+
+
+def test_a_run_at_a_speeds_own_epsilon_is_read_not_interpolated():
+    # within ON_GRID (a speed's epsilon to 6 digits) the run's own depth; beyond it, interpolated
+    grid, depth = [3.0, 4.43891, 10.0], [100.0, 250.0, np.inf]
+    assert impact_speeds.depth_at(grid, depth, 4.438908165979204) == 250.0
+    assert impact_speeds.depth_at(grid, depth, 4.43891 * (1 + 2 * impact_speeds.ON_GRID)) == np.inf
+    assert impact_speeds.depth_at(grid, depth, 3.0) == 100.0
+    midway = np.sqrt(3.0 * 4.43891)  # half way in ln epsilon: half way in ln depth
+    assert impact_speeds.depth_at(grid, depth, midway) == pytest.approx(np.sqrt(100.0 * 250.0))

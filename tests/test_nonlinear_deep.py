@@ -8,6 +8,7 @@ import re
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 import yaml
 
@@ -15,14 +16,18 @@ from granular_column import HertzColumn, stable_dt
 from granular_column.cost.hertz import moving_grain_steps
 from granular_column.errors import ConfigError, RunError
 from granular_column.measure.observers import PeakTrack
+from granular_column.models.beads import bead_units
+from granular_column.report.impact_speeds import ON_GRID, speed_table
 from granular_column.scenes import nonlinear
 from granular_column.scenes.config import check_config
 from granular_column.scenes.grid import interval_times
 from granular_column.scenes.nonlinear_deep import (
+    BEAD_CONSTANTS,
     deep_scene,
     linked,
     measure_passages,
     run_options,
+    speed_epsilons,
     unlinked_reason,
 )
 from granular_column.solvers.base import observe
@@ -61,9 +66,57 @@ def test_a_run_takes_its_own_options_over_the_scenes(config):
     assert all(run_options(scene, epsilon)[key] == value for key, value in extra.items())
 
 
+def test_speed_runs_are_at_the_axis_beads_epsilons_and_the_table_reads_them(config):
+    scene = deep_scene(config)
+    material = config["materials"][config["nonlinear"]["axis_material"]]
+    velocity = bead_units(**{key: material[key] for key in BEAD_CONSTANTS}).velocity
+    speeds = config["nonlinear_deep"]["speed_runs"]
+    epsilons = speed_epsilons(config)
+    assert len(epsilons) == len(speeds) == 3
+    for speed, epsilon in zip(speeds, epsilons, strict=True):
+        assert epsilon == pytest.approx(speed / velocity, rel=ON_GRID) and epsilon != speed / velocity
+        assert epsilon in scene["epsilon"] and epsilon not in config["nonlinear_deep"]["epsilon"]
+    assert scene["epsilon"] == sorted(scene["epsilon"])
+    assert len(scene["epsilon"]) == len(config["nonlinear_deep"]["epsilon"]) + 3
+    # an entry given by its speed: that speed's run takes it (0.03 m/s: as eps = 30)
+    assert run_options(scene, epsilons[2])["lag_safety"] == 3.0
+    assert "lag_safety" not in run_options(scene, epsilons[1])
+    # the table reads a speed's own run, not the grid around it (whose depths say nothing)
+    table = pd.DataFrame(
+        {"epsilon": [3.0, epsilons[0], 10.0], "depth_0.01": 1.0, "decay_depth_0.01": [100.0, 250.0, np.inf]}
+    )
+    own = speed_table(table, velocity, speeds[:1], tolerances=(0.01,))
+    assert own["decay_depth_0.01"].iloc[0] == 250.0
+    around = speed_table(table.drop(index=1), velocity, speeds[:1], tolerances=(0.01,))
+    assert around["decay_depth_0.01"].iloc[0] == np.inf
+
+
+def test_speed_runs_need_the_axis_material(config):
+    config["nonlinear"]["axis_material"] = "tungsten"
+    with pytest.raises(ConfigError, match=r"\['axis_material'\]='tungsten' is not in config\['materials'\]"):
+        speed_epsilons(config)
+    config["nonlinear_deep"]["speed_runs"] = []
+    assert speed_epsilons(config) == []
+
+
 @pytest.mark.parametrize(
     "change, match",
     [
+        (
+            lambda c: c["nonlinear_deep"]["speed_runs"].append(0.05),
+            r"\['speed_runs'\]: speed=0.05 must be one of config\['nonlinear'\]\['speeds'\]",
+        ),
+        (
+            lambda c: c["nonlinear_deep"]["epsilon_options"].append({"speed": 0.1, "options": {}}),
+            r"\['epsilon_options'\]: speed=0.1 must be one of config\['nonlinear_deep'\]\['speed_runs'\]",
+        ),
+        (
+            lambda c: (
+                c["nonlinear"].update(speeds=[*c["nonlinear"]["speeds"], 500.0])
+                or c["nonlinear_deep"]["speed_runs"].append(500.0)
+            ),
+            r"speed=500 m/s is epsilon=739818 on the steel beads, outside \[0.0001, 100000\]",
+        ),
         (lambda c: c["nonlinear_deep"].update(stop_depth=899_990), r"\['stop_depth'\]=899990"),
         (
             lambda c: c["nonlinear_deep"]["epsilon_options"].append({"epsilon": 0.5, "options": {}}),

@@ -39,6 +39,7 @@ TARGETS = [
     "nonlinear_deep/impact_speeds.md",
     "nonlinear_deep/runs/eps_1.csv",
     "nonlinear_deep/runs/eps_100.csv",
+    "nonlinear_deep/runs/eps_14.7964.csv",
 ]
 
 
@@ -65,9 +66,12 @@ def test_small_nonlinear_scene_reproduces_its_baseline(tmp_path):
     assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-3000:]
     differences = compare_dirs(BASELINE, results, diff_dir=tmp_path / "diff")
     assert differences == [], "\n".join(map(str, differences))
-    assert sorted(p.name for p in (results / "nonlinear/peaks").iterdir()) == ["eps_1.csv", "eps_100.csv"]
+    # the speed run's epsilon: a run of the 10^4 scene's column too (its opening contacts)
+    peaks = sorted(p.name for p in (results / "nonlinear/peaks").iterdir())
+    assert peaks == ["eps_1.csv", "eps_100.csv", "eps_14.7964.csv"]
     sensors = sorted(p.name for p in (results / "nonlinear/sensors").iterdir())
-    assert sensors == ["eps_1.csv", "eps_100.csv", "trace_eps_1.csv", "trace_eps_100.csv"]
+    labels = ["1", "100", "14.7964"]
+    assert sensors == [f"eps_{e}.csv" for e in labels] + [f"trace_eps_{e}.csv" for e in labels]
     damped = sorted(
         str(p.relative_to(results / "nonlinear/damped")) for p in results.glob("nonlinear/damped/*/*")
     )

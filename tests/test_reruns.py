@@ -245,3 +245,10 @@ def test_a_deep_epsilon_runs_its_chain_and_its_opening_run_alone(workflow, tmp_p
     # opening contacts, and the deep tables and figures; the 10^4 scene's stay as they are
     counts = with_config(workflow, tmp_path, lambda c: c["nonlinear_deep"]["epsilon"].append(150.0))
     assert counts == {"nonlinear_simulate": 1, **DEEP_CHAIN}
+
+
+def test_a_speed_run_runs_its_chain_and_its_opening_run_alone(workflow, tmp_path):
+    # an impact speed run at its own epsilon (0.1 m/s on steel: epsilon = 147.964) is an
+    # epsilon of the deep scene alone
+    counts = with_config(workflow, tmp_path, lambda c: c["nonlinear_deep"]["speed_runs"].append(0.1))
+    assert counts == {"nonlinear_simulate": 1, **DEEP_CHAIN}

@@ -96,6 +96,7 @@ rule nonlinear_deep_validity:
         alpha=NL_DEEP["alpha"],
         tolerances=NL_DEEP["tolerances"],
         speeds=NL_DEEP["speeds"],
+        speed_runs=NL_DEEP["speed_runs"],
         axis_material=NL_DEEP["axis_material"],
         beads=bead_constants(NL_DEEP["axis_material"]),
     script:

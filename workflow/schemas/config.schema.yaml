@@ -350,16 +350,29 @@ properties:
         minItems: 1
         items: {type: integer, minimum: 1}
         description: sensor grains (1-based), recorded while the pulse passes them
+      speed_runs:
+        type: array
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0}
+        description: >-
+          impact speeds (m/s, each one of nonlinear.speeds) of the axis material's beads, run at
+          their own epsilon beside the grid (scenes.nonlinear_deep.speed_epsilons)
       options: {$ref: "#/definitions/options"}
       epsilon_options:
         type: array
-        description: options of single runs, over the scene's (each epsilon one of the scene's, listed once)
+        description: >-
+          options of single runs, over the scene's: each names one epsilon of the scene's, or
+          one speed of speed_runs, listed once
         items:
           type: object
           additionalProperties: false
-          required: [epsilon, options]
+          required: [options]
+          oneOf:
+            - required: [epsilon]
+            - required: [speed]
           properties:
             epsilon: {type: number}
+            speed: {type: number, exclusiveMinimum: 0}
             options: {$ref: "#/definitions/options"}
   materials:
     type: object

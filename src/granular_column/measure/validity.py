@@ -84,6 +84,10 @@ def compare_runs(epsilons, tracks, openings, linear):
     return runs, pd.concat([c.assign(epsilon=e) for e, c, _ in runs], ignore_index=True)
 
 
+# decay_error_tail: the decay law's largest error over the deepest decade of a track
+TAIL_FRACTION = 0.1
+
+
 def validity_table(runs, tolerances=(0.01, 0.1), decay_from=100.0):
     """One row per epsilon: where the linear model holds, and how deep contacts open.
 
@@ -92,8 +96,10 @@ def validity_table(runs, tolerances=(0.01, 0.1), decay_from=100.0):
     linear model started from the kick predicts the peak velocity within tol; decay_depth_<tol>,
     the same for the linear model started from the pulse at half the depth (the decay law;
     at least ``decay_from``, the shallowest depth where it is checked);
-    deepest (the deepest peak compared); opening_depth; v_max_end and ratio_end (the peak
-    velocity and its ratio to the linear one at the deepest point).
+    deepest (the deepest peak compared); decay_error_tail, the decay law's largest error
+    below TAIL_FRACTION of that depth (by how much it misses where it never holds);
+    opening_depth; v_max_end and ratio_end (the peak velocity and its ratio to the linear one
+    at the deepest point).
     """
     rows = []
     for epsilon, compared, opening in sorted(runs, key=lambda r: r[0]):
@@ -104,6 +110,8 @@ def validity_table(runs, tolerances=(0.01, 0.1), decay_from=100.0):
             row[f"decay_depth_{tol:g}"] = max(decay, decay_from)  # not checked above decay_from
         last = compared.dropna(subset=["ratio"]).iloc[-1]
         row["deepest"] = float(last["z_v"])
+        tail = compared["z_v"] >= TAIL_FRACTION * row["deepest"]
+        row["decay_error_tail"] = float(compared["decay_error"][tail].max())
         row["opening_depth"] = int(opening)
         row["v_max_end"] = float(last["v_max"])
         row["ratio_end"] = float(last["ratio"])

@@ -4,23 +4,32 @@ hold, and beyond which the contact losses change the peak velocity (one block pe
 import numpy as np
 import pandas as pd
 
+# A grid point within this relative distance of an epsilon is that epsilon's run: a run at a
+# speed's epsilon, given to 6 significant digits (scenes.nonlinear_deep.SPEED_DIGITS)
+ON_GRID = 1e-5
+
+
+def grid_index(eps_grid, epsilon):
+    """The index of the point of ``eps_grid`` within ON_GRID of ``epsilon``, or None."""
+    near = np.flatnonzero(np.isclose(np.asarray(eps_grid, dtype=float), epsilon, rtol=ON_GRID, atol=0.0))
+    return int(near[0]) if near.size else None
+
 
 def depth_at(eps_grid, depth, epsilon):
     """A depth given at the increasing ``eps_grid``, at ``epsilon``: interpolated in
     (ln epsilon, ln depth) between the two neighbours (a depth of 0 counts as 1 grain); NaN
     outside the grid, inf where a neighbour's depth is not finite (beyond the column); on a
-    grid point, its own depth."""
+    grid point (within ON_GRID), its own depth."""
     eps_grid = np.asarray(eps_grid, dtype=float)
     depth = np.maximum(np.asarray(depth, dtype=float), 1.0)
+    at = grid_index(eps_grid, epsilon)
+    if at is not None:
+        return float(depth[at])
     if not eps_grid[0] <= epsilon <= eps_grid[-1]:
         return np.nan
-    if len(eps_grid) == 1:  # the grid is that one epsilon
-        return float(depth[0])
     i = min(max(int(np.searchsorted(eps_grid, epsilon)), 1), len(eps_grid) - 1)
     pair = depth[i - 1 : i + 1]
     x = (np.log(epsilon) - np.log(eps_grid[i - 1])) / np.log(eps_grid[i] / eps_grid[i - 1])
-    if x in (0.0, 1.0):  # on the grid
-        return float(pair[int(x)])
     if not np.all(np.isfinite(pair)):
         return np.inf
     return float(np.exp((1 - x) * np.log(pair[0]) + x * np.log(pair[1])))
@@ -30,7 +39,8 @@ def speed_table(table, velocity_unit, speeds, tolerances=(0.01, 0.1)):
     """For impact speeds ``speeds`` (m/s) on beads of ``velocity_unit`` (Delta_1/T, m/s):
     epsilon = speed / velocity_unit and, for each criterion and tolerance of
     :func:`validity_table`, the depth below which the linear model holds (:func:`depth_at`
-    between the simulated epsilons)."""
+    between the simulated epsilons); where a run is at that epsilon and the table has it,
+    its decay_error_tail (else NaN)."""
     eps_grid = table["epsilon"].to_numpy(dtype=float)
     rows = []
     for speed in speeds:
@@ -39,6 +49,9 @@ def speed_table(table, velocity_unit, speeds, tolerances=(0.01, 0.1)):
         for prefix in ("depth", "decay_depth"):
             for tol in tolerances:
                 row[f"{prefix}_{tol:g}"] = depth_at(eps_grid, table[f"{prefix}_{tol:g}"], epsilon)
+        at = grid_index(eps_grid, epsilon)
+        if "decay_error_tail" in table:
+            row["decay_error_tail"] = np.nan if at is None else float(table["decay_error_tail"].iloc[at])
         rows.append(row)
     return pd.DataFrame(rows)
 
@@ -65,11 +78,15 @@ def speed_markdown(speeds, tolerances, deepest, loss_tolerance=None):
     linear decay law (Table I) holds, and below which the linear model from the kick holds,
     at each tolerance; with ``loss_tolerance``, the depth beyond which the losses change the
     peak velocity by more than it (``loss_depth_<tol>``; "from the top": at every depth
-    compared). ``deepest``: the depth the scene reached (beyond it: "> deepest")."""
+    compared). ``deepest``: the depth the scene reached (beyond it: "> deepest"; for the
+    decay law, with the ``decay_error_tail`` of a speed's own run where there is one: by how
+    much the law misses over the deepest decade)."""
 
-    def depth(x, shallow="everywhere"):
+    def depth(x, shallow="everywhere", miss=np.nan):
         if not np.isfinite(x):
-            return f"> {deepest:.0f}" if np.isinf(x) else "outside the ε range"
+            if not np.isinf(x):
+                return "outside the ε range"
+            return f"> {deepest:.0f}" + (f" (off by {100 * miss:.1f} %)" if np.isfinite(miss) else "")
         return shallow if x <= 1 else f"{x:.0f}"
 
     head = ["impact speed [m/s]", "ε"]
@@ -80,7 +97,8 @@ def speed_markdown(speeds, tolerances, deepest, loss_tolerance=None):
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in speeds.to_dict("records"):
         cells = [f"{r['speed_m_s']:g}", f"{r['epsilon']:.3g}"]
-        cells += [depth(r[f"decay_depth_{t:g}"]) for t in tolerances]
+        miss = r.get("decay_error_tail", np.nan)
+        cells += [depth(r[f"decay_depth_{t:g}"], miss=miss) for t in tolerances]
         cells += [depth(r[f"depth_{t:g}"]) for t in tolerances]
         if loss_tolerance is not None:
             cells.append(depth(r[f"loss_depth_{loss_tolerance:g}"], "from the top"))

@@ -6,6 +6,9 @@ Fig 10), in a column of ``n_grains`` under the steppers' moving window (``option
 the scene's), each epsilon followed until its velocity peak passes ``stop_depth``:
 
 * :func:`deep_scene`: that block, as ``scenes.nonlinear`` takes a scene;
+* :func:`speed_epsilons`: the epsilons of ``speed_runs``, impact speeds (m/s) of the axis
+  material's beads run at their own epsilon beside the grid (their cells of the impact-speed
+  table read those runs, not an interpolation between the grid's);
 * :func:`run_options`: the options of one epsilon's run (``epsilon_options`` over the scene's);
 * :func:`linked`: whether the deep scene runs its column (else the workflow leaves this scene
   out and says so: a config that shrinks the deep scene, as .test/config.yaml does);
@@ -31,6 +34,7 @@ import pandas as pd
 from granular_column.errors import ConfigError, RunError
 from granular_column.measure.sensors import Sensors, check_grains, passage
 from granular_column.models import theory
+from granular_column.models.beads import bead_units
 from granular_column.scenes.nonlinear import (
     max_stop_depth,
     sample_times,
@@ -55,16 +59,49 @@ SHARED = (
 # A sensor's record: its passage predicted from the peak track, +- one output interval (the
 # track's resolution) and PASSAGE_SPAN durations of the pulse (its length over its speed)
 PASSAGE_SPAN = 4.0
+# The kicks the schema allows (config.schema.yaml: nonlinear_deep.epsilon)
+MIN_EPSILON, MAX_EPSILON = 1.0e-4, 1.0e5
+# The significant digits of a speed run's epsilon (its file label); the impact-speed table
+# takes a run within report.impact_speeds.ON_GRID of a speed's epsilon for that speed's
+SPEED_DIGITS = 6
+# What a bead's velocity unit depends on (its restitution only sets the damping)
+BEAD_CONSTANTS = ("diameter", "density", "youngs_modulus", "poisson_ratio")
+
+
+def speed_epsilons(config):
+    """The epsilon of each impact speed (m/s) of ``nonlinear_deep.speed_runs`` on the beads of
+    ``nonlinear.axis_material``: speed / (Delta_1 / T), to SPEED_DIGITS significant digits.
+    ConfigError if there are speed runs and the material is not in ``materials``."""
+    speeds = config["nonlinear_deep"].get("speed_runs", [])
+    if not speeds:
+        return []
+    axis = config["nonlinear"].get("axis_material")
+    material = config.get("materials", {}).get(axis)
+    if material is None:
+        raise ConfigError(
+            f"config['nonlinear_deep']['speed_runs']={speeds}: impact speeds of the axis material, but "
+            f"config['nonlinear']['axis_material']={axis!r} is not in config['materials']"
+        )
+    velocity = bead_units(**{key: material[key] for key in BEAD_CONSTANTS}).velocity
+    return [float(f"{float(speed) / velocity:.{SPEED_DIGITS}g}") for speed in speeds]
 
 
 def deep_scene(config):
     """The ``nonlinear_deep`` block completed from the ``nonlinear`` one (SHARED keys, and
-    its options under the deep block's)."""
+    its options under the deep block's). Its ``epsilon``: the grid and the
+    :func:`speed_epsilons`, in increasing order; an ``epsilon_options`` entry given by its
+    ``speed`` (one of ``speed_runs``) gets that speed's epsilon."""
     base, deep = config["nonlinear"], config["nonlinear_deep"]
     scene = {key: base[key] for key in SHARED if key in base}
     scene.update({key: deep[key] for key in ("n_grains", "epsilon", "stop_depth", "sensors")})
+    scene["speed_runs"] = list(deep.get("speed_runs", []))
+    by_speed = dict(zip(map(float, scene["speed_runs"]), speed_epsilons(config), strict=True))
+    scene["epsilon"] = sorted({*map(float, deep["epsilon"]), *by_speed.values()})
     scene["options"] = {**base.get("options", {}), **deep.get("options", {})}
-    scene["epsilon_options"] = deep.get("epsilon_options", [])
+    scene["epsilon_options"] = [
+        {"epsilon": by_speed.get(float(entry["speed"]), np.nan), **entry} if "speed" in entry else entry
+        for entry in deep.get("epsilon_options", [])
+    ]
     return scene
 
 
@@ -102,6 +139,24 @@ def check_deep(config):
 
     where = "config['nonlinear_deep']"
     scene, deep = deep_scene(config), config["deep"]
+    for speed in scene["speed_runs"]:
+        if float(speed) not in map(float, scene.get("speeds", [])) or scene["speed_runs"].count(speed) > 1:
+            raise ConfigError(
+                f"{where}['speed_runs']: speed={speed:g} must be one of config['nonlinear']['speeds']="
+                f"{scene.get('speeds')} (the impact-speed table's rows), each listed once"
+            )
+    for speed, epsilon in zip(scene["speed_runs"], speed_epsilons(config), strict=True):
+        if not MIN_EPSILON <= epsilon <= MAX_EPSILON:
+            raise ConfigError(
+                f"{where}['speed_runs']: speed={speed:g} m/s is epsilon={epsilon:g} on the "
+                f"{scene['axis_material']} beads, outside [{MIN_EPSILON:g}, {MAX_EPSILON:g}]"
+            )
+    for entry in scene["epsilon_options"]:
+        if "speed" in entry and float(entry["speed"]) not in map(float, scene["speed_runs"]):
+            raise ConfigError(
+                f"{where}['epsilon_options']: speed={entry['speed']:g} must be one of "
+                f"{where}['speed_runs']={scene['speed_runs']}"
+            )
     if not linked(config):
         return
     fastest = HertzColumn(scene["alpha"], scene["n_grains"], max(map(float, scene["epsilon"])))
