@@ -22,7 +22,6 @@ from granular_column.scenes import nonlinear
 from granular_column.scenes.config import check_config
 from granular_column.scenes.grid import interval_times
 from granular_column.scenes.nonlinear_deep import (
-    BEAD_CONSTANTS,
     deep_scene,
     linked,
     measure_passages,
@@ -69,7 +68,8 @@ def test_a_run_takes_its_own_options_over_the_scenes(config):
 def test_speed_runs_are_at_the_axis_beads_epsilons_and_the_table_reads_them(config):
     scene = deep_scene(config)
     material = config["materials"][config["nonlinear"]["axis_material"]]
-    velocity = bead_units(**{key: material[key] for key in BEAD_CONSTANTS}).velocity
+    constants = ("diameter", "density", "youngs_modulus", "poisson_ratio")
+    velocity = bead_units(**{key: material[key] for key in constants}).velocity
     speeds = config["nonlinear_deep"]["speed_runs"]
     epsilons = speed_epsilons(config)
     assert len(epsilons) == len(speeds) == 3

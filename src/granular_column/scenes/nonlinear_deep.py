@@ -34,7 +34,7 @@ import pandas as pd
 from granular_column.errors import ConfigError, RunError
 from granular_column.measure.sensors import Sensors, check_grains, passage
 from granular_column.models import theory
-from granular_column.models.beads import bead_units
+from granular_column.models.beads import material_units
 from granular_column.scenes.nonlinear import (
     max_stop_depth,
     sample_times,
@@ -64,8 +64,6 @@ MIN_EPSILON, MAX_EPSILON = 1.0e-4, 1.0e5
 # The significant digits of a speed run's epsilon (its file label); the impact-speed table
 # takes a run within report.impact_speeds.ON_GRID of a speed's epsilon for that speed's
 SPEED_DIGITS = 6
-# What a bead's velocity unit depends on (its restitution only sets the damping)
-BEAD_CONSTANTS = ("diameter", "density", "youngs_modulus", "poisson_ratio")
 
 
 def speed_epsilons(config):
@@ -82,7 +80,7 @@ def speed_epsilons(config):
             f"config['nonlinear_deep']['speed_runs']={speeds}: impact speeds of the axis material, but "
             f"config['nonlinear']['axis_material']={axis!r} is not in config['materials']"
         )
-    velocity = bead_units(**{key: material[key] for key in BEAD_CONSTANTS}).velocity
+    velocity = material_units(material).velocity
     return [float(f"{float(speed) / velocity:.{SPEED_DIGITS}g}") for speed in speeds]
 
 
