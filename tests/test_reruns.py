@@ -135,8 +135,9 @@ def test_a_peak_change_reruns_every_run_that_measures_peaks(workflow, edit):
     # measure.peaks.peaks, so that module is part of every simulation's code
     edit("measure/peaks.py")
     counts = scheduled(workflow, "--config", "results_dir=results")
-    # nonlinear_simulate: the 10^4 scene's 15 epsilons and the 8 of the deep scene alone
-    assert counts["simulate"] == 19 and counts["track_deep"] == 6 and counts["nonlinear_simulate"] == 23
+    # nonlinear_simulate: the 10^4 scene's 15 epsilons and the 11 of the deep scene alone
+    # (8 on its grid, 3 speed runs)
+    assert counts["simulate"] == 19 and counts["track_deep"] == 6 and counts["nonlinear_simulate"] == 26
     assert counts["extract_peaks"] == 15 and counts["fit_exponents"] == 15
 
 
@@ -187,12 +188,9 @@ def test_an_alpha_added_to_a_study_runs_only_that_alpha(workflow, tmp_path):
 
 
 def test_other_beads_rerun_no_nonlinear_simulation(workflow, tmp_path):
-    # axis_material gives Fig 10's speed axis; the table for each material's beads comes from `materials`
-    counts = with_config(workflow, tmp_path, lambda c: c["nonlinear"].update(axis_material="glass"))
-    deep = {"nonlinear_deep_validity": 1, "plot_fig9_deep": 1, "plot_fig10_deep": 1}  # its table and figures
-    assert counts == {"plot_fig10": 1, **deep}
-    # another restitution reruns that material's damped runs (steel: 9 epsilons), then the
-    # tables (and both figures that read them)
+    # the table for each material's beads comes from `materials`: another restitution reruns
+    # that material's damped runs (steel: 9 epsilons), then the tables (and both figures that
+    # read them)
     counts = with_config(workflow, tmp_path, lambda c: c["materials"]["steel"].update(restitution=0.9))
     assert counts == {"nonlinear_damped": 9, "nonlinear_validity": 1, "plot_fig9": 1, "plot_fig10": 1}
     counts = with_config(workflow, tmp_path, lambda c: c["nonlinear"]["epsilon"].append(20000.0))
@@ -208,17 +206,17 @@ def test_other_beads_rerun_no_nonlinear_simulation(workflow, tmp_path):
 
 def test_other_sensors_rerun_the_sensors_not_the_peaks_downstream(workflow, tmp_path):
     # the sensors' run shares its rule with the peak track: every simulation reruns (its peak
-    # track comes out byte-identical), and what reads the sensors; 23 runs: the scene's 15 and
-    # the 10^4 runs of the deep scene's own 8 epsilons
+    # track comes out byte-identical), and what reads the sensors; 26 runs: the scene's 15 and
+    # the 10^4 runs of the deep scene's own 11 epsilons
     counts = with_config(workflow, tmp_path, lambda c: c["nonlinear"].update(sensors=[10, 300]))
     assert (
-        counts["nonlinear_simulate"] == 23 and counts["nonlinear_sensors"] == 1 and counts["plot_fig11"] == 1
+        counts["nonlinear_simulate"] == 26 and counts["nonlinear_sensors"] == 1 and counts["plot_fig11"] == 1
     )
     counts = with_config(workflow, tmp_path, lambda c: c["nonlinear"].update(figure_sensors=[1.0]))
     assert counts == {"plot_fig11": 1, "plot_fig11_deep": 1}
     # the deep scene's sensors: a second run of each epsilon, its peak tracks untouched
     counts = with_config(workflow, tmp_path, lambda c: c["nonlinear_deep"].update(sensors=[10, 1000]))
-    assert counts == {"nonlinear_deep_record": 23, "nonlinear_deep_sensors": 1, "plot_fig11_deep": 1}
+    assert counts == {"nonlinear_deep_record": 26, "nonlinear_deep_sensors": 1, "plot_fig11_deep": 1}
 
 
 # One epsilon's chain in the deep scene: its 10^6 run and record, the deep tables and figures
@@ -252,3 +250,12 @@ def test_a_speed_run_runs_its_chain_and_its_opening_run_alone(workflow, tmp_path
     # epsilon of the deep scene alone
     counts = with_config(workflow, tmp_path, lambda c: c["nonlinear_deep"]["speed_runs"].append(0.1))
     assert counts == {"nonlinear_simulate": 1, **DEEP_CHAIN}
+
+
+def test_another_axis_material_reruns_only_the_speed_runs(workflow, tmp_path):
+    # axis_material gives Fig 10's speed axis and the material of the deep scene's speed runs:
+    # glass at 3 mm/s, 1 and 3 cm/s is three new epsilons (4.47, 14.9, 44.7), each a chain of
+    # its own (DEEP_CHAIN) with its 10^4 opening run; the grid's runs stay as they are
+    counts = with_config(workflow, tmp_path, lambda c: c["nonlinear"].update(axis_material="glass"))
+    runs = {"nonlinear_simulate": 3, "nonlinear_deep_simulate": 3, "nonlinear_deep_record": 3}
+    assert counts == {"plot_fig10": 1, **DEEP_CHAIN, **runs}
