@@ -178,7 +178,7 @@ nonlinear:
   peak_tol: 1.0e-4  # each run's peak track, rerun at dt/2 and 2 x pulse_steps, moves by less (or StepTooCoarseError)
   linear: {method: chebyshev, options: {}}  # the linear prediction: exact, tol 1e-12
   tolerances: [0.01, 0.1]  # the contours of Fig 10: linear peak velocity within 1 % and 10 %
-  axis_material: steel  # the beads of Fig 10's impact-speed axis: an entry of `materials` below
+  axis_material: steel  # the beads of Fig 10's speed axis and of nonlinear_deep.speed_runs (in `materials`)
   speeds: [1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2, 0.1, 0.3, 1.0, 3.0]  # m/s, the README table
   # Contact losses (issue 16): the column of each material's beads with viscoelastic contacts
   # (the `materials` block below; models.beads.material_units gives its epsilon for an impact

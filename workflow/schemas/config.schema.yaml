@@ -199,7 +199,7 @@ properties:
         minItems: 1
         uniqueItems: true
         items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
-      axis_material: {type: string, description: "the beads of Fig 10's impact-speed axis, an entry of config['materials']"}
+      axis_material: {type: string, description: "the beads of Fig 10's impact-speed axis and of nonlinear_deep.speed_runs, an entry of config['materials']"}
       speeds:
         type: array
         minItems: 1
