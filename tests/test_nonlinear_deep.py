@@ -12,7 +12,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from granular_column import HertzColumn, stable_dt
+from granular_column import Column, HertzColumn, stable_dt
 from granular_column.cost.hertz import moving_grain_steps
 from granular_column.errors import ConfigError, RunError
 from granular_column.measure.observers import PeakTrack
@@ -20,6 +20,7 @@ from granular_column.models.beads import bead_units
 from granular_column.report.impact_speeds import ON_GRID, speed_table
 from granular_column.scenes import nonlinear
 from granular_column.scenes.config import check_config
+from granular_column.scenes.deep import track_peaks
 from granular_column.scenes.grid import interval_times
 from granular_column.scenes.nonlinear_deep import (
     deep_scene,
@@ -159,6 +160,42 @@ def test_the_request_replays_the_window_from_above(epsilon):
     ratio = moving_grain_steps(column, times, 1.0 / dt) / run.work["grain_steps"]
     assert 1.0 <= ratio <= 1.5, ratio  # measured 1.16, 1.10, 1.21
     assert np.isfinite(ratio)
+
+
+def test_small_epsilon_follows_the_exact_linear_deep_track_to_first_order(config):
+    """At epsilon -> 0 the shipped scene's Hertz run (its method, step and window; without the
+    step check) follows the exact linear run of the deep scene (chebyshev) to depth 9e5 within
+    O(epsilon): at equal times, each column of the peak track differs by C epsilon, C the same
+    at both epsilons. Left out of v_max: the outputs where the two tracks' largest samples are
+    different grains (a peak about half-way between two), whose three-point parabolas differ
+    whatever epsilon (2.6e-3 at t = 90, depth 175.5)."""
+    scene = deep_scene(config)
+    alpha, n_grains, stop = scene["alpha"], scene["n_grains"], scene["stop_depth"]
+    times = interval_times(scene["interval"], stop, alpha)
+    linear = track_peaks(Column(alpha, n_grains), times, method_options=config["deep"]["options"]).track
+    linear = linear.set_index("t")
+    largest = {}
+    for epsilon in (3e-3, 3e-2):
+        track, _ = nonlinear.measure_peaks(
+            HertzColumn(alpha, n_grains, epsilon),
+            times,
+            scene["method"],
+            stop_depth=stop,
+            dt=nonlinear.scene_step(scene, epsilon),
+            **run_options(scene, epsilon),
+        )
+        track = track.set_index("t")
+        assert track["z_v"].max() > 0.99 * stop
+        lin = linear.loc[track.index]
+        tie = np.round(track["z_v"]) != np.round(lin["z_v"])  # each vertex is within 1/2 of its grain
+        assert tie.mean() < 0.1  # measured 0.8 % at 3e-3, 6.9 % at 3e-2
+        deviation = (track / lin - 1).abs()
+        deviation.loc[tie, "v_max"] = 0.0
+        largest[epsilon] = deviation.max() / epsilon
+    # measured: z_w 0.038, w_max 0.032, z_v 0.024, v_max 0.028 at both epsilons
+    for key in ("z_w", "w_max", "z_v", "v_max"):
+        small, large = largest[3e-3][key], largest[3e-2][key]
+        assert 0.01 < large < 0.05 and 0.8 < small / large < 1.25, (key, small, large)
 
 
 # --- sensors recorded as the pulse passes (measure_passages) ------------------------------
