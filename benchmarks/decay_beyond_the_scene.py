@@ -26,12 +26,10 @@ import yaml  # noqa: E402
 
 from granular_column import Column, HertzColumn  # noqa: E402
 from granular_column.measure import validity  # noqa: E402
-from granular_column.measure.observers import PeakTrack  # noqa: E402
-from granular_column.models import theory  # noqa: E402
+from granular_column.scenes import nonlinear  # noqa: E402
 from granular_column.scenes.deep import track_peaks  # noqa: E402
-from granular_column.scenes.nonlinear import scene_step  # noqa: E402
+from granular_column.scenes.grid import interval_times  # noqa: E402
 from granular_column.scenes.nonlinear_deep import deep_scene, run_options  # noqa: E402
-from granular_column.solvers.base import observe  # noqa: E402
 
 CONFIG = Path(__file__).resolve().parents[1] / "config.yaml"
 
@@ -40,20 +38,22 @@ def main(epsilon, n_grains):
     config = yaml.safe_load(CONFIG.read_text())
     scene = {**deep_scene(config), "n_grains": n_grains}
     alpha, stop = scene["alpha"], 0.899 * n_grains
-    times = np.arange(10.0, float(theory.front_arrival_time(stop, alpha)) + 10.0, 10.0)
+    times = interval_times(scene["interval"], stop, alpha)
     start = time.perf_counter()
     linear = track_peaks(Column(alpha, n_grains), times, method_options=config["deep"]["options"]).track
     linear_s = time.perf_counter() - start
     options = run_options(scene, epsilon)
     column = HertzColumn(alpha, n_grains, epsilon)
-    dt = scene_step(scene, epsilon)
-    run = observe(column, times, [PeakTrack(times, stop)], scene["method"], dt=dt, **options)
-    compared = validity.compare_with_linear(run.results[0], linear)
-    window = run.self_check
+    start = time.perf_counter()
+    track, _ = nonlinear.measure_peaks(
+        column, times, scene["method"], stop_depth=stop, dt=nonlinear.scene_step(scene, epsilon), **options
+    )
+    hertz_s = time.perf_counter() - start
+    compared = validity.compare_with_linear(track, linear)
     print(
         f"epsilon={epsilon:g}, N={n_grains}, {scene['method']} {options}: the Hertz run "
-        f"{run.wall_time:.0f} s (window up to {window['window_max']} grains, self-check "
-        f"{window['check_max_dev']:.2g}), the linear run {linear_s:.0f} s; deepest peak "
+        f"{hertz_s:.0f} s (window up to {track.attrs['window_max']} grains, self-check "
+        f"{track.attrs['self_check']:.2g}), the linear run {linear_s:.0f} s; deepest peak "
         f"{compared['z_v'].max():.0f}\n"
     )
     print("| depth | decay law's error (largest within ±10 %) | v_max / v_lin |")
