@@ -50,6 +50,13 @@ contact has (the same f_n, with v_{N+1} = 0): one eta_n0 for every contact. Meas
 (tests/test_lammps.py): a damped collision of two beads and of a bead on the frozen bead
 give the project's verlet rebound at the same step to rounding, and the restitution module's
 e (0.85 and 0.8833 for steel at 1 m/s) to LAMMPS's step error.
+
+Dashpot contacts (``eta`` > 0, kg/s: DashpotColumn(..., damping=gamma_for(eta, units)),
+granular_column.models.dashpot). ``hertz/material E eta_n0 nu damping velocity`` has the
+damping force -eta_n0 v_n (src/GRANULAR/pair_granular.cpp: damp_normal = 1 for ``velocity``,
+Fdamp = -eta_n0 damp_normal vnnr), so F = K delta^(3/2) + eta_n0 delta', the project's law in
+SI with eta_n0 = eta (:func:`dashpot_pair_lines`), on every contact: no mass enters, so the
+wall bead's contact needs nothing of its own either. ``limit_damping`` is the clamp.
 """
 
 import os
@@ -99,6 +106,17 @@ def pair_lines(kn=None, damping=0.0, beads=STEEL_10MM, mass=None):
     ]
 
 
+def dashpot_pair_lines(eta, beads=STEEL_10MM):
+    """The pair_style and pair_coeff lines of Hertz contacts with a dashpot ``eta`` (kg/s) on the
+    normal relative velocity (``damping velocity``: eta_n0 = eta) and limit_damping."""
+    modulus, nu = beads["youngs_modulus"], beads["poisson_ratio"]
+    return [
+        "pair_style granular",
+        f"pair_coeff * * hertz/material {float(modulus)!r} {float(eta)!r} {float(nu)!r} damping velocity "
+        "tangential linear_nohistory 0 0 limit_damping",
+    ]
+
+
 def gran_hertz_kn(stiffness, radius):
     """gran/hertz/history's kn for two beads of ``radius`` with F = stiffness delta^(3/2):
     K / sqrt(R_eff), R_eff formed as LAMMPS forms it (R_i R_j / (R_i + R_j))."""
@@ -118,6 +136,7 @@ class LammpsColumn:
     beads: tuple = tuple(STEEL_10MM.items())
     stiffness_factor: float = 1.0
     damping: float = 0.0
+    eta: float = 0.0  # kg/s: a dashpot on every contact instead (dashpot_pair_lines)
 
     @cached_property
     def units(self):
@@ -200,7 +219,11 @@ class LammpsColumn:
                 "group top id 1",
                 f"velocity top set 0 0 {-float(self.speed)!r} units box",
                 # Hertz only (kt = 0, gamma_n = gamma_t = 0, xmu = 0), or with normal damping
-                *pair_lines(self.kn, self.damping, dict(self.beads), self.units.mass),
+                *(
+                    dashpot_pair_lines(self.eta, dict(self.beads))
+                    if self.eta
+                    else pair_lines(self.kn, self.damping, dict(self.beads), self.units.mass)
+                ),
                 f"neighbor {self.radius!r} bin",
                 "neigh_modify every 1 delay 0 check yes",
                 "fix integrate beads nve",
@@ -296,11 +319,12 @@ def pair_force(pair_lines, radius, overlaps, workdir, binary=None):
     return forces, np.array([float(2 * Fraction(radius) - Fraction(upper)) for upper in uppers])
 
 
-def collision(speed, damping, frozen, dt, duration, workdir, binary=None, beads=STEEL_10MM):
+def collision(speed, damping, frozen, dt, duration, workdir, binary=None, beads=STEEL_10MM, eta=0.0):
     """A head-on collision in LAMMPS, no gravity: the upper of two touching beads (``beads``:
     STEEL_10MM's keys) falls on the lower at ``speed`` (m/s); ``frozen``: the lower one is not
     integrated (the column's wall bead). ``dt`` and ``duration`` in units of T. Returns the
-    rebound ratio e = (v_upper - v_lower) / speed after ``duration``."""
+    rebound ratio e = (v_upper - v_lower) / speed after ``duration``. ``eta`` > 0: a dashpot
+    (kg/s, :func:`dashpot_pair_lines`) instead of the viscoelastic ``damping``."""
     units = bead_units(**beads, g=G)
     diameter = float(beads["diameter"])
     script = "\n".join(
@@ -320,7 +344,11 @@ def collision(speed, damping, frozen, dt, duration, workdir, binary=None, beads=
             f"set type 1 mass {units.mass!r}",
             "group upper id 2",
             f"velocity upper set 0 0 {-float(speed)!r} units box",
-            *pair_lines(damping=damping, beads=beads, mass=units.mass),
+            *(
+                dashpot_pair_lines(eta, beads)
+                if eta
+                else pair_lines(damping=damping, beads=beads, mass=units.mass)
+            ),
             f"neighbor {0.5 * diameter!r} bin",
             "neigh_modify every 1 delay 0 check yes",
             "fix integrate upper nve" if frozen else "fix integrate all nve",

@@ -48,6 +48,22 @@ tests/lammps_column.py). 10 mm steel with e = 0.85 at 1 m/s: A = 9.17e-7 s, tau 
   clamp (limit_damping) acts on the top contacts during unloading. With A doubled in LAMMPS
   the comparison fails by 0.097 V and 0.12 V T (epsilon = 100, t = 30).
 
+Dashpot contacts (DashpotColumn(..., damping=gamma), granular_column.models.dashpot;
+pair_style granular with hertz/material, damping velocity and limit_damping: eta_n0 = eta,
+tests/lammps_column.py). The same steel, e = 0.85 at 1 m/s (eta from
+models.dashpot.eta_for_restitution, gamma = alpha eta T / m).
+
+- The collisions (as above, at dt = 1e-4, 5e-5, 2.5e-5 T) and the column at LAMMPS's step
+  agree with the project's verlet to rounding.
+- LAMMPS is first order with the dashpot too: its collisions, extrapolated over the three
+  steps, give the dashpot module's e; the column, extrapolated so, the project's dop853 at
+  epsilon = 100. At 1000 the top bead lands again on the column, and the dashpot's force
+  jumps from 0 to gamma x' there: the extrapolation misses by more, so that epsilon is
+  compared at the same step only.
+- With eta doubled in LAMMPS both comparisons fail.
+
+docs/dashpot.md has the numbers.
+
 Without LAMMPS (``lmp``) the tests skip; with CI=true they fail instead.
 """
 
@@ -58,6 +74,7 @@ import pytest
 
 from granular_column import HertzColumn, simulate
 from granular_column.models.beads import STEEL_10MM, bead_units
+from granular_column.models.dashpot import DashpotColumn, dashpot_restitution, eta_for_restitution, gamma_for
 from granular_column.models.restitution import damping_for_restitution, restitution
 from lammps_column import LammpsColumn, collision, gran_hertz_kn, lammps_binary, pair_force
 
@@ -221,3 +238,103 @@ def test_a_wrong_damping_fails(lammps):
     ours = project(EPSILONS[0], "dop853", times=TIMES[:1], damping=DAMPING, **CONVERGED)
     dv, dw = differences(ours, first_order_extrapolation(lammps, EPSILONS[0], 2 * DAMPING, times))
     assert dv > 100 * DAMPED_TOLERANCE and dw > 100 * DAMPED_TOLERANCE
+
+
+# --- dashpot contacts ----------------------------------------------------------------------
+# eta of steel beads with e = 0.85 at 1 m/s (kg/s), and gamma = alpha eta T / m
+ETA = eta_for_restitution(0.85, IMPACT_SPEED, STEEL.stiffness, STEEL.mass / 2)
+GAMMA = gamma_for(ETA, STEEL)
+DASHPOT_TOLERANCE = 1e-7  # the extrapolated column, in units of V and V T
+
+
+@pytest.fixture(scope="module")
+def lammps_dashpot(lmp, tmp_path_factory):
+    """(w, v) of the dashpot column in LAMMPS, in the paper's units; each run once per module."""
+    runs = {}
+
+    def run(epsilon, dt, eta=ETA, times=tuple(TIMES)):
+        key = (epsilon, dt, eta, times)
+        if key not in runs:
+            column = LammpsColumn(N_GRAINS, epsilon, eta=eta)
+            w, v, _ = column.run(dt, np.array(times), tmp_path_factory.mktemp("dashpot"), lmp)
+            runs[key] = w, v
+        return runs[key]
+
+    return run
+
+
+def dashpot_project(epsilon, method, dt=None, times=TIMES, **options):
+    """DashpotColumn (gamma of ETA) from LAMMPS's initial state."""
+    column = DashpotColumn(1.5, N_GRAINS, epsilon, damping=GAMMA)
+    if dt is not None:
+        options["dt"] = dt
+    result = simulate(
+        column, times, method, window=False, w0=LammpsColumn(N_GRAINS, epsilon).initial_w(), **options
+    )
+    return result.w, result.v
+
+
+def extrapolated(runs):
+    """(8 y(dt/4) - 6 y(dt/2) + y(dt)) / 3 of three runs at dt, dt/2, dt/4 (first order: the h
+    and h^2 terms removed), elementwise over tuples."""
+    first, second, third = runs
+    return tuple((8 * c - 6 * b + a) / 3 for a, b, c in zip(first, second, third, strict=True))
+
+
+@pytest.mark.parametrize("frozen", [False, True], ids=["two-beads", "on-the-wall-bead"])
+def test_a_dashpot_collision_matches_the_project_and_the_restitution(lmp, tmp_path, frozen):
+    """A dashpot on both contacts (no mass enters it): LAMMPS's rebound equals the project's
+    verlet at the same step to rounding, and, extrapolated over three steps, the dashpot
+    module's e (m_eff = m / 2 between beads, m on the project's wall)."""
+    epsilon = STEEL.epsilon(IMPACT_SPEED)
+    column = DashpotColumn(1.5, 2, epsilon, gravity=False, damping=GAMMA)
+    w0, v0 = (np.array([-10.0, 0.0]), np.array([0.0, 1.0])) if frozen else (np.full(2, -10.0), np.eye(2)[0])
+    steps = [COLLISION_DT / k for k in (1, 2, 4)]
+    theirs = [collision(IMPACT_SPEED, 0.0, frozen, dt, 3.0, tmp_path / str(dt), lmp, eta=ETA) for dt in steps]
+    ours = simulate(column, [3.0], "verlet", dt=COLLISION_DT, window=False, w0=w0, v0=v0).v[-1]
+    ours = -ours[1] if frozen else ours[1] - ours[0]
+    expected = dashpot_restitution(
+        IMPACT_SPEED, ETA, STEEL.stiffness, STEEL.mass if frozen else STEEL.mass / 2
+    )
+    assert expected == pytest.approx(0.8970570376179688 if frozen else 0.85, abs=1e-12)
+    assert abs(theirs[0] - ours) <= 1e-11
+    assert abs(extrapolated([(e,) for e in theirs])[0] - expected) <= 1e-8
+    # ... LAMMPS alone is off by its step error, which halves with the step
+    errors = np.abs(np.array(theirs) - expected)
+    assert errors.min() > 1e-6 and np.allclose(errors[:-1] / errors[1:], 2.0, rtol=0.01)
+
+
+@pytest.mark.parametrize("epsilon", EPSILONS)
+def test_dashpot_verlet_matches_lammps_at_the_same_step(lammps_dashpot, epsilon):
+    theirs = lammps_dashpot(epsilon, DT)
+    assert np.abs(theirs[1]).max(axis=1).min() > 0.02  # the (decaying) pulse is there at every time
+    dv, dw = differences(dashpot_project(epsilon, "verlet", DT), theirs)
+    assert dv <= TOLERANCE, f"velocity differs by {dv:.3g} V"
+    assert dw <= TOLERANCE, f"displacement differs by {dw:.3g} V T"
+
+
+def test_dashpot_column_matches_lammps_extrapolated(lammps_dashpot):
+    """epsilon = 100 (at 1000 see the module docstring): the project's dop853 against three
+    LAMMPS runs extrapolated; LAMMPS alone is far off, and first order."""
+    epsilon = EPSILONS[0]
+    ours = dashpot_project(epsilon, "dop853", **CONVERGED)
+    runs = [lammps_dashpot(epsilon, DT / k) for k in (1, 2, 4)]
+    dv, dw = differences(ours, extrapolated(runs))
+    assert dv <= DASHPOT_TOLERANCE, f"velocity differs by {dv:.3g} V"
+    assert dw <= DASHPOT_TOLERANCE, f"displacement differs by {dw:.3g} V T"
+    errors = [differences(ours, run)[0] for run in runs]
+    assert min(errors) > 100 * DASHPOT_TOLERANCE
+    assert np.allclose(np.array(errors[:-1]) / errors[1:], 2.0, rtol=0.1)
+
+
+def test_a_wrong_dashpot_fails(lammps_dashpot):
+    """Negative control: LAMMPS with eta doubled, the same-step comparison at its first time,
+    and the extrapolated one."""
+    times = tuple(TIMES[:1])
+    theirs = lammps_dashpot(EPSILONS[0], DT, 2 * ETA, times)
+    dv, dw = differences(dashpot_project(EPSILONS[0], "verlet", DT, TIMES[:1]), theirs)
+    assert dv > 1e4 * TOLERANCE and dw > 1e4 * TOLERANCE
+    ours = dashpot_project(EPSILONS[0], "dop853", times=TIMES[:1], **CONVERGED)
+    doubled = extrapolated([lammps_dashpot(EPSILONS[0], DT / k, 2 * ETA, times) for k in (1, 2, 4)])
+    dv, dw = differences(ours, doubled)
+    assert dv > 1e4 * DASHPOT_TOLERANCE and dw > 1e4 * DASHPOT_TOLERANCE

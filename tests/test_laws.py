@@ -153,7 +153,7 @@ def test_an_unknown_law_is_a_config_error_naming_it():
     class Lawless(Column):
         force_law: ClassVar[str] = "no_such_law"
 
-    registered = r"\['hertz', 'hertz_damped', 'linear'"
+    registered = r"\['hertz', 'hertz_damped', 'hertz_dashpot', 'linear'"
     with pytest.raises(ConfigError, match=r"Lawless has force_law='no_such_law'.*" + registered):
         simulate(Lawless(2.0, 10), [1.0], "verlet")
 

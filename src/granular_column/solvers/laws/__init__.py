@@ -10,7 +10,10 @@ checks and Gear's starting derivatives. The steppers only call these;
 - ``hertz`` (:mod:`.hertz`, :class:`~granular_column.models.hertz.HertzColumn`): the
   nonlinear contact forces. It refuses the exact methods, which propagate w'' = -A w;
 - ``hertz_damped`` (:mod:`.hertz_damped`, ``HertzColumn(..., damping=tau)`` with tau > 0): the
-  same contacts with viscoelastic losses, a force that depends on the velocities too.
+  same contacts with viscoelastic losses, a force that depends on the velocities too;
+- ``hertz_dashpot`` (:mod:`.hertz_dashpot`, ``DashpotColumn(..., damping=gamma)`` of
+  :mod:`granular_column.models.dashpot` with gamma > 0): the same contacts with a dashpot on
+  the relative velocity.
 
 Adding a law is one module in this package that defines
 
@@ -92,4 +95,5 @@ def force_law(column: ColumnModel) -> ForceLaw:
     return LAWS[name](column)
 
 
-from granular_column.solvers.laws import hertz, hertz_damped, linear  # noqa: E402, F401  (registers the laws)
+# importing the law modules registers their laws
+from granular_column.solvers.laws import hertz, hertz_damped, hertz_dashpot, linear  # noqa: E402, F401
