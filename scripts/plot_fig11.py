@@ -12,4 +12,4 @@ p = snakemake.params
 maxima = pd.read_csv(snakemake.input.sensors)
 traces = {e: pd.read_csv(path) for e, path in zip(p.epsilon, snakemake.input.traces, strict=True)}
 log.info("sensor maxima:\n%s", maxima[maxima["epsilon"].isin(p.epsilon)].to_string(index=False))
-save(nonlinear_plots.sensor_traces(traces, maxima, p.alpha), snakemake.output.png)
+save(nonlinear_plots.sensor_traces(traces, maxima, p.alpha, p.record_end), snakemake.output.png)
