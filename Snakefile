@@ -23,6 +23,8 @@ include: "workflow/rules/studies.smk"
 include: "workflow/rules/deep.smk"
 include: "workflow/rules/nonlinear.smk"
 include: "workflow/rules/nonlinear_deep.smk"
+include: "workflow/rules/loss_map.smk"
+include: "workflow/rules/bead.smk"
 
 
 report: "workflow/report/workflow.rst"
@@ -30,6 +32,7 @@ report: "workflow/report/workflow.rst"
 
 localrules:
     all,
+    bead,
     deep,
     paper,
     nonlinear,
@@ -75,7 +78,21 @@ NONLINEAR_TARGETS = [
     f"{RESULTS}/nonlinear/work_precision.csv",
     f"{RESULTS}/nonlinear/sensors.csv",
     f"{RESULTS}/nonlinear/sensor_exponents.csv",
+    f"{RESULTS}/nonlinear/losses.csv",
 ]
+# The loss map (issue 29) and the axis material's loss depths as a function of e
+if LOSS_MAP:
+    NONLINEAR_TARGETS += [
+        *expand(f"{RESULTS}/figures/loss_map.{{ext}}", ext=["png", "pdf"]),
+        f"{RESULTS}/nonlinear/loss_map.csv",
+        f"{RESULTS}/nonlinear/loss_map_fit.csv",
+        f"{RESULTS}/nonlinear/loss_map.md",
+    ]
+if SWEEP:
+    NONLINEAR_TARGETS += [
+        f"{RESULTS}/nonlinear/restitution_sweep.csv",
+        f"{RESULTS}/nonlinear/restitution_sweep.md",
+    ]
 
 # The nonlinear scene followed to 10^6 grains (issue 15), where the deep scene runs its column
 NONLINEAR_DEEP_TARGETS = (

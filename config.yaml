@@ -155,7 +155,7 @@ nonlinear:
   # shortened to the samples: 2.6-6 s a run, mostly the driver's work per sample.
   sensors: [10, 100, 1000]
   sensor_interval: 0.02
-  figure_sensors: [0.01, 1.0, 100.0]  # Fig 11's epsilons
+  figure_sensors: [0.01, 30.0, 300.0]  # Fig 11's epsilons: the linear limit, 1.6 and 2.6 times its force at n = 10
   # The method, from the work-precision chart of the nonlinear scene
   # (results/figures/work_precision_nonlinear.png, results/nonlinear/work_precision.csv):
   # rkn4 near its bound is the quickest run at the accuracy Fig 10 needs (peak velocity to
@@ -181,15 +181,17 @@ nonlinear:
   axis_material: steel  # the beads of Fig 10's speed axis and of nonlinear_deep.speed_runs (in `materials`)
   speeds: [1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2, 0.1, 0.3, 1.0, 3.0]  # m/s, the README table
   # Contact losses (issue 16): the column of each material's beads with viscoelastic contacts
-  # (the `materials` block below; models.beads.material_units gives its epsilon for an impact
-  # speed and its damping tau = A / T), kicked at those of the scene's epsilons that cover
+  # (the `materials` and `restitution` blocks below; models.beads.material_units gives its
+  # epsilon for an impact speed and its damping tau = A / T), kicked at those of the scene's epsilons that cover
   # `speeds`, beside its conservative twin at the same outputs (granular_column.scenes.losses),
   # until the losses change the peak velocity by more than `tolerance`: the loss depth of
   # impact_speeds.md and Fig 10.
   losses:
     materials: [steel, brass, glass, ptfe]
-    stand_ins: [brass, ptfe]  # restitution not measured (see `materials`): the table and Fig 10 say so
     tolerance: 0.1  # the loss depth: beyond it, the peak velocity changes by more than this
+    # the README's answer as a function of e: the axis material's loss depths for each of these
+    # restitutions at `speed` (m/s), at every impact speed of `speeds` (its own epsilon)
+    restitution_sweep: {values: [0.8, 0.9, 0.95, 0.98, 0.99], speed: 1.0}
     # A run stops once the change exceeds stop_change, so that the loss depth, the last
     # crossing of `tolerance` (measure.losses.loss_depth), is crossed for good: near the top
     # the peak read from three grains wiggles by about 0.005.
@@ -205,6 +207,24 @@ nonlinear:
     method: rk4
     options: {}
     dt_fraction: 0.9
+  # The loss map (issue 29; granular_column.scenes.loss_map): in the paper's units every bead
+  # at every speed is a point (epsilon, tau), so one grid of damped runs answers for all of
+  # them (the `bead` target, granular-column bead). Each cell as the runs above (the `losses`
+  # settings), its twin shared by every tau of one epsilon and column; each tau in the first
+  # (smallest) column whose min_tau it reaches. tau = 1e-4 is left out: its 10 % loss depth
+  # lies near 5e5 at small epsilon, and a 10^6-grain cell there took 53 s (17 epsilons:
+  # about 9 core-minutes, over the map's 5-minute budget; docs/losses.md).
+  loss_map:
+    epsilon: [1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2, 0.1, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0, 300.0, 1000.0, 3000.0, 10000.0, 3.0e+4, 1.0e+5]
+    tau: [3.0e-4, 1.0e-3, 3.0e-3, 1.0e-2, 3.0e-2, 0.1]
+    tolerances: [0.01, 0.1]  # the loss depths: the peak velocity changed by more than these
+    step_tol: 0.02  # every cell rerun at half the step: its loss depths move by less (or StepTooCoarseError)
+    # pulse_steps: the step control shortens the step while the pulse is short (solvers/
+    # step_control.py); without it the 10 % depth at eps = 300, tau = 3e-4 moved by 8 % at
+    # dt/2 (633 against 585), with 12 by 3e-5
+    columns:
+      - {min_tau: 1.0e-3, n_grains: 10000, stop_depth: 9000, options: {pulse_steps: 12}}
+      - {min_tau: 3.0e-4, n_grains: 100000, stop_depth: 90000, options: {window: moving, pulse_steps: 12}}
   # Speed against accuracy at two kick strengths, on a shorter task (the same column, the
   # peaks until depth `stop_depth`). The reference (granular_column.studies.nonlinear_precision)
   # is rkn4 at `reference_fraction` of its bound and at half that step, extrapolated to dt = 0
@@ -269,29 +289,59 @@ nonlinear_deep:
     - {epsilon: 30.0, options: {lag_safety: 3.0}}
     - {epsilon: 1.0e+5, options: {pulse_steps: 24}}
     - {speed: 3.0e-2, options: {lag_safety: 3.0}}  # eps = 44.4: as eps = 30 (1.5 fails at t = 9.5e4)
-# Bead materials for a column with viscoelastic contact losses (Kuwabara-Kono: the force
-# gains A times its rate of change, granular_column.models.beads / .restitution): the elastic
-# constants E (Pa), nu, rho (kg/m^3), the diameter (m; the project's 10 mm for all, a choice,
-# not a material constant) and the coefficient of restitution e of two beads at a relative
-# impact speed (m/s), from which A and tau = A / T follow (models.beads.material_units).
-# Sources (E, nu, rho: handbook tables; e: see each entry; "assumed" = not given by the source):
-# - Gere, Mechanics of Materials (5th ed.), as tabulated by engineering course pages: steel
-#   E = 190-210 GPa, nu = 0.27-0.30, rho = 7850; brass rho = 8400-8600; glass rho = 2400-2800.
-# - Dowling, Mechanical Behavior of Materials, Table 5.2: brass 70Cu-30Zn E = 101 GPa,
-#   nu = 0.350; soda-lime glass E = 69 GPa, nu = 0.20.
-# - Callister, Materials Science and Engineering, App. B: PTFE E = 0.40-0.55 GPa (static; the
-#   contact modulus at impact rates is higher), nu = 0.46, rho = 2170; soda-lime glass 69 GPa.
-# - e: glass 0.97, particle-particle, Sunday et al., MNRAS 498, 1062 (2020) (from the binary
-#   collisions of Foerster et al., Phys. Fluids 6, 1108 (1994)); steel 0.85, particle-particle,
-#   Hlosta et al., Processes 8, 222 (2020) (a DEM calibration, not a bead measurement). No
-#   measured brass-brass or PTFE-PTFE e was found: their e is a STAND-IN (the steel value),
-#   to be replaced by a measurement before it is used. Tungsten carbide: no e found, not shipped.
+# Bead materials: what handbooks give reliably, E (Pa), nu and rho (kg/m^3), each with its
+# source, and the diameter (m; the project's 10 mm for all, a choice, not a material
+# constant). From them follow K, Delta_1, T and epsilon = V T / Delta_1 (models.beads).
 materials:
-  # the project's steel (also Fig 10's speed axis: nonlinear.axis_material); e at 1 m/s assumed
-  steel: {youngs_modulus: 2.0e+11, poisson_ratio: 0.3, density: 7800.0, diameter: 0.01, restitution: 0.85, impact_speed: 1.0}
-  # brass 70Cu-30Zn; e: stand-in (the steel value)
-  brass: {youngs_modulus: 1.01e+11, poisson_ratio: 0.35, density: 8500.0, diameter: 0.01, restitution: 0.85, impact_speed: 1.0}
-  # soda-lime glass; e at 1 m/s assumed
-  glass: {youngs_modulus: 6.9e+10, poisson_ratio: 0.2, density: 2500.0, diameter: 0.01, restitution: 0.97, impact_speed: 1.0}
-  # PTFE, the static modulus; e: stand-in (the steel value)
-  ptfe: {youngs_modulus: 5.0e+8, poisson_ratio: 0.46, density: 2170.0, diameter: 0.01, restitution: 0.85, impact_speed: 1.0}
+  steel:
+    youngs_modulus: 2.0e+11
+    poisson_ratio: 0.3
+    density: 7800.0
+    diameter: 0.01
+    sources:
+      youngs_modulus: "Gere, Mechanics of Materials (5th ed.): steel 190-210 GPa"
+      poisson_ratio: "Gere, Mechanics of Materials (5th ed.): steel 0.27-0.30"
+      density: "Gere, Mechanics of Materials (5th ed.): steel 7850 kg/m^3"
+  brass:
+    youngs_modulus: 1.01e+11
+    poisson_ratio: 0.35
+    density: 8500.0
+    diameter: 0.01
+    sources:
+      youngs_modulus: "Dowling, Mechanical Behavior of Materials, Table 5.2: brass 70Cu-30Zn"
+      poisson_ratio: "Dowling, Mechanical Behavior of Materials, Table 5.2: brass 70Cu-30Zn"
+      density: "Gere, Mechanics of Materials (5th ed.): brass 8400-8600 kg/m^3"
+  glass:
+    youngs_modulus: 6.9e+10
+    poisson_ratio: 0.2
+    density: 2500.0
+    diameter: 0.01
+    sources:
+      youngs_modulus: "Dowling, Table 5.2, and Callister, App. B: soda-lime glass 69 GPa"
+      poisson_ratio: "Dowling, Mechanical Behavior of Materials, Table 5.2: soda-lime glass"
+      density: "Gere, Mechanics of Materials (5th ed.): glass 2400-2800 kg/m^3"
+  ptfe:
+    youngs_modulus: 5.0e+8
+    poisson_ratio: 0.46
+    density: 2170.0
+    diameter: 0.01
+    sources:
+      youngs_modulus: "Callister, App. B: PTFE 0.40-0.55 GPa (static; higher at impact rates)"
+      poisson_ratio: "Callister, Materials Science and Engineering, App. B: PTFE"
+      density: "Callister, Materials Science and Engineering, App. B: PTFE"
+
+# The restitution of two beads of each material: the user's input, not a material constant.
+# The coefficient e, the relative speed it was measured at (m/s), and its source: a citation
+# of a measurement of that bead pair, or the word `assumed`. Viscoelastic (Kuwabara-Kono)
+# contacts take their dissipative constant A, and tau = A / T, from it
+# (models.beads.material_units). Every table and figure that uses an assumed e says so where
+# the number is printed; the README answers as a function of e (results/nonlinear/restitution_sweep.md).
+# None of these four is a measurement of 10 mm beads at 1 m/s: steel's 0.85 is a DEM
+# calibration (Hlosta et al., Processes 8, 222 (2020)); glass's 0.97 is quoted by Sunday et
+# al., MNRAS 498, 1062 (2020) from Foerster et al., Phys. Fluids 6, 1108 (1994) (other
+# beads, the speed not given); brass and PTFE take steel's value, no e having been found.
+restitution:
+  steel: {value: 0.85, speed: 1.0, source: assumed}
+  brass: {value: 0.85, speed: 1.0, source: assumed}
+  glass: {value: 0.97, speed: 1.0, source: assumed}
+  ptfe: {value: 0.85, speed: 1.0, source: assumed}

@@ -22,7 +22,7 @@ nonlinear:
   # two materials, each at both epsilons (steel's speeds lie between them, PTFE's slowest below)
   losses:
     materials: [steel, ptfe]
-    stand_ins: [ptfe]
+    restitution_sweep: {values: [0.9, 0.98], speed: 1.0}
     tolerance: 0.1
     stop_change: 0.15
     interval: 0.02
@@ -30,6 +30,12 @@ nonlinear:
     method: rk4
     options: {}
     dt_fraction: 0.9
+  # the loss map on two epsilons and two taus, in the scene's column
+  loss_map:
+    epsilon: [1.0, 100.0]
+    tau: [3.0e-3, 3.0e-2]
+    columns:
+      - {min_tau: 1.0e-3, n_grains: 2000, stop_depth: 1500, options: {pulse_steps: 12}}
   work_precision:
     epsilon: [100.0]
     stop_depth: 600

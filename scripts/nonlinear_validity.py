@@ -5,7 +5,7 @@ table for each material's beads."""
 import pandas as pd
 
 from granular_column.measure import losses, validity
-from granular_column.models.beads import material_units
+from granular_column.models.beads import material_units, restitution_note
 from granular_column.pipeline.io import logger_to, write_csv, write_text
 from granular_column.report import impact_speeds
 
@@ -25,26 +25,27 @@ damped = [
     (name, epsilon, units[name].tau, pd.read_csv(path))
     for (name, epsilon), path in zip(p.damped, snakemake.input.damped, strict=True)
 ]
-loss_table = losses.loss_table(damped, p.loss_tolerance)
+loss_table = losses.loss_table(damped, p.loss_tolerance, p.restitution)
 log.info("loss depths:\n%s", loss_table.to_string())
 speeds = impact_speeds.material_table(table, loss_table, units, p.speeds, p.tolerances, p.loss_tolerance)
 log.info("for each material's beads:\n%s", speeds.to_string())
-headings = {}
-for name, bead in units.items():
-    entry = p.materials[name]
-    restitution = f"e = {entry['restitution']:g} at {entry['impact_speed']:g} m/s"
-    if name in p.stand_ins:
-        restitution += ", a stand-in, not a measurement"
-    headings[name] = (
-        f"**{name}** ({1000 * entry['diameter']:g} mm beads; Δ₁/T = {1000 * bead.velocity:.3g} mm/s; "
-        f"τ = A/T = {bead.tau:#.3g} from {restitution})"
-    )
+headings = {
+    name: impact_speeds.material_heading(name, p.materials[name], bead, p.restitution[name])
+    for name, bead in units.items()
+}
 write_csv(compared, snakemake.output.compared)
 write_csv(table, snakemake.output.validity)
 write_csv(fits, snakemake.output.crossover)
 write_csv(loss_table, snakemake.output.losses)
 write_csv(speeds, snakemake.output.speeds)
 write_text(
-    impact_speeds.material_markdown(speeds, p.tolerances, table["deepest"].min(), p.loss_tolerance, headings),
+    impact_speeds.material_markdown(
+        speeds,
+        p.tolerances,
+        table["deepest"].min(),
+        p.loss_tolerance,
+        headings,
+        {name: restitution_note(entry) for name, entry in p.restitution.items()},
+    ),
     snakemake.output.speeds_md,
 )

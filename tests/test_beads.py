@@ -20,12 +20,23 @@ from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
 from granular_column.errors import ConfigError
-from granular_column.models.beads import STEEL_10MM, bead_units, check_materials, material_units
+from granular_column.models.beads import (
+    STEEL_10MM,
+    bead,
+    bead_units,
+    check_materials,
+    check_restitution,
+    material_units,
+    restitution_note,
+)
 from granular_column.models.restitution import damping_for_restitution, restitution, scaled_restitution
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = str(ROOT / "workflow/schemas/config.schema.yaml")
-MATERIALS = yaml.safe_load((ROOT / "config.yaml").read_text())["materials"]
+CONFIG = yaml.safe_load((ROOT / "config.yaml").read_text())
+MATERIALS = CONFIG["materials"]
+RESTITUTION = CONFIG["restitution"]
+BEADS = {name: bead(MATERIALS[name], RESTITUTION[name]) for name in MATERIALS}
 
 # Ramirez et al. (1999), alpha = 3/2
 C1 = np.sqrt(np.pi) * gamma_function(3 / 5) / (2 ** (1 / 5) * 5 ** (2 / 5) * gamma_function(21 / 10))
@@ -181,8 +192,8 @@ def test_bad_input_raises_a_config_error_naming_the_value(call, named):
     assert isinstance(caught.value, ValueError)
 
 
-def changed(name, key, value):
-    block = copy.deepcopy(MATERIALS)
+def changed(name, key, value, block=MATERIALS):
+    block = copy.deepcopy(block)
     if value is None:
         del block[name][key]
     else:
@@ -194,8 +205,6 @@ def changed(name, key, value):
     ("name", "key", "value", "named"),
     [
         ("glass", "poisson_ratio", 0.6, "config['materials']['glass']['poisson_ratio']=0.6"),
-        ("steel", "restitution", 1.0, "config['materials']['steel']['restitution']=1.0"),
-        ("ptfe", "impact_speed", 0.0, "config['materials']['ptfe']['impact_speed']=0.0"),
         ("brass", "density", "heavy", "config['materials']['brass']['density']='heavy'"),
         ("brass", "diameter", None, "config['materials']['brass']: missing keys ['diameter']"),
         (
@@ -204,12 +213,53 @@ def changed(name, key, value):
             "green",
             "config['materials']['glass']: missing keys [], unknown keys ['colour']",
         ),
-        ("steel", "restitution", 1e-7, "config['materials']['steel']['restitution']=1e-07 is not reachable"),
+        (
+            "steel",
+            "restitution",
+            0.85,
+            "config['materials']['steel']: missing keys [], unknown keys ['restitution']",
+        ),
+        (
+            "steel",
+            "sources",
+            {"density": "a book"},
+            "config['materials']['steel']['sources'] must give a source",
+        ),
     ],
 )
 def test_check_materials_names_the_material_and_key(name, key, value, named):
     with pytest.raises(ConfigError, match=named.replace("[", r"\[").replace("(", r"\(")):
         check_materials(changed(name, key, value))
+
+
+@pytest.mark.parametrize(
+    ("name", "key", "value", "named"),
+    [
+        ("steel", "value", 1.0, "config['restitution']['steel']['value']=1.0"),
+        ("steel", "value", 0.0, "config['restitution']['steel']['value']=0.0"),
+        ("ptfe", "speed", 0.0, "config['restitution']['ptfe']['speed']=0.0"),
+        ("glass", "speed", -1.0, "config['restitution']['glass']['speed']=-1.0"),
+        ("steel", "value", 1e-7, "config['restitution']['steel']['value']=1e-07 is not reachable"),
+        ("brass", "source", "", "config['restitution']['brass']['source'] must be a citation or 'assumed'"),
+        ("brass", "source", None, "config['restitution']['brass']: missing keys ['source']"),
+    ],
+)
+def test_check_restitution_names_the_material_and_key(name, key, value, named):
+    with pytest.raises(ConfigError, match=named.replace("[", r"\[").replace("(", r"\(")):
+        check_restitution(changed(name, key, value, RESTITUTION), sorted(RESTITUTION))
+
+
+def test_a_material_with_losses_needs_a_restitution():
+    with pytest.raises(ConfigError, match=r"config\['restitution'\] has no entry for \['tin'\]"):
+        check_restitution(RESTITUTION, ["steel", "tin"])
+
+
+def test_an_assumed_restitution_says_so_and_a_cited_one_names_its_source():
+    assert restitution_note(RESTITUTION["steel"]) == "e = 0.85 at 1 m/s, assumed"
+    cited = {"value": 0.93, "speed": 0.5, "source": "my drop test, 2026"}
+    assert restitution_note(cited) == "e = 0.93 at 0.5 m/s, from my drop test, 2026"
+    # every shipped e is assumed (config.yaml says why): no table may present one as measured
+    assert {entry["source"] for entry in RESTITUTION.values()} == {"assumed"}
 
 
 def test_the_schema_checks_the_materials_block():
@@ -226,12 +276,13 @@ def test_the_schema_checks_the_materials_block():
 def test_the_shipped_materials_pass_their_checks():
     assert {"steel", "brass", "glass", "ptfe"} <= set(MATERIALS)
     check_materials(MATERIALS)
+    check_restitution(RESTITUTION, sorted(MATERIALS))
 
 
 def test_shipped_steel_is_the_nonlinear_scenes_beads():
     axis = yaml.safe_load((ROOT / "config.yaml").read_text())["nonlinear"]["axis_material"]
     assert axis == "steel"
-    steel = MATERIALS["steel"]
+    steel = BEADS["steel"]
     assert {k: steel[k] for k in STEEL_10MM} == STEEL_10MM
     units = material_units(steel)
     assert (units.stiffness, units.overlap, units.time) == (STEEL.stiffness, STEEL.overlap, STEEL.time)
@@ -239,7 +290,7 @@ def test_shipped_steel_is_the_nonlinear_scenes_beads():
 
 @pytest.mark.parametrize("name", sorted(MATERIALS))
 def test_units_of_each_shipped_material(name):
-    material = MATERIALS[name]
+    material = BEADS[name]
     units = material_units(material)
     radius = material["diameter"] / 2
     modulus = material["youngs_modulus"] / (2 * (1 - material["poisson_ratio"] ** 2))  # E* of the pair
@@ -255,7 +306,7 @@ def test_units_of_each_shipped_material(name):
 
 @pytest.mark.parametrize("name", sorted(MATERIALS))
 def test_each_shipped_material_reproduces_its_restitution(name):
-    material = MATERIALS[name]
+    material = BEADS[name]
     units = material_units(material)
     speed, e = material["impact_speed"], material["restitution"]
     assert restitution(speed, units.damping, units.stiffness, units.mass / 2) == pytest.approx(e, abs=1e-10)
@@ -266,3 +317,28 @@ def test_each_shipped_material_reproduces_its_restitution(name):
 
 def test_elastic_beads_have_no_damping():
     assert STEEL.damping == 0.0 and STEEL.tau == 0.0
+
+
+def test_the_restitution_table_is_what_the_solver_gives_and_its_inverse_is_close():
+    """restitution_table.py is tabulate()'s output (regenerated, not edited), and the fast
+    inverse it gives agrees with the exact one to 2e-7 in A across shipped-like e."""
+    from granular_column.models import restitution as r
+    from granular_column.models.restitution_table import RESTITUTION
+
+    assert list(RESTITUTION) == r.tabulate()
+    for e in (0.5, 0.8, 0.85, 0.9, 0.97, 0.99, 0.999):
+        exact = r.damping_for_restitution(e, 1.0, K, M_EFF)
+        assert r.damping_for_restitution(e, 1.0, K, M_EFF, exact=False) == pytest.approx(exact, rel=2e-7)
+    assert r.tabulated_damping_number(1 - 1e-9) is None  # outside the table: the exact inverse
+    assert r.damping_for_restitution(1 - 1e-9, 1.0, K, M_EFF, exact=False) == r.damping_for_restitution(
+        1 - 1e-9, 1.0, K, M_EFF
+    )
+
+
+def test_importing_the_bead_units_needs_no_scipy():
+    import subprocess
+    import sys
+
+    code = "import sys, granular_column.models.beads; print('scipy' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"

@@ -60,13 +60,14 @@ def test_the_shipped_config_is_valid(config):
             {"poisson_ratio": 0.6},
             r"config\['materials'\]\['glass'\]\['poisson_ratio'\]=0.6",
         ),
+        ("restitution", "steel", {"value": 1.5}, r"config\['restitution'\]\['steel'\]\['value'\]=1.5"),
     ],
 )
 def test_one_entry_checks_every_block(config, block, key, value, message):
     """check_config reaches the checks of every scene and of the studies: one key of the
     shipped config changed is refused, naming the block, the key, its value and the limit."""
     broken = copy.deepcopy(config)
-    if block in ("studies", "materials"):
+    if block in ("studies", "materials", "restitution"):
         broken[block][key] = {**broken[block][key], **value}
     else:
         broken[block][key] = value

@@ -18,7 +18,7 @@ from granular_column.errors import ConfigError
 from granular_column.measure import losses
 from granular_column.measure.peaks import peaks
 from granular_column.measure.validity import linear_at
-from granular_column.models.beads import BeadUnits, material_units
+from granular_column.models.beads import BeadUnits, bead, material_units
 from granular_column.models.hertz import HertzColumn
 from granular_column.models.theory import front_arrival_time
 from granular_column.report import impact_speeds
@@ -155,11 +155,11 @@ def config():
 
 def test_the_config_runs_every_material_at_the_epsilons_of_its_speeds(config):
     scene_config.check_config(config)
-    runs = loss_scene.loss_runs(config["nonlinear"], config["materials"])
+    runs = loss_scene.loss_runs(config["nonlinear"], config["materials"], config["restitution"])
     assert {m for m, _ in runs} == set(config["nonlinear"]["losses"]["materials"])
     for name in config["nonlinear"]["losses"]["materials"]:
         eps = [e for m, e in runs if m == name]
-        units = material_units(config["materials"][name])
+        units = material_units(bead(config["materials"][name], config["restitution"][name]))
         speeds = config["nonlinear"]["speeds"]
         assert eps[0] <= units.epsilon(speeds[0]) and units.epsilon(speeds[-1]) <= eps[-1]
 
@@ -180,7 +180,6 @@ def test_an_unknown_axis_material_is_named(config):
     "change, match",
     [
         ({"materials": ["steel", "steel"]}, "each material once"),
-        ({"stand_ins": ["brass", "tin"]}, r"\['stand_ins'\] has \['tin'\]"),
         ({"stop_change": 0.1}, r"\['stop_change'\]=0.1 must be > .*\['tolerance'\]=0.1"),
     ],
 )
@@ -236,12 +235,21 @@ def test_material_table_and_markdown():
     assert np.isnan(speeds["loss_depth_0.1"][1]) and np.isnan(speeds["loss_depth_0.1"][2])
     assert speeds["loss_depth_0.1"][3] == 1.0  # 0 (from the top) counts as 1 grain
     text = impact_speeds.material_markdown(
-        speeds, (0.1,), 8998.0, 0.1, {"slow": "**slow**", "fast": "**fast**"}
+        speeds,
+        (0.1,),
+        8998.0,
+        0.1,
+        {"slow": "**slow**", "fast": "**fast**"},
+        {"slow": "e = 0.9 at 1 m/s, assumed"},
     )
     blocks = text.split("\n\n")
     assert blocks[0] == "**slow**" and blocks[2] == "**fast**"
     slow, fast = (block.strip().splitlines() for block in (blocks[1], blocks[3]))
-    assert slow[0].endswith("| losses change the peak velocity by > 10 % beyond depth |")
+    # the restitution a loss depth rests on is printed where the depths are
+    assert slow[0].endswith(
+        "| losses change the peak velocity by > 10 % beyond depth (e = 0.9 at 1 m/s, assumed) |"
+    )
+    assert fast[0].endswith("| losses change the peak velocity by > 10 % beyond depth |")
     assert slow[2:] == [
         "| 0.01 | 10 | 100 | 100 | 13 |",
         "| 1 | 1e+03 | 316 | > 8998 | outside the ε range |",

@@ -31,6 +31,7 @@ NONLINEAR_FIGURES = {
     "plot_fig9_deep",
     "plot_fig10_deep",
     "plot_fig11_deep",
+    "plot_loss_map",
 }
 
 
@@ -188,11 +189,18 @@ def test_an_alpha_added_to_a_study_runs_only_that_alpha(workflow, tmp_path):
 
 
 def test_other_beads_rerun_no_nonlinear_simulation(workflow, tmp_path):
-    # the table for each material's beads comes from `materials`: another restitution reruns
-    # that material's damped runs (steel: 9 epsilons), then the tables (and both figures that
-    # read them)
-    counts = with_config(workflow, tmp_path, lambda c: c["materials"]["steel"].update(restitution=0.9))
-    assert counts == {"nonlinear_damped": 9, "nonlinear_validity": 1, "plot_fig9": 1, "plot_fig10": 1}
+    # the table for each material's beads comes from `materials` and `restitution`: another
+    # restitution reruns that material's damped runs (steel: 9 epsilons), then the tables (and
+    # the figures that read them: the loss map draws each material at its tau); the loss map
+    # itself and the restitution sweep depend on no material's e
+    counts = with_config(workflow, tmp_path, lambda c: c["restitution"]["steel"].update(value=0.9))
+    assert counts == {
+        "nonlinear_damped": 9,
+        "nonlinear_validity": 1,
+        "plot_fig9": 1,
+        "plot_fig10": 1,
+        "plot_loss_map": 1,
+    }
     counts = with_config(workflow, tmp_path, lambda c: c["nonlinear"]["epsilon"].append(20000.0))
     assert counts == {
         "nonlinear_simulate": 1,
@@ -219,7 +227,9 @@ def test_other_sensors_rerun_the_sensors_not_the_peaks_downstream(workflow, tmp_
     assert counts == {"nonlinear_deep_record": 26, "nonlinear_deep_sensors": 1, "plot_fig11_deep": 1}
 
 
-# One epsilon's chain in the deep scene: its 10^6 run and record, the deep tables and figures
+# One epsilon's chain in the deep scene: its 10^6 run and record, the deep tables and figures,
+# and what reads the deep decay-law depths beside the losses (the loss map's figure, the
+# restitution table)
 DEEP_CHAIN = {
     "nonlinear_deep_simulate": 1,
     "nonlinear_deep_record": 1,
@@ -228,6 +238,8 @@ DEEP_CHAIN = {
     "plot_fig9_deep": 1,
     "plot_fig10_deep": 1,
     "plot_fig11_deep": 1,
+    "plot_loss_map": 1,
+    "restitution_table": 1,
 }
 
 
@@ -258,4 +270,25 @@ def test_another_axis_material_reruns_only_the_speed_runs(workflow, tmp_path):
     # its own (DEEP_CHAIN) with its 10^4 opening run; the grid's runs stay as they are
     counts = with_config(workflow, tmp_path, lambda c: c["nonlinear"].update(axis_material="glass"))
     runs = {"nonlinear_simulate": 3, "nonlinear_deep_simulate": 3, "nonlinear_deep_record": 3}
-    assert counts == {"plot_fig10": 1, **DEEP_CHAIN, **runs}
+    # and the restitution sweep of the new axis material at each of the 8 impact speeds
+    sweep = {"restitution_sweep": 8, "restitution_table": 1}
+    assert counts == {"plot_fig10": 1, **DEEP_CHAIN, **runs, **sweep}
+
+
+def test_a_loss_map_epsilon_runs_its_cells_alone(workflow, tmp_path):
+    # one epsilon more on the loss map: its cells (every tau, one job), the map and its figure
+    counts = with_config(
+        workflow, tmp_path, lambda c: c["nonlinear"]["loss_map"]["epsilon"].insert(0, 3.0e-4)
+    )
+    assert counts == {"loss_map_cells": 1, "loss_map": 1, "plot_loss_map": 1}
+    # another tolerance of the map reruns every cell (each measures every tolerance), not the sweep
+    counts = with_config(
+        workflow, tmp_path, lambda c: c["nonlinear"]["loss_map"].update(tolerances=[0.05, 0.1])
+    )
+    assert counts == {
+        "loss_map_cells": 17,
+        "loss_map": 1,
+        "plot_loss_map": 1,
+        "restitution_sweep": 8,
+        "restitution_table": 1,
+    }

@@ -6,6 +6,7 @@ from granular_column.cost import hertz as hertz_cost
 from granular_column.cost import linear as linear_cost
 from granular_column.cost import studies as study_cost
 from granular_column.measure import pulses
+from granular_column.models import beads
 from granular_column.models.column import Column
 from granular_column.pipeline.provenance import code_hash
 from granular_column.scenes import linear as scenes
@@ -218,12 +219,23 @@ LOSSES = NONLINEAR["losses"]
 # what a damped run depends on: a new material or speed adds runs, it reruns none
 DAMPED_SCENE = {
     **{k: NONLINEAR[k] for k in ("alpha", "n_grains", "stop_depth")},
-    "losses": {k: v for k, v in LOSSES.items() if k not in ("materials", "stand_ins")},
+    "losses": {
+        k: v for k, v in LOSSES.items() if k not in ("materials", "restitution_sweep")
+    },
 }
 DAMPED_RUNS = [
     (material, nonlinear.epsilon_label(e))
-    for material, e in loss_scene.loss_runs(NONLINEAR, config["materials"])
+    for material, e in loss_scene.loss_runs(
+        NONLINEAR, config["materials"], config["restitution"]
+    )
 ]
+
+
+def bead_of(name):
+    """A material's beads as the library takes them: its constants and its restitution."""
+    return beads.bead(config["materials"][name], config["restitution"][name])
+
+
 DAMPED_TRACKS = [f"{RESULTS}/nonlinear/damped/{m}/eps_{e}.csv" for m, e in DAMPED_RUNS]
 
 
@@ -231,7 +243,7 @@ DAMPED_TRACKS = [f"{RESULTS}/nonlinear/damped/{m}/eps_{e}.csv" for m, e in DAMPE
 def damped_step(material, epsilon):
     """The step of a damped run (material, epsilon label) and of its twin."""
     column = loss_scene.damped_column(
-        DAMPED_SCENE, config["materials"][material], NL_EPSILON[epsilon]
+        DAMPED_SCENE, bead_of(material), NL_EPSILON[epsilon]
     )
     return loss_scene.loss_step(DAMPED_SCENE, column)
 

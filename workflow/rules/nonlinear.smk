@@ -51,7 +51,7 @@ rule nonlinear_damped:
     params:
         code=library_code("nonlinear_damped"),
         name=lambda w: w.material,
-        material=lambda w: config["materials"][w.material],
+        material=lambda w: bead_of(w.material),
         epsilon=lambda w: float(NL_EPSILON[w.epsilon]),
         scene=DAMPED_SCENE,
         dt=lambda w: damped_step(w.material, w.epsilon),
@@ -114,8 +114,8 @@ rule nonlinear_validity:
         tolerances=NONLINEAR["tolerances"],
         speeds=NONLINEAR["speeds"],
         damped=[[m, float(NL_EPSILON[e])] for m, e in DAMPED_RUNS],
-        materials={m: config["materials"][m] for m in LOSSES["materials"]},
-        stand_ins=LOSSES.get("stand_ins", []),
+        materials={m: bead_of(m) for m in LOSSES["materials"]},
+        restitution={m: config["restitution"][m] for m in LOSSES["materials"]},
         loss_tolerance=LOSSES["tolerance"],
     script:
         "../../scripts/nonlinear_validity.py"
@@ -139,17 +139,25 @@ rule plot_fig9:
     params:
         code=library_code("plot_fig9"),
         alpha=NONLINEAR["alpha"],
+        # Table I's (the paper's) beta2 at this alpha, for the guide line (None: not in Table I)
+        paper_beta2=next(
+            (
+                float(row["beta2"])
+                for row in config["table"]["paper"]
+                if float(row["alpha"]) == float(NONLINEAR["alpha"])
+            ),
+            None,
+        ),
     script:
         "../../scripts/plot_fig9.py"
 
 
 rule plot_fig10:
-    """The validity map: epsilon against depth, with the impact speed for steel beads, and
-    where each material's contact losses take over."""
+    """The validity map of the conservative column: epsilon against depth, with the impact
+    speed for the axis material's beads (the losses have a figure of their own)."""
     input:
         compared=f"{RESULTS}/nonlinear/compared.csv",
         validity=f"{RESULTS}/nonlinear/validity.csv",
-        losses=f"{RESULTS}/nonlinear/losses.csv",
     output:
         **figure(10),
     log:
@@ -163,8 +171,6 @@ rule plot_fig10:
         tolerances=NONLINEAR["tolerances"],
         axis_material=NONLINEAR["axis_material"],
         beads=bead_constants(NONLINEAR["axis_material"]),
-        stand_ins=LOSSES.get("stand_ins", []),
-        loss_tolerance=LOSSES["tolerance"],
     script:
         "../../scripts/plot_fig10.py"
 
@@ -212,6 +218,8 @@ rule plot_fig11:
         code=library_code("plot_fig11"),
         alpha=NONLINEAR["alpha"],
         epsilon=[float(e) for e in NONLINEAR["figure_sensors"]],
+        # why a trace can end before its passage does (plotting.nonlinear.sensor_traces)
+        record_end="the sensors' run stops (the pulse is past the deepest sensor)",
     script:
         "../../scripts/plot_fig11.py"
 

@@ -120,6 +120,15 @@ rule plot_fig9_deep:
     params:
         code=library_code("plot_fig9"),
         alpha=NL_DEEP["alpha"],
+        # Table I's (the paper's) beta2 at this alpha, for the guide line (None: not in Table I)
+        paper_beta2=next(
+            (
+                float(row["beta2"])
+                for row in config["table"]["paper"]
+                if float(row["alpha"]) == float(NL_DEEP["alpha"])
+            ),
+            None,
+        ),
     script:
         "../../scripts/plot_fig9.py"
 
@@ -143,8 +152,6 @@ rule plot_fig10_deep:
         tolerances=NL_DEEP["tolerances"],
         axis_material=NL_DEEP["axis_material"],
         beads=bead_constants(NL_DEEP["axis_material"]),
-        stand_ins=[],
-        loss_tolerance=LOSSES["tolerance"],
     script:
         "../../scripts/plot_fig10.py"
 
@@ -169,5 +176,7 @@ rule plot_fig11_deep:
         code=library_code("plot_fig11"),
         alpha=NL_DEEP["alpha"],
         epsilon=[float(e) for e in NL_DEEP["figure_sensors"]],
+        # why a trace can end before its passage does (plotting.nonlinear.sensor_traces)
+        record_end="the record stops (sampled only around the passage its peak track predicts)",
     script:
         "../../scripts/plot_fig11.py"

@@ -218,11 +218,18 @@ properties:
             minItems: 1
             uniqueItems: true
             items: {type: string, pattern: "^[a-z][a-z0-9_]*$"}
-          stand_ins:
-            type: array
-            uniqueItems: true
-            items: {type: string}
-            description: materials whose restitution is a stand-in, marked in the table and Fig 10
+          restitution_sweep:
+            type: object
+            additionalProperties: false
+            required: [values, speed]
+            description: the axis material's loss depths at each e of values, measured at speed (m/s)
+            properties:
+              values:
+                type: array
+                minItems: 1
+                uniqueItems: true
+                items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+              speed: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 10}
           tolerance: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
           stop_change: {type: number, exclusiveMinimum: 0, description: "> tolerance (check_losses)"}
           interval: {type: number, exclusiveMinimum: 0}
@@ -230,6 +237,44 @@ properties:
           method: {type: string, enum: [verlet, rkn4, rk4, gear5, dop853]}
           options: {$ref: "#/definitions/options"}
           dt_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      loss_map:
+        type: object
+        additionalProperties: false
+        description: >-
+          the loss depth on a grid of (epsilon, tau) (issue 29;
+          granular_column.scenes.loss_map.check_loss_map)
+        required: [epsilon, tau, tolerances, step_tol, columns]
+        properties:
+          epsilon:
+            type: array
+            minItems: 2
+            uniqueItems: true
+            items: {type: number, minimum: 1.0e-4, maximum: 1.0e+5}
+            description: kick strengths, increasing
+          tau:
+            type: array
+            minItems: 2
+            uniqueItems: true
+            items: {type: number, exclusiveMinimum: 0, maximum: 1}
+            description: damping tau = A / T, increasing
+          tolerances:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+          step_tol: {type: number, exclusiveMinimum: 0, maximum: 0.5}
+          columns:
+            type: array
+            minItems: 1
+            items:
+              type: object
+              additionalProperties: false
+              required: [min_tau, n_grains, stop_depth, options]
+              properties:
+                min_tau: {type: number, exclusiveMinimum: 0}
+                n_grains: {$ref: "#/definitions/n_grains"}
+                stop_depth: {type: number, exclusiveMinimum: 0}
+                options: {$ref: "#/definitions/options"}
       work_precision:
         type: object
         additionalProperties: false
@@ -377,23 +422,59 @@ properties:
   materials:
     type: object
     description: >-
-      bead materials for viscoelastic (Kuwabara-Kono) contacts, name -> entry, SI units; also
-      checked by granular_column.models.beads.check_materials (the same ranges, and e reachable)
+      bead materials, name -> entry, SI units: what handbooks give (E, nu, rho, each with its
+      source) and the bead diameter; also checked by granular_column.models.beads.check_materials
     minProperties: 1
     propertyNames: {pattern: "^[a-z][a-z0-9_]*$"}
     additionalProperties:
       type: object
       additionalProperties: false
-      required: [youngs_modulus, poisson_ratio, density, diameter, restitution, impact_speed]
+      required: [youngs_modulus, poisson_ratio, density, diameter, sources]
       properties:
         youngs_modulus: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 2.0e+12, description: "Pa"}
         poisson_ratio: {type: number, exclusiveMinimum: -1, exclusiveMaximum: 0.5}
         density: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 3.0e+4, description: "kg/m^3"}
         diameter: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: "m"}
-        restitution:
-          type: number
-          exclusiveMinimum: 0
-          exclusiveMaximum: 1
-          description: coefficient of restitution e of two beads of the material at impact_speed
-        impact_speed: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 10, description: "relative speed, m/s"}
+        sources:
+          type: object
+          additionalProperties: false
+          required: [youngs_modulus, poisson_ratio, density]
+          properties:
+            youngs_modulus: {type: string, minLength: 1}
+            poisson_ratio: {type: string, minLength: 1}
+            density: {type: string, minLength: 1}
+  restitution:
+    type: object
+    description: >-
+      the user's input: the coefficient of restitution of two beads of each material, the
+      relative speed it was measured at, and its source (a citation of a measurement of that
+      bead pair, or the word assumed); also checked by granular_column.models.beads.check_restitution
+    propertyNames: {pattern: "^[a-z][a-z0-9_]*$"}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [value, speed, source]
+      properties:
+        value: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: "e"}
+        speed: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 10, description: "relative speed, m/s"}
+        source: {type: string, minLength: 1, description: "a citation, or: assumed"}
+  bead:
+    type: object
+    additionalProperties: false
+    description: >-
+      one bead's answer (the bead rule, granular-column bead; granular_column.report.bead):
+      given on the command line, snakemake bead --config 'bead={youngs_modulus: 2e11, ...}',
+      whose values arrive as text; also checked by granular_column.report.bead.bead_config
+    required: [youngs_modulus, poisson_ratio, density, diameter, restitution, restitution_speed, impact_speed]
+    properties:
+      youngs_modulus: {type: [number, string], exclusiveMinimum: 0, description: "E, Pa"}
+      poisson_ratio: {type: [number, string], exclusiveMinimum: -1, exclusiveMaximum: 0.5}
+      density: {type: [number, string], exclusiveMinimum: 0, description: "kg/m^3"}
+      diameter: {type: [number, string], exclusiveMinimum: 0, description: "m"}
+      restitution: {type: [number, string], exclusiveMinimum: 0, exclusiveMaximum: 1, description: "e"}
+      restitution_speed: {type: [number, string], exclusiveMinimum: 0, description: "the relative speed e was measured at, m/s"}
+      impact_speed: {type: [number, string], exclusiveMinimum: 0, description: "m/s"}
+      tolerance: {type: [number, string], exclusiveMinimum: 0, exclusiveMaximum: 1, description: "the loss depth's, one of the loss map's (default 0.1)"}
+      law: {type: string, enum: [kuwabara_kono, dashpot], description: "dashpot: with verify only (no map)"}
+      verify: {type: [boolean, string], description: "also run the bead directly (default false)"}
 required: [profiles, decay, collapse, deep, table, studies]

@@ -146,6 +146,34 @@ def damped_job(scene, epsilon, dt) -> dict:
     return request(2 * seconds, 2 * STATE_ARRAYS * scene["n_grains"] * 8 / 1e6)
 
 
+def loss_map_job(scene, epsilon) -> dict:
+    """``{"mem_mb", "runtime"}`` of one epsilon of the loss map
+    (:func:`granular_column.scenes.loss_map.measure_cells`): in each column, the twin and its
+    damped runs, each costed as a whole-column run to the column's ``stop_depth`` at the
+    least step any of them needs (a bound: most stop far above it, and a moving window keeps
+    far fewer grains), three times over (the run and its rerun at half the step)."""
+    from granular_column.scenes.loss_map import cell_step, map_columns
+    from granular_column.scenes.losses import loss_times
+
+    seconds, mb = 0.0, 0.0
+    for column, taus in map_columns(scene):
+        twin = HertzColumn(scene["alpha"], column["n_grains"], float(epsilon))
+        damped = [HertzColumn(scene["alpha"], column["n_grains"], float(epsilon), damping=t) for t in taus]
+        times = loss_times({**scene, "n_grains": column["n_grains"], "stop_depth": column["stop_depth"]})
+        run_s, run_mb = run_cost(
+            scene["alpha"],
+            column["n_grains"],
+            times[-1],
+            epsilon,
+            scene["losses"]["method"],
+            dt=cell_step(scene, [twin, *damped]),
+            output_every=times[-1] / len(times),
+        )
+        seconds += 3 * (1 + len(taus)) * run_s
+        mb = max(mb, 2 * STATE_ARRAYS * column["n_grains"] * 8 / 1e6)
+    return request(seconds, mb)
+
+
 # The steppers' moving window, replayed: the cut rule's back edge at this many outputs
 # (interpolated between), in a wake at rest (step_cone.Wake: the static sound speed) and from
 # the linear front alone (no peak seen). The rule runs only when it pays and its lag ratio

@@ -50,10 +50,12 @@ def loss_depth(z, change, tol, loss_from=LOSS_FROM):
     return float(z[i] + (z[i + 1] - z[i]) * c0 / (c0 - c1))
 
 
-def loss_table(runs, tolerance):
+def loss_table(runs, tolerance, restitution=None):
     """One row per damped run: material, epsilon, tau (the damping), loss_depth_<tolerance>
-    (:func:`loss_depth`) and deepest (the deepest damped peak compared). ``runs`` is a list
-    of (material, epsilon, tau, track), ``track`` a damped run's (``DAMPED_COLUMNS``:
+    (:func:`loss_depth`) and deepest (the deepest damped peak compared); with
+    ``restitution`` ({material: its value, speed and source}), the e its tau rests on beside
+    (restitution, restitution_speed, restitution_source: "assumed" where it is). ``runs`` is
+    a list of (material, epsilon, tau, track), ``track`` a damped run's (``DAMPED_COLUMNS``:
     :func:`granular_column.scenes.losses.measure_losses`)."""
     rows = []
     for material, epsilon, tau, track in runs:
@@ -67,4 +69,11 @@ def loss_table(runs, tolerance):
                 "deepest": float(track["z_v"][np.isfinite(change)].max()),
             }
         )
+        if restitution is not None:
+            entry = restitution[material]
+            rows[-1].update(
+                restitution=entry["value"],
+                restitution_speed=entry["speed"],
+                restitution_source=entry["source"],
+            )
     return pd.DataFrame(rows)

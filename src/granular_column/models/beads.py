@@ -13,9 +13,10 @@ and a bead of mass m = rho (4/3) pi R^3, the paper's nondimensionalisation (DIGE
 10 mm steel beads (E = 200 GPa, nu = 0.3, rho = 7800 kg/m^3, g = 9.81 m/s^2): Delta_1 = 31 nm,
 T = 46 us, Delta_1 / T = 0.68 mm/s, and V = 1 m/s gives epsilon = 1.5e3.
 
-Viscoelastic beads (the config's ``materials`` block). The contact force gains A times its
-rate of change, F = [K delta^alpha + alpha A K delta^(alpha-1) delta']_+, with the dissipative
-constant A (s) set by a measured coefficient of restitution e at an impact speed
+Viscoelastic beads (the config's ``materials`` and ``restitution`` blocks, :func:`bead`). The
+contact force gains A times its rate of change, F = [K delta^alpha + alpha A K delta^(alpha-1)
+delta']_+, with the dissipative constant A (s) set by the user's coefficient of restitution e
+at a relative impact speed
 (:mod:`granular_column.models.restitution`). In the paper's units (delta = Delta_1 d, t = T s,
 K Delta_1^alpha = m g) the force on contact n is
 
@@ -100,15 +101,31 @@ STEEL_10MM = {"diameter": 0.01, "density": 7800.0, "youngs_modulus": 200e9, "poi
 
 
 # A material of the config's ``materials`` block: each key, its allowed open interval (SI
-# units), as in workflow/schemas/config.schema.yaml.
+# units), as in workflow/schemas/config.schema.yaml; each but the diameter has its source.
 MATERIAL_RANGES = {
     "youngs_modulus": (0.0, 2e12),  # Pa
     "poisson_ratio": (-1.0, 0.5),
     "density": (0.0, 3e4),  # kg/m^3
     "diameter": (0.0, 1.0),  # m
-    "restitution": (0.0, 1.0),  # e, measured for two beads of the material...
-    "impact_speed": (0.0, 10.0),  # ...at this relative speed, m/s
 }
+SOURCED = ("youngs_modulus", "poisson_ratio", "density")
+# An entry of the ``restitution`` block: e of two beads, measured at this relative speed (m/s)
+RESTITUTION_RANGES = {"value": (0.0, 1.0), "speed": (0.0, 10.0)}
+# The source of a restitution that no measurement of that bead pair gives
+ASSUMED = "assumed"
+
+
+def _check_entry(entry, ranges, extra, at):
+    if not isinstance(entry, dict):
+        raise ConfigError(f"{at} must be a mapping of {sorted([*ranges, *extra])}, got {entry!r}")
+    missing = sorted((set(ranges) | set(extra)) - set(entry))
+    unknown = sorted(set(entry) - set(ranges) - set(extra))
+    if missing or unknown:
+        raise ConfigError(
+            f"{at}: missing keys {missing}, unknown keys {unknown}; allowed {sorted([*ranges, *extra])}"
+        )
+    for key, (low, high) in ranges.items():
+        check_number(f"{at}[{key!r}]", entry[key], low, high=high)
 
 
 def check_materials(block, where="config['materials']"):
@@ -117,33 +134,70 @@ def check_materials(block, where="config['materials']"):
         raise ConfigError(f"{where} must map material names to their entries, got {block!r}")
     for name, material in block.items():
         at = f"{where}[{name!r}]"
-        if not isinstance(material, dict):
-            raise ConfigError(f"{at} must be a mapping of {sorted(MATERIAL_RANGES)}, got {material!r}")
-        missing = sorted(set(MATERIAL_RANGES) - set(material))
-        unknown = sorted(set(material) - set(MATERIAL_RANGES))
-        if missing or unknown:
+        _check_entry(material, MATERIAL_RANGES, ("sources",), at)
+        sources = material["sources"]
+        if not isinstance(sources, dict) or sorted(sources) != sorted(SOURCED):
             raise ConfigError(
-                f"{at}: missing keys {missing}, unknown keys {unknown}; allowed {sorted(MATERIAL_RANGES)}"
-            )
-        for key, (low, high) in MATERIAL_RANGES.items():
-            check_number(f"{at}[{key!r}]", material[key], low, high=high)
-        if material["restitution"] <= lowest_restitution():
-            raise ConfigError(
-                f"{at}['restitution']={material['restitution']!r} is not reachable by the viscoelastic "
-                f"law: it must be > {lowest_restitution():.3g}"
+                f"{at}['sources'] must give a source for each of {list(SOURCED)}, got {sources!r}"
             )
 
 
-def material_units(material, g=9.81) -> BeadUnits:
-    """The units of a column of beads of one ``materials`` entry, with the dissipative constant A
-    that reproduces the entry's restitution at its impact speed (two identical beads, reduced
-    mass m / 2, the Hertz stiffness). A damped column takes ``units.epsilon(speed)`` and
-    ``units.tau``. (Bad values raise ConfigError naming the key; :func:`check_materials` also
-    names the material.)"""
+def check_restitution(block, names, where="config['restitution']"):
+    """Checks of the ``restitution`` block: an entry (value, speed, source) for each material
+    of ``names``, e reachable by the viscoelastic law, the source a citation or ``assumed``;
+    ConfigError naming the material, the key and the value."""
+    if not isinstance(block, dict):
+        raise ConfigError(f"{where} must map material names to (value, speed, source), got {block!r}")
+    missing = sorted(set(names) - set(block))
+    if missing:
+        raise ConfigError(f"{where} has no entry for {missing}: each material run with losses needs one")
+    for name, entry in block.items():
+        at = f"{where}[{name!r}]"
+        _check_entry(entry, RESTITUTION_RANGES, ("source",), at)
+        if not isinstance(entry["source"], str) or not entry["source"].strip():
+            raise ConfigError(f"{at}['source'] must be a citation or {ASSUMED!r}, got {entry['source']!r}")
+        if entry["value"] <= lowest_restitution():
+            raise ConfigError(
+                f"{at}['value']={entry['value']!r} is not reachable by the viscoelastic law: it must be "
+                f"> {lowest_restitution():.3g}"
+            )
+
+
+def elastic_units(material, g=9.81) -> BeadUnits:
+    """The units of a column of one ``materials`` entry's beads without losses (its e only
+    sets the damping): K, Delta_1, T and the velocity unit."""
+    return bead_units(**{key: material[key] for key in MATERIAL_RANGES}, g=g)
+
+
+def bead(material, restitution) -> dict:
+    """One kind of bead as :func:`material_units` takes it: a ``materials`` entry's constants
+    and a ``restitution`` entry's e (``restitution``) and its speed (``impact_speed``)."""
+    return {
+        **{key: material[key] for key in MATERIAL_RANGES},
+        "restitution": restitution["value"],
+        "impact_speed": restitution["speed"],
+    }
+
+
+def restitution_note(restitution) -> str:
+    """How a table prints a restitution entry: "e = 0.85 at 1 m/s, assumed" or "..., from <source>"."""
+    source = restitution["source"]
+    told = ASSUMED if source == ASSUMED else f"from {source}"
+    return f"e = {restitution['value']:g} at {restitution['speed']:g} m/s, {told}"
+
+
+def material_units(material, g=9.81, exact=True) -> BeadUnits:
+    """The units of a column of one kind of bead (:func:`bead`: youngs_modulus, poisson_ratio,
+    density, diameter, restitution e and the relative impact_speed it holds at), with the
+    dissipative constant A that reproduces e at that speed (two identical beads, reduced mass
+    m / 2, the Hertz stiffness). A damped column takes ``units.epsilon(speed)`` and
+    ``units.tau``. ``exact=False``: A from the tabulated inverse where it reaches (no ODE
+    solve: ``restitution.damping_for_restitution``). (Bad values raise ConfigError naming the
+    key; :func:`check_materials` and :func:`check_restitution` also name the material.)"""
     units = bead_units(
         material["diameter"], material["density"], material["youngs_modulus"], material["poisson_ratio"], g=g
     )
     damping = damping_for_restitution(
-        material["restitution"], material["impact_speed"], units.stiffness, units.mass / 2, units.alpha
+        material["restitution"], material["impact_speed"], units.stiffness, units.mass / 2, units.alpha, exact
     )
     return replace(units, damping=damping)

@@ -40,13 +40,14 @@ delayed recovery of Schwager and Poschel, Phys. Rev. E 78, 051304 (2008).
 from functools import lru_cache
 
 import numpy as np
-from scipy.integrate import solve_ivp
-from scipy.optimize import brentq
 
 from granular_column.errors import ConfigError, IntegrationFailedError
 
 # The damping numbers searched by the inverse: e(GAMMA_MAX) = 5.7e-6 for alpha = 3/2
 GAMMA_MAX = 1e3
+# The tabulated inverse: gamma = 10^(k / TABLE_STEPS), k in TABLE_RANGE (1e-7 .. GAMMA_MAX)
+TABLE_STEPS = 20
+TABLE_RANGE = (-140, 60)
 # DOP853 near scipy's floor (100 x machine epsilon); rtol 1e-13 changes e by ~1e-16
 _RTOL = 2.5e-14
 _ATOL = 1e-16
@@ -86,6 +87,8 @@ def damping_number(speed, damping, stiffness, reduced_mass, alpha=1.5) -> float:
 
 @lru_cache(maxsize=4096)
 def _solve(gamma: float, alpha: float, clamp: bool) -> float:
+    from scipy.integrate import solve_ivp  # here: importing scipy.integrate costs ~0.5 s
+
     half = 0.5 * (alpha + 1)
 
     def rhs(q, y):  # q = sqrt(s): d/dq = 2 q d/ds
@@ -133,17 +136,69 @@ def lowest_restitution(alpha=1.5) -> float:
     return scaled_restitution(GAMMA_MAX, alpha)
 
 
-def damping_for_restitution(restitution, speed, stiffness, reduced_mass, alpha=1.5) -> float:
+def table_gammas(alpha=1.5):
+    """The damping numbers of the tabulated inverse (:data:`restitution_table.RESTITUTION`):
+    10^(k / TABLE_STEPS) for k = TABLE_RANGE[0] .. TABLE_RANGE[1] (alpha = 3/2 only)."""
+    if alpha != 1.5:
+        raise ConfigError(f"alpha={alpha!r}: the restitution table is tabulated for alpha = 1.5")
+    return 10.0 ** (np.arange(TABLE_RANGE[0], TABLE_RANGE[1] + 1) / TABLE_STEPS)
+
+
+def tabulate(alpha=1.5):
+    """e at each of :func:`table_gammas`: what ``restitution_table.py`` holds (regenerate it
+    with ``python -m granular_column.models.restitution``; tests/test_beads.py compares)."""
+    return [scaled_restitution(float(g), alpha) for g in table_gammas(alpha)]
+
+
+def tabulated_damping_number(restitution):
+    """gamma of the clamped law at alpha = 3/2 for ``restitution``, from the table: cubic
+    Lagrange interpolation of ln gamma against ln((1 - e) / e), without an ODE solve (nor
+    scipy's import; within 2e-7 of the exact inverse, tests/test_beads.py); None outside it."""
+    from granular_column.models.restitution_table import RESTITUTION
+
+    e = np.asarray(RESTITUTION)
+    if not e[-1] < restitution < e[0]:
+        return None
+    u = np.log((1 - e) / e)
+    y = np.log(table_gammas())
+    x = np.log((1 - restitution) / restitution)
+    i = min(max(int(np.searchsorted(u, x)) - 2, 0), len(u) - 4)
+    nodes, values = u[i : i + 4], y[i : i + 4]
+    weights = [
+        np.prod([(x - nodes[b]) / (nodes[a] - nodes[b]) for b in range(4) if b != a]) for a in range(4)
+    ]
+    return float(np.exp(np.dot(weights, values)))
+
+
+def damping_for_restitution(restitution, speed, stiffness, reduced_mass, alpha=1.5, exact=True):
     """The dissipative constant A (s) for which two beads colliding at ``speed`` (m/s) part with
     the coefficient of restitution ``restitution`` (the clamped law; the other arguments as
-    :func:`restitution`). ConfigError if e is outside (0, 1) or below :func:`lowest_restitution`."""
+    :func:`restitution`). ConfigError if e is outside (0, 1) or below :func:`lowest_restitution`.
+    ``exact=False``: from the table (:func:`tabulated_damping_number`) where it reaches, for an
+    answer without scipy in well under a second; the exact inverse elsewhere."""
     e = check_number("restitution", restitution, 0.0, high=1.0)
     length = peak_compression(speed, stiffness, reduced_mass, alpha)
-    floor = lowest_restitution(alpha)
-    if e <= floor:
-        raise ConfigError(
-            f"restitution={restitution!r} is not reachable: the clamped viscoelastic law gives e > "
-            f"{floor:.3g} for damping numbers up to {GAMMA_MAX:g} (alpha={alpha})"
-        )
-    gamma = brentq(lambda g: scaled_restitution(g, alpha) - e, 0.0, GAMMA_MAX, xtol=1e-300)
+    gamma = None if exact or alpha != 1.5 else tabulated_damping_number(e)
+    if gamma is None:
+        from scipy.optimize import brentq
+
+        floor = lowest_restitution(alpha)
+        if e <= floor:
+            raise ConfigError(
+                f"restitution={restitution!r} is not reachable: the clamped viscoelastic law gives e > "
+                f"{floor:.3g} for damping numbers up to {GAMMA_MAX:g} (alpha={alpha})"
+            )
+        gamma = brentq(lambda g: scaled_restitution(g, alpha) - e, 0.0, GAMMA_MAX, xtol=1e-300)
     return gamma * length / speed
+
+
+if __name__ == "__main__":  # regenerate restitution_table.py
+    from pathlib import Path
+
+    rows = "\n".join(f"    {e!r}," for e in tabulate())
+    Path(__file__).with_name("restitution_table.py").write_text(
+        '"""e of the clamped Kuwabara-Kono collision (alpha = 3/2) at the damping numbers of\n'
+        "restitution.table_gammas: restitution.tabulate(), written by `python -m\n"
+        'granular_column.models.restitution` (tests/test_beads.py checks it)."""\n\n'
+        f"RESTITUTION = (\n{rows}\n)\n"
+    )

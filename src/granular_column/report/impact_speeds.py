@@ -4,6 +4,8 @@ hold, and beyond which the contact losses change the peak velocity (one block pe
 import numpy as np
 import pandas as pd
 
+from granular_column.models.beads import restitution_note
+
 # A grid point within this relative distance of an epsilon is that epsilon's run: a run at a
 # speed's epsilon, given to 6 significant digits (scenes.nonlinear_deep.SPEED_DIGITS)
 ON_GRID = 1e-5
@@ -73,14 +75,15 @@ def material_table(table, losses, units, speeds, tolerances, loss_tolerance):
     return pd.concat(blocks, ignore_index=True)
 
 
-def speed_markdown(speeds, tolerances, deepest, loss_tolerance=None):
+def speed_markdown(speeds, tolerances, deepest, loss_tolerance=None, loss_note=None):
     """The README's table: for each impact speed, epsilon and the depth below which the
     linear decay law (Table I) holds, and below which the linear model from the kick holds,
     at each tolerance; with ``loss_tolerance``, the depth beyond which the losses change the
     peak velocity by more than it (``loss_depth_<tol>``; "from the top": at every depth
     compared). ``deepest``: the depth the scene reached (beyond it: "> deepest"; for the
     decay law, with the ``decay_error_tail`` of a speed's own run where there is one: by how
-    much the law misses over the deepest decade)."""
+    much the law misses over the deepest decade). ``loss_note``: the restitution the loss
+    depths rest on (``models.beads.restitution_note``), printed in their column's head."""
 
     def depth(x, shallow="everywhere", miss=np.nan):
         if not np.isfinite(x):
@@ -93,7 +96,8 @@ def speed_markdown(speeds, tolerances, deepest, loss_tolerance=None):
     head += [f"Table I's decay law within {100 * t:g} % below depth" for t in tolerances]
     head += [f"linear model from the kick within {100 * t:g} % below depth" for t in tolerances]
     if loss_tolerance is not None:
-        head.append(f"losses change the peak velocity by > {100 * loss_tolerance:g} % beyond depth")
+        note = f" ({loss_note})" if loss_note else ""
+        head.append(f"losses change the peak velocity by > {100 * loss_tolerance:g} % beyond depth{note}")
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in speeds.to_dict("records"):
         cells = [f"{r['speed_m_s']:g}", f"{r['epsilon']:.3g}"]
@@ -106,11 +110,23 @@ def speed_markdown(speeds, tolerances, deepest, loss_tolerance=None):
     return "\n".join(lines) + "\n"
 
 
-def material_markdown(speeds, tolerances, deepest, loss_tolerance, headings):
+def material_heading(name, bead, units, restitution):
+    """The line above a material's table: its beads, velocity unit and tau, with the
+    restitution that tau rests on (``models.beads.restitution_note``: "assumed" where it is)."""
+    return (
+        f"**{name}** ({1000 * bead['diameter']:g} mm beads; Δ₁/T = {1000 * units.velocity:.3g} mm/s; "
+        f"τ = A/T = {units.tau:#.3g} from {restitution_note(restitution)})"
+    )
+
+
+def material_markdown(speeds, tolerances, deepest, loss_tolerance, headings, notes=None):
     """One :func:`speed_markdown` per material of the :func:`material_table` ``speeds``, each
-    under its line of ``headings`` ({material: text})."""
+    under its line of ``headings`` ({material: text}), its loss column headed with its
+    ``notes`` entry ({material: restitution note})."""
     blocks = []
+    notes = notes or {}
     for name, text in headings.items():
         block = speeds[speeds["material"] == name]
-        blocks.append(f"{text}\n\n" + speed_markdown(block, tolerances, deepest, loss_tolerance))
+        table = speed_markdown(block, tolerances, deepest, loss_tolerance, notes.get(name))
+        blocks.append(f"{text}\n\n" + table)
     return "\n".join(blocks)

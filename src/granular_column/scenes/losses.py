@@ -35,8 +35,10 @@ from granular_column.measure.observers import BottomAtRest, PeakTrack
 from granular_column.measure.peaks import TRACK_COLUMNS, check_advancing
 from granular_column.measure.validity import linear_at
 from granular_column.models import theory
-from granular_column.models.beads import material_units
+from granular_column.models.beads import bead, elastic_units, material_units
+from granular_column.models.dashpot import dashpot_restitution, eta_for_restitution, material_gamma
 from granular_column.models.hertz import HertzColumn
+from granular_column.models.restitution import damping_for_restitution, restitution
 from granular_column.scenes.grid import interval_times
 from granular_column.solvers import get_method, observe, stable_dt
 
@@ -52,22 +54,50 @@ def loss_epsilons(epsilons, units, speeds):
     return [float(e) for e in eps[first : last + 1]]
 
 
-def loss_runs(scene, materials):
+def loss_runs(scene, materials, restitution):
     """Every damped run of the scene: (material, epsilon) for each material of
-    ``scene['losses']['materials']``, its :func:`loss_epsilons` among ``scene['epsilon']`` for
+    ``scene['losses']['materials']`` (its constants in ``materials``, its e in
+    ``restitution``), its :func:`loss_epsilons` among ``scene['epsilon']`` for
     ``scene['speeds']``."""
     return [
         (name, epsilon)
         for name in scene["losses"]["materials"]
-        for epsilon in loss_epsilons(scene["epsilon"], material_units(materials[name]), scene["speeds"])
+        for epsilon in loss_epsilons(
+            scene["epsilon"], material_units(bead(materials[name], restitution[name])), scene["speeds"]
+        )
     ]
+
+
+def sweep_dampings(scene, materials, restitution, law="kuwabara_kono"):
+    """The damping of the axis material's beads for each e of ``losses.restitution_sweep`` (at
+    its ``speed``), by e: {e: tau} (Kuwabara-Kono), or with ``law="dashpot"`` the dashpot's
+    {e: gamma} (``models.dashpot.material_gamma``) that gives two beads the same e there."""
+    sweep = scene["losses"]["restitution_sweep"]
+    material = materials[scene["axis_material"]]
+    beads = {float(e): bead(material, {"value": e, "speed": sweep["speed"]}) for e in sweep["values"]}
+    if law == "dashpot":
+        return {e: material_gamma(b) for e, b in beads.items()}
+    return {e: material_units(b).tau for e, b in beads.items()}
+
+
+def restitution_at(material, e, speed, speeds, law="kuwabara_kono"):
+    """The restitution two beads of ``material`` (a ``materials`` entry) part with at each of
+    ``speeds`` (m/s), under ``law`` calibrated to ``e`` at ``speed``: Kuwabara-Kono's 1 - e
+    grows with the speed, a dashpot's falls (``models.restitution``, ``models.dashpot``)."""
+    units = elastic_units(material)
+    args = (units.stiffness, units.mass / 2)
+    if law == "dashpot":
+        eta = eta_for_restitution(e, speed, *args)
+        return [dashpot_restitution(v, eta, *args) for v in speeds]
+    damping = damping_for_restitution(e, speed, *args)
+    return [restitution(v, damping, *args) for v in speeds]
 
 
 def check_losses(scene, materials):
     """The ``losses`` block of the config's ``nonlinear`` block: its materials must be entries
-    of the config's ``materials`` block, each once, its stand-ins among them, and
-    ``stop_change`` above ``tolerance``; else ConfigError naming the key, the value and what
-    is allowed."""
+    of the config's ``materials`` block, each once, and ``stop_change`` above ``tolerance``;
+    else ConfigError naming the key, the value and what is allowed. (Their restitution:
+    :func:`granular_column.models.beads.check_restitution`.)"""
     where = "config['nonlinear']['losses']"
     losses = scene["losses"]
     known = sorted(materials or {})
@@ -90,14 +120,11 @@ def check_losses(scene, materials):
             f"config['nonlinear']['axis_material']={axis!r} is not in config['materials']: "
             f"known materials are {known}"
         )
-    extra = sorted(set(losses.get("stand_ins", [])) - set(names))
-    if extra:
-        raise ConfigError(f"{where}['stand_ins'] has {extra}, not in {where}['materials']={names}")
 
 
 def damped_column(scene, material, epsilon):
     """The scene's column kicked at ``epsilon`` with the contact losses of ``material`` (a
-    ``materials`` entry): damping tau = A / T of its units."""
+    bead, ``models.beads.bead``): damping tau = A / T of its units."""
     tau = material_units(material).tau
     return HertzColumn(scene["alpha"], scene["n_grains"], float(epsilon), damping=tau)
 
@@ -129,32 +156,57 @@ def loss_times(scene):
 
 class Twin:
     """The peak track of the conservative ``column`` through ``times``, run only as far as
-    asked (:meth:`velocity_at`): one ``Solver.stream`` of ``method``, ``options`` its own."""
+    asked: one ``Solver.stream`` of ``method``, ``options`` its own. Several damped runs of
+    the same column and step may share it (the loss map's every tau), each through its own
+    :meth:`reader`; :meth:`velocity_at` is the first reader's."""
 
     def __init__(self, column, times, method, **options):
         w0, v0 = column.initial_state()
         self._outputs = get_method(method)(column, **options).stream(w0, v0, np.asarray(times, dtype=float))
         self._bottom = BottomAtRest(column)
         self.track = PeakTrack(times)
+        self._first = self.reader()
+
+    def extend(self):
+        """Run to the next output and add it to the track; False once the times end."""
+        output = next(self._outputs, None)
+        if output is None:
+            return False
+        self.track.observe(*output)
+        self._bottom.observe(*output)
+        return True
+
+    def reader(self):
+        return TwinReader(self)
 
     def velocity_at(self, z):
-        """The twin's peak velocity at depth ``z``, interpolated in log-log
-        (``validity.linear_at``) between the last two points of its track, which it first
-        extends until its peak lies deeper than ``z``; NaN if its times end before, or if ``z``
-        lies above its last two points. Asked at increasing depths, as a run's peak advances,
-        those two points bracket ``z``."""
-        track = self.track
-        while track.count == 0 or track.rows[track.count - 1, 3] <= z:
-            output = next(self._outputs, None)
-            if output is None:
-                return np.nan
-            track.observe(*output)
-            self._bottom.observe(*output)
-        last = pd.DataFrame(track.rows[max(track.count - 2, 0) : track.count], columns=list(TRACK_COLUMNS))
-        return float(linear_at(last, [z], "v")[0])
+        return self._first.velocity_at(z)
 
     def close(self):
         self._outputs.close()
+
+
+class TwinReader:
+    """One damped run's view of a :class:`Twin`: the outputs it has read so far."""
+
+    def __init__(self, twin):
+        self.twin = twin
+        self.count = 0
+
+    def velocity_at(self, z):
+        """The twin's peak velocity at depth ``z``, interpolated in log-log
+        (``validity.linear_at``) between the last two points read, read on (and the twin run
+        on) until the peak lies deeper than ``z``; NaN if its times end before, or if ``z``
+        lies above its last two points. Asked at increasing depths, as a run's peak advances,
+        those two points bracket ``z``; every reader reads the same outputs in the same order,
+        so it sees what a twin of its own would."""
+        track = self.twin.track
+        while self.count == 0 or track.rows[self.count - 1, 3] <= z:
+            if self.count == track.count and not self.twin.extend():
+                return np.nan
+            self.count += 1
+        last = pd.DataFrame(track.rows[max(self.count - 2, 0) : self.count], columns=list(TRACK_COLUMNS))
+        return float(linear_at(last, [z], "v")[0])
 
 
 class LossTrack(PeakTrack):
@@ -163,6 +215,7 @@ class LossTrack(PeakTrack):
     (``measure.losses.LOSS_FROM``), at which the peak velocity differs from the twin's by more
     than ``stop_change`` (``measure.losses.peak_change``), or at which it lies deeper than
     ``stop_depth``.
+    ``twin``: a :class:`Twin` or a :class:`TwinReader` (``velocity_at``).
     ``result()``: the track with the twin's peak velocity (``v_conservative``) and ``change``."""
 
     def __init__(self, times, twin, stop_change, stop_depth=None):
@@ -186,21 +239,28 @@ class LossTrack(PeakTrack):
         return track
 
 
-def measure_losses(column, times, method, stop_change, *, stop_depth=None, progress=None, **options):
+def measure_losses(
+    column, times, method, stop_change, *, stop_depth=None, progress=None, twin=None, **options
+):
     """The peak track of the damped ``column`` from the kick beside its conservative twin
     (the same column with damping 0, the same ``method`` and ``options``), both output at
     ``times``: one run with a :class:`LossTrack`, which stops once the losses change the peak
     velocity by more than ``stop_change`` against the twin's at the same depth (or the peak
-    passes ``stop_depth``), and ``BottomAtRest``. Returns the track (t, z_w, w_max, z_v,
-    v_max, v_conservative, change), which must advance (``check_advancing``) once both peaks
-    have left the top grain (outputs come often enough to find them there several times)."""
+    passes ``stop_depth``), and ``BottomAtRest``. ``twin``: a :class:`Twin` of that column,
+    times and step, shared with other damped runs (default: one of its own). Returns the track
+    (t, z_w, w_max, z_v, v_max, v_conservative, change), which must advance
+    (``check_advancing``) once both peaks have left the top grain (outputs come often enough
+    to find them there several times)."""
     times = np.asarray(times, dtype=float)
-    twin = Twin(replace(column, damping=0.0), times, method, **options)
-    losses = LossTrack(times, twin, stop_change, stop_depth)
+    own = twin is None
+    if own:
+        twin = Twin(replace(column, damping=0.0), times, method, **options)
+    losses = LossTrack(times, twin.reader(), stop_change, stop_depth)
     try:
         observe(column, times, [losses, BottomAtRest(column)], method, progress=progress, **options)
     finally:
-        twin.close()
+        if own:
+            twin.close()
     track = losses.result()
     check_advancing(track[(track["z_w"] > LOSS_FROM) & (track["z_v"] > LOSS_FROM)])
     return track

@@ -34,7 +34,7 @@ import pandas as pd
 from granular_column.errors import ConfigError, RunError
 from granular_column.measure.sensors import Sensors, check_grains, passage
 from granular_column.models import theory
-from granular_column.models.beads import material_units
+from granular_column.models.beads import elastic_units
 from granular_column.scenes.nonlinear import (
     max_stop_depth,
     sample_times,
@@ -80,7 +80,7 @@ def speed_epsilons(config):
             f"config['nonlinear_deep']['speed_runs']={speeds}: impact speeds of the axis material, but "
             f"config['nonlinear']['axis_material']={axis!r} is not in config['materials']"
         )
-    velocity = material_units(material).velocity
+    velocity = elastic_units(material).velocity
     return [float(f"{float(speed) / velocity:.{SPEED_DIGITS}g}") for speed in speeds]
 
 

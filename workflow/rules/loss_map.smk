@@ -1,0 +1,173 @@
+# The loss map (issue 29): the loss depth on a grid of (epsilon, tau), one job per epsilon;
+# the map, its fitted law and its figure; the axis material's loss depths as a function of e.
+
+LOSS_MAP = NONLINEAR.get("loss_map")
+MAP_EPSILON = (
+    {nonlinear.epsilon_label(e): float(e) for e in LOSS_MAP["epsilon"]}
+    if LOSS_MAP
+    else {}
+)
+# what a cell depends on: the scene's alpha and loss settings (not its materials or the
+# material table's tolerance), the map's taus, tolerances, step check and columns
+MAP_SCENE = {
+    "alpha": NONLINEAR["alpha"],
+    "losses": {k: v for k, v in DAMPED_SCENE["losses"].items() if k != "tolerance"},
+    "loss_map": {
+        k: LOSS_MAP[k] for k in ("tau", "tolerances", "step_tol", "columns") if LOSS_MAP
+    },
+}
+SWEEP = LOSSES.get("restitution_sweep")
+AXIS = NONLINEAR["axis_material"]
+# the axis material's beads at each e of the sweep: their tau, and each impact speed's epsilon
+SWEEP_DAMPINGS = {
+    law: (
+        loss_scene.sweep_dampings(
+            NONLINEAR, config["materials"], config["restitution"], law
+        )
+        if SWEEP
+        else {}
+    )
+    for law in ("kuwabara_kono", "dashpot")
+}
+SWEEP_SPEED = {
+    f"{s:g}": beads.elastic_units(config["materials"][AXIS]).epsilon(s)
+    for s in NONLINEAR["speeds"]
+}
+# the conservative decay-law depths beside the losses: the 10^6-grain column's where it runs
+CONSERVATIVE = f"{RESULTS}/nonlinear_deep" if NL_DEEP_LINKED else f"{RESULTS}/nonlinear"
+
+
+wildcard_constraints:
+    map_epsilon="|".join(MAP_EPSILON) or "none",
+    speed=r"[0-9]+(\.[0-9]+)?(e[-+]?[0-9]+)?",
+
+
+rule loss_map_cells:
+    """The loss depth of every tau of the map at one epsilon, each checked at half the step."""
+    output:
+        f"{RESULTS}/nonlinear/loss_map/eps_{{map_epsilon}}.csv",
+    log:
+        f"{RESULTS}/logs/loss_map_cells/eps_{{map_epsilon}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/loss_map_cells/eps_{{map_epsilon}}.tsv"
+    resources:
+        **per_job(
+            lambda e: hertz_cost.loss_map_job(MAP_SCENE, MAP_EPSILON[e]), "map_epsilon"
+        ),
+    params:
+        code=library_code("loss_map_cells"),
+        epsilon=lambda w: MAP_EPSILON[w.map_epsilon],
+        scene=MAP_SCENE,
+    script:
+        "../../scripts/loss_map_cells.py"
+
+
+rule loss_map:
+    """Every epsilon's cells in one map, the fitted law loss depth = C tau^-p, and the tables."""
+    input:
+        expand(f"{RESULTS}/nonlinear/loss_map/eps_{{e}}.csv", e=MAP_EPSILON),
+    output:
+        table=f"{RESULTS}/nonlinear/loss_map.csv",
+        fit=f"{RESULTS}/nonlinear/loss_map_fit.csv",
+        markdown=f"{RESULTS}/nonlinear/loss_map.md",
+    log:
+        f"{RESULTS}/logs/loss_map.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/loss_map.tsv"
+    resources:
+        **LIGHT,
+    params:
+        code=library_code("loss_map"),
+    script:
+        "../../scripts/loss_map.py"
+
+
+rule plot_loss_map:
+    """The (epsilon, tau) plane with contours of the loss depth, Table I's decay-law depths on
+    the epsilon axis beside it, and each material's beads as their line."""
+    input:
+        table=f"{RESULTS}/nonlinear/loss_map.csv",
+        validity=f"{CONSERVATIVE}/validity.csv",
+    output:
+        png=report(
+            f"{RESULTS}/figures/loss_map.png",
+            caption="../report/loss_map.rst",
+            category="Figures",
+        ),
+        pdf=f"{RESULTS}/figures/loss_map.pdf",
+    log:
+        f"{RESULTS}/logs/plot/loss_map.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/plot/loss_map.tsv"
+    resources:
+        **LIGHT,
+    params:
+        code=library_code("plot_loss_map"),
+        beads={m: bead_of(m) for m in LOSSES["materials"]},
+        restitution={m: config["restitution"][m] for m in LOSSES["materials"]},
+        speeds=NONLINEAR["speeds"],
+        tolerance=LOSSES["tolerance"],
+        decay_tolerances=NONLINEAR["tolerances"],
+    script:
+        "../../scripts/plot_loss_map.py"
+
+
+rule restitution_sweep:
+    """The axis material's loss depths at one impact speed for every e of the sweep, with
+    Kuwabara-Kono's losses and with a dashpot's of the same e at the sweep's speed."""
+    output:
+        f"{RESULTS}/nonlinear/restitution_sweep/speed_{{speed}}.csv",
+    log:
+        f"{RESULTS}/logs/restitution_sweep/speed_{{speed}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/restitution_sweep/speed_{{speed}}.tsv"
+    resources:
+        **per_job(
+            lambda s: hertz_cost.loss_map_job(
+                {
+                    **MAP_SCENE,
+                    "loss_map": {
+                        **MAP_SCENE["loss_map"],
+                        "tau": sorted(SWEEP_DAMPINGS["kuwabara_kono"].values()),
+                    },
+                },
+                SWEEP_SPEED[s],
+            ),
+            "speed",
+        ),
+    params:
+        code=library_code("restitution_sweep"),
+        speed=lambda w: float(w.speed),
+        epsilon=lambda w: SWEEP_SPEED[w.speed],
+        dampings=SWEEP_DAMPINGS,
+        scene=MAP_SCENE,
+    script:
+        "../../scripts/restitution_sweep.py"
+
+
+rule restitution_table:
+    """The axis material's loss depths as a function of e beside the decay-law depths."""
+    input:
+        sweep=expand(
+            f"{RESULTS}/nonlinear/restitution_sweep/speed_{{s}}.csv", s=SWEEP_SPEED
+        ),
+        speeds=f"{CONSERVATIVE}/impact_speeds.csv",
+        validity=f"{CONSERVATIVE}/validity.csv",
+    output:
+        table=f"{RESULTS}/nonlinear/restitution_sweep.csv",
+        markdown=f"{RESULTS}/nonlinear/restitution_sweep.md",
+    log:
+        f"{RESULTS}/logs/restitution_table.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/restitution_table.tsv"
+    resources:
+        **LIGHT,
+    params:
+        code=library_code("restitution_table"),
+        material=AXIS,
+        constants=config["materials"][AXIS],
+        speed=SWEEP["speed"] if SWEEP else None,
+        tolerance=LOSSES["tolerance"],
+        decay_tolerances=NONLINEAR["tolerances"],
+    script:
+        "../../scripts/restitution_table.py"
