@@ -7,6 +7,8 @@ from granular_column.cost import linear as linear_cost
 from granular_column.cost import studies as study_cost
 from granular_column.measure import pulses
 from granular_column.models import beads
+from granular_column.report import bead as bead_report
+from granular_column.cost.request import request as job_request
 from granular_column.models.column import Column
 from granular_column.pipeline.provenance import code_hash
 from granular_column.scenes import linear as scenes
@@ -253,3 +255,31 @@ def damped_job(material, epsilon):
     return hertz_cost.damped_job(
         DAMPED_SCENE, NL_EPSILON[epsilon], damped_step(material, epsilon)
     )
+
+
+# --- one bead's answer (rule in bead.smk) ---
+
+BEAD = bead_report.bead_config(config["bead"]) if config.get("bead") else None
+# the conservative decay-law depths: the 10^6-grain column's where it runs, else the 10^4 one's
+BEAD_VALIDITY = (
+    f"{RESULTS}/nonlinear_deep/validity.csv"
+    if NL_DEEP_LINKED
+    else f"{RESULTS}/nonlinear/validity.csv"
+)
+# a direct run (verify) of a bead between 1 mm/s and 3 m/s takes under a minute (docs/beads.md)
+BEAD_VERIFY_S = 60.0
+
+
+def bead_block(key):
+    """A param of the bead rule: ``key`` of the checked bead block, which must be given."""
+
+    def get(wildcards):
+        if BEAD is None:
+            raise ValueError(
+                "the bead rule needs the bead block (snakemake bead --config "
+                "'bead={youngs_modulus: ..., poisson_ratio: ..., density: ..., diameter: ..., "
+                "restitution: ..., restitution_speed: ..., impact_speed: ...}', docs/beads.md)"
+            )
+        return BEAD[key]
+
+    return get
