@@ -65,7 +65,8 @@ def direct_losses(scene, epsilon, tau, tolerances, *, law="kuwabara_kono", colum
     beside its conservative twin, a cell of the loss map (``law`` a key of
     ``scenes.loss_map.LOSS_LAWS``; for the dashpot ``tau`` is its gamma), in the column of
     ``column_tau`` (default ``tau``; a dashpot's: the Kuwabara-Kono tau of the same
-    restitution): ({tol: depth}, n_grains, deepest)."""
+    restitution), checked at half the step as the map's cells are (``loss_map.step_tol``):
+    ({tol: depth}, n_grains, deepest)."""
     column = loss_column(scene, tau if column_tau is None else column_tau)
     n_grains = int(column["n_grains"])
     table = measure_cells(
@@ -76,6 +77,7 @@ def direct_losses(scene, epsilon, tau, tolerances, *, law="kuwabara_kono", colum
         float(column["stop_depth"]),
         dict(column.get("options", {})),
         sorted({float(t) for t in tolerances}),
+        step_tol=(scene.get("loss_map") or {}).get("step_tol"),  # the map's half-step check
         law=law,
         progress=progress,
     )
