@@ -38,6 +38,7 @@ NONLINEAR_OUTPUTS = (
     "figures/fig10.png",
     "figures/fig11.png",
     "figures/work_precision_nonlinear.png",
+    "figures/loss_map.png",
 )
 
 
