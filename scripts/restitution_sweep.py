@@ -6,12 +6,17 @@ import pandas as pd
 
 from granular_column.pipeline.io import logger_to, write_csv
 from granular_column.scenes import loss_map
+from granular_column.scenes.losses import restitution_dampings
+
+LAWS = ("kuwabara_kono", "dashpot")
 
 
-def main(speed, epsilon, dampings, scene, output, log_path):
-    """``dampings``: {law: {e: damping}}; a dashpot runs in the column of the Kuwabara-Kono
-    tau of the same e."""
+def main(speed, epsilon, material, sweep, scene, output, log_path):
+    """``material``: the axis material's constants; ``sweep``: the restitutions (``values``)
+    and the speed they hold at; a dashpot runs in the column of the Kuwabara-Kono tau of the
+    same e."""
     log = logger_to(log_path)
+    dampings = {law: restitution_dampings(material, sweep["values"], sweep["speed"], law) for law in LAWS}
     restitutions = sorted(dampings["kuwabara_kono"])
     tiers = [dampings["kuwabara_kono"][e] for e in restitutions]
     parts = []
@@ -29,4 +34,4 @@ def main(speed, epsilon, dampings, scene, output, log_path):
 
 if __name__ == "__main__":
     p = snakemake.params
-    main(p.speed, p.epsilon, p.dampings, p.scene, snakemake.output[0], snakemake.log[0])
+    main(p.speed, p.epsilon, p.material, p.sweep, p.scene, snakemake.output[0], snakemake.log[0])

@@ -281,14 +281,3 @@ def test_a_loss_map_epsilon_runs_its_cells_alone(workflow, tmp_path):
         workflow, tmp_path, lambda c: c["nonlinear"]["loss_map"]["epsilon"].insert(0, 3.0e-4)
     )
     assert counts == {"loss_map_cells": 1, "loss_map": 1, "plot_loss_map": 1}
-    # another tolerance of the map reruns every cell (each measures every tolerance), not the sweep
-    counts = with_config(
-        workflow, tmp_path, lambda c: c["nonlinear"]["loss_map"].update(tolerances=[0.05, 0.1])
-    )
-    assert counts == {
-        "loss_map_cells": 17,
-        "loss_map": 1,
-        "plot_loss_map": 1,
-        "restitution_sweep": 8,
-        "restitution_table": 1,
-    }

@@ -18,17 +18,15 @@ MAP_SCENE = {
 }
 SWEEP = LOSSES.get("restitution_sweep")
 AXIS = NONLINEAR["axis_material"]
-# the axis material's beads at each e of the sweep: their tau, and each impact speed's epsilon
-SWEEP_DAMPINGS = {
-    law: (
-        loss_scene.sweep_dampings(
-            NONLINEAR, config["materials"], config["restitution"], law
-        )
-        if SWEEP
-        else {}
+# the axis material's beads at each e of the sweep: their tau, from the tabulated inverse (the
+# jobs' cost only: each job computes its dampings exactly), and each impact speed's epsilon
+SWEEP_TAUS = (
+    loss_scene.restitution_dampings(
+        config["materials"][AXIS], SWEEP["values"], SWEEP["speed"], exact=False
     )
-    for law in ("kuwabara_kono", "dashpot")
-}
+    if SWEEP
+    else {}
+)
 SWEEP_SPEED = {
     f"{s:g}": beads.elastic_units(config["materials"][AXIS]).epsilon(s)
     for s in NONLINEAR["speeds"]
@@ -128,7 +126,7 @@ rule restitution_sweep:
                     **MAP_SCENE,
                     "loss_map": {
                         **MAP_SCENE["loss_map"],
-                        "tau": sorted(SWEEP_DAMPINGS["kuwabara_kono"].values()),
+                        "tau": sorted(SWEEP_TAUS.values()),
                     },
                 },
                 SWEEP_SPEED[s],
@@ -139,7 +137,8 @@ rule restitution_sweep:
         code=library_code("restitution_sweep"),
         speed=lambda w: float(w.speed),
         epsilon=lambda w: SWEEP_SPEED[w.speed],
-        dampings=SWEEP_DAMPINGS,
+        material=config["materials"][AXIS],
+        sweep=SWEEP,
         scene=MAP_SCENE,
     script:
         "../../scripts/restitution_sweep.py"

@@ -151,14 +151,16 @@ def loss_map_job(scene, epsilon) -> dict:
     (:func:`granular_column.scenes.loss_map.measure_cells`): in each column, the twin and its
     damped runs, each costed as a whole-column run to the column's ``stop_depth`` at the
     least step any of them needs (a bound: most stop far above it, and a moving window keeps
-    far fewer grains), three times over (the run and its rerun at half the step)."""
+    far fewer grains), three times over (the run and its rerun at half the step). Snakemake
+    asks for it at every invocation, so it costs two stable steps per column, not one per tau."""
     from granular_column.scenes.loss_map import cell_step, map_columns
     from granular_column.scenes.losses import loss_times
 
     seconds, mb = 0.0, 0.0
     for column, taus in map_columns(scene):
         twin = HertzColumn(scene["alpha"], column["n_grains"], float(epsilon))
-        damped = [HertzColumn(scene["alpha"], column["n_grains"], float(epsilon), damping=t) for t in taus]
+        # the step: the twin's and the most damped column's (a larger damping, a smaller bound)
+        damped = [HertzColumn(scene["alpha"], column["n_grains"], float(epsilon), damping=max(taus))]
         times = loss_times({**scene, "n_grains": column["n_grains"], "stop_depth": column["stop_depth"]})
         run_s, run_mb = run_cost(
             scene["alpha"],

@@ -70,14 +70,20 @@ def loss_runs(scene, materials, restitution):
 
 def sweep_dampings(scene, materials, restitution, law="kuwabara_kono"):
     """The damping of the axis material's beads for each e of ``losses.restitution_sweep`` (at
-    its ``speed``), by e: {e: tau} (Kuwabara-Kono), or with ``law="dashpot"`` the dashpot's
-    {e: gamma} (``models.dashpot.material_gamma``) that gives two beads the same e there."""
+    its ``speed``), by e (:func:`restitution_dampings`)."""
     sweep = scene["losses"]["restitution_sweep"]
-    material = materials[scene["axis_material"]]
-    beads = {float(e): bead(material, {"value": e, "speed": sweep["speed"]}) for e in sweep["values"]}
+    return restitution_dampings(materials[scene["axis_material"]], sweep["values"], sweep["speed"], law)
+
+
+def restitution_dampings(material, values, speed, law="kuwabara_kono", exact=True):
+    """The damping of beads of ``material`` (a ``materials`` entry) whose e at ``speed`` (m/s)
+    is each of ``values``, by e: {e: tau} (Kuwabara-Kono; ``exact=False``: the tabulated
+    inverse, for a cost estimate), or with ``law="dashpot"`` the dashpot's {e: gamma}
+    (``models.dashpot.material_gamma``) that gives two beads the same e there."""
+    beads = {float(e): bead(material, {"value": e, "speed": speed}) for e in values}
     if law == "dashpot":
         return {e: material_gamma(b) for e, b in beads.items()}
-    return {e: material_units(b).tau for e, b in beads.items()}
+    return {e: material_units(b, exact=exact).tau for e, b in beads.items()}
 
 
 def restitution_at(material, e, speed, speeds, law="kuwabara_kono"):
