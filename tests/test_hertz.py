@@ -12,7 +12,7 @@ from scipy.optimize import brentq
 
 from granular_column import Column, HertzColumn, UnstableIntegrationError, simulate, stable_dt
 from granular_column.models.beads import STEEL_10MM, bead_units
-from granular_column.models.hertz import bregman
+from granular_column.models.hertz import bregman, excursion_bound
 from granular_column.solvers.steppers import STEPPER_VARIANTS
 
 STEPPERS = STEPPER_VARIANTS
@@ -267,6 +267,32 @@ def test_max_overlap_is_the_root_of_the_energy_bound(alpha, gravity, eps):
         assert d - s == pytest.approx(root, rel=1e-12)
     assert np.all(np.diff(bound) >= 0)
     assert column.omega_bound(energy) == pytest.approx(2 * np.sqrt(bound.max() ** (alpha - 1)), rel=1e-14)
+
+
+def _numpy_excursion_bound(s, target, alpha):
+    """excursion_bound as numpy arrays compute it (the kernel's reference): Newton on every
+    contact at once from the same bounds, until all have converged."""
+    p = alpha + 1
+    with np.errstate(divide="ignore"):
+        x = np.minimum((p * target) ** (1 / p), np.sqrt(2 * target / (alpha * s ** (alpha - 1))))
+    for _ in range(100):
+        step = (bregman(x, s, alpha) - target) / ((s + x) ** alpha - s**alpha)
+        x = x - step
+        if np.all(np.abs(step) <= 1e-13 * x):
+            return x
+    raise AssertionError("no convergence")
+
+
+@pytest.mark.parametrize("alpha", [1.5, 2.0, 2.5, 3.0])
+@pytest.mark.parametrize("eps", [1e-3, 30.0, 1e5])
+@pytest.mark.parametrize("energy", [1e-9, 0.525, 3.7])
+def test_excursion_kernel_is_numpy_bit_for_bit(alpha, eps, energy):
+    """The numba kernel repeats numpy's arithmetic (sqrt for a power 1/2, the same Newton
+    steps for every contact), so the windows and steps that read max_overlap are unchanged."""
+    s = HertzColumn(alpha, 20_000, eps).static_overlap
+    target = alpha * eps**2 * energy
+    np.testing.assert_array_equal(excursion_bound(s, target, alpha), _numpy_excursion_bound(s, target, alpha))
+    assert np.array_equal(excursion_bound(s[:1], 0.0, alpha), [0.0])
 
 
 @pytest.mark.parametrize("eps", [1e-2, 1e2])

@@ -202,18 +202,27 @@ def deep_sensors(epsilon):
     return {**DEEP_SENSORS, "options": deep_run(epsilon)["options"]}
 
 
-def deep_nonlinear_job(epsilon):
-    """A nonlinear_deep_simulate job: the replayed moving window at the scene's step."""
-    return hertz_cost.deep_job(
+@cache
+def deep_jobs(epsilon):
+    """The two requests of one deep epsilon, the run's and its sensors' run's, together: one
+    10^6-grain column's energy bound serves both (Snakemake asks for them far apart)."""
+    run = hertz_cost.deep_job(
         deep_run(epsilon), NL_EPSILON[epsilon], deep_step(epsilon)
     )
+    sensors = hertz_cost.passage_job(
+        deep_sensors(epsilon), NL_EPSILON[epsilon], deep_step(epsilon)
+    )
+    return run, sensors
+
+
+def deep_nonlinear_job(epsilon):
+    """A nonlinear_deep_simulate job: the replayed moving window at the scene's step."""
+    return deep_jobs(epsilon)[0]
 
 
 def deep_sensors_job(epsilon):
     """A nonlinear_deep_record job: the replayed moving window through the sensors' records."""
-    return hertz_cost.passage_job(
-        deep_sensors(epsilon), NL_EPSILON[epsilon], deep_step(epsilon)
-    )
+    return deep_jobs(epsilon)[1]
 
 
 # --- the damped runs of the nonlinear scene (rules in nonlinear.smk) ---
