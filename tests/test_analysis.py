@@ -8,19 +8,11 @@ import pytest
 
 from granular_column.measure.exponents import extrapolate, fit_exponent, local_exponents
 from granular_column.measure.observers import PeakTrack, Snapshots
-from granular_column.measure.peaks import (
-    LOBE_JUMP,
-    TRACK_COLUMNS,
-    check_advancing,
-    check_inside,
-    field_peaks,
-    peak,
-    peak_track,
-    peaks,
-)
+from granular_column.measure.peaks import check_advancing, check_inside, peak_track
 from granular_column.measure.pulses import reflection_time
 from granular_column.models import theory
 from granular_column.models.column import Column
+from granular_column.models.peak import LOBE_JUMP, TRACK_COLUMNS, field_peaks, peak, peaks
 from granular_column.report.table_one import (
     TABLE_COLUMNS,
     table_one,

@@ -14,13 +14,13 @@ import pytest
 
 from granular_column import Column, simulate
 from granular_column.measure.exponents import local_exponents
-from granular_column.measure.peaks import peaks
 from granular_column.models import theory
 from granular_column.models.exact_chains import (
     laguerre_chain_velocity,
     uniform_chain_peak,
     uniform_chain_velocity,
 )
+from granular_column.models.peak import peaks
 
 
 def test_limits_of_the_column():

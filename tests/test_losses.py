@@ -16,10 +16,10 @@ from granular_column import simulate
 from granular_column.cost import hertz as hertz_cost
 from granular_column.errors import ConfigError
 from granular_column.measure import losses
-from granular_column.measure.peaks import peaks
 from granular_column.measure.validity import linear_at
 from granular_column.models.beads import BeadUnits, bead, material_units
 from granular_column.models.hertz import HertzColumn
+from granular_column.models.peak import peaks
 from granular_column.models.theory import front_arrival_time
 from granular_column.report import impact_speeds
 from granular_column.scenes import config as scene_config

@@ -131,21 +131,30 @@ def test_a_plotting_change_reruns_the_figures_only(workflow, edit):
     )
 
 
-def test_a_peak_change_reruns_every_run_that_measures_peaks(workflow, edit):
-    # the moving window (solvers/moving.py) keeps the grains of the peaks it measures with
-    # measure.peaks.peaks, so that module is part of every simulation's code
+def test_a_peak_change_reruns_the_runs_that_measure_peaks_not_those_that_store_fields(workflow, edit):
+    # the peak track (measure/peaks.py) is measurement: the linear scenes' simulate stores
+    # fields and reruns nothing; the runs that track their peaks while they run do rerun
     edit("measure/peaks.py")
     counts = scheduled(workflow, "--config", "results_dir=results")
-    # nonlinear_simulate: the 10^4 scene's 15 epsilons and the 11 of the deep scene alone
-    # (8 on its grid, 3 speed runs)
-    assert counts["simulate"] == 19 and counts["track_deep"] == 6 and counts["nonlinear_simulate"] == 26
+    assert "simulate" not in counts and "stability_map" not in counts
     assert counts["extract_peaks"] == 15 and counts["fit_exponents"] == 15
+    # nonlinear_simulate: the 10^4 scene's 15 epsilons and the 11 of the deep scene alone
+    assert counts["track_deep"] == 6 and counts["nonlinear_simulate"] == 26
+
+
+def test_the_peak_primitives_sit_below_the_solvers(workflow, edit):
+    # the moving window keeps the grains of the peaks it follows (models/peak.py): every
+    # simulation reads that module
+    edit("models/peak.py")
+    counts = scheduled(workflow, "--config", "results_dir=results")
+    assert counts["simulate"] == 19 and counts["track_deep"] == 6 and counts["nonlinear_simulate"] == 26
 
 
 def test_a_measurement_change_reruns_the_measurements_not_the_simulations(workflow, edit):
     edit("measure/exponents.py")
     counts = scheduled(workflow, "--config", "results_dir=results")
     assert "simulate" not in counts and "extract_pulses" not in counts
+    assert not {"track_deep", "nonlinear_simulate", "nonlinear_deep_simulate"} & set(counts)
     assert counts["fit_exponents"] == 15
     assert {"collect_exponents", "make_table", "plot_local_exponents", "plot_exponents"} <= set(counts)
     # the work-precision study fits exponents too: its errors of beta depend on the analysis

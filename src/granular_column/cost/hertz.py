@@ -27,7 +27,12 @@ from granular_column.errors import ConfigError
 from granular_column.models import theory
 from granular_column.models.hertz import HertzColumn
 from granular_column.scenes.grid import interval_times
+from granular_column.solvers.base import energy_bound
+from granular_column.solvers.steppers import Stepper
 from granular_column.solvers.window import window_size
+
+# The kick's energy (1/2) at the bound that the steppers' default max_energy_growth allows
+KICK_BOUND = energy_bound(0.5, Stepper.defaults["max_energy_growth"])
 
 # The real edge (where the fields pass 1e-13) runs ahead of the front at small epsilon (the
 # linear precursor): measured 0.92 .. 0.98 of the counted grain-steps without this factor
@@ -64,7 +69,7 @@ def window_grain_steps(column: HertzColumn, t_end, output_every, steps_per_time,
     window = window_size(column, edge, ends - starts)
     window = np.minimum(column.n_grains, EDGE_LEAD * np.maximum.accumulate(window))
     if pulse_steps:
-        energy = 0.5 * (1 + 0.05)  # the kick's, times the steppers' default max_energy_growth
+        energy = KICK_BOUND
         speed = column.front_reach(edge, 1.0, energy) - edge
         width = np.maximum(1.0, NARROWEST_WIDTH * theory.pulse_length(edge, column.alpha))
         steps_per_time = np.maximum(steps_per_time, pulse_steps * speed / width)
@@ -210,7 +215,7 @@ def moving_grain_steps(
     times = np.asarray(times, dtype=float)
     starts = np.concatenate([[0.0], times[:-1]])
     spans = times - starts
-    energy = 0.5 * (1 + 0.05)  # the kick's, times the steppers' default max_energy_growth
+    energy = KICK_BOUND
     z0 = np.maximum(theory.front_position(starts, column.alpha), 1.0)
     front = window_size(column, z0, spans, energy, airy=REPLAY_AIRY)
     sampled = np.unique(np.linspace(0, len(times) - 1, min(REPLAY_POINTS, len(times))).astype(int))

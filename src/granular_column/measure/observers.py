@@ -4,7 +4,7 @@ Each has ``times`` (the run's times it looks at; None: all of them), ``observe(t
 v)`` (the fields of the computed grains first .. first + len(w) - 1, 0-based; every other
 grain at rest or dropped behind; True: stop the run) and ``result()``:
 
-* :class:`PeakTrack`: the peak track (``peaks.TRACK_COLUMNS``), optionally stopping the run
+* :class:`PeakTrack`: the peak track (``models.peak.TRACK_COLUMNS``), optionally stopping the run
   once the velocity peak passes a depth;
 * :class:`Snapshots`: copies of the computed fields at a few times;
 * :class:`MinOverlap`: the smallest overlap each contact of a ``HertzColumn`` reached;
@@ -15,12 +15,15 @@ import numpy as np
 import pandas as pd
 
 from granular_column.errors import PulseAtBottomError
-from granular_column.measure.peaks import TRACK_COLUMNS, field_peaks
-from granular_column.solvers.window import GUARD
+from granular_column.models.peak import TRACK_COLUMNS, field_peaks
+
+# Grains at the bottom of the column that a measured run keeps clear of the pulse (BottomAtRest,
+# scenes.nonlinear.max_stop_depth).
+BOTTOM_GUARD = 16
 
 
 class PeakTrack:
-    """The peaks of w and v (:func:`peaks.peaks`) at each of ``times``; with ``stop_depth``,
+    """The peaks of w and v (:func:`models.peak.peaks`) at each of ``times``; with ``stop_depth``,
     the run stops at the first of them at which the velocity peak lies deeper.
     ``result()``: the track as a table, one row per time seen."""
 
@@ -82,7 +85,7 @@ class BottomAtRest:
     the largest: the pulse has reached the wall, and what is measured would include its
     reflection."""
 
-    def __init__(self, column, rest=1e-8, guard=GUARD, times=None):
+    def __init__(self, column, rest=1e-8, guard=BOTTOM_GUARD, times=None):
         self.n_grains = column.n_grains
         self.rest = rest
         self.guard = guard

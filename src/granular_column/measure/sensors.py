@@ -12,7 +12,7 @@
 
 It keeps the samples (2 x grains x times floats) and gives each sensor's maximum and its
 time, interpolated by the parabola through the largest sample and its two neighbours
-(:func:`granular_column.measure.peaks.peaks` on the time series), and optionally the trace.
+(:func:`granular_column.models.peak.peaks` on the time series), and optionally the trace.
 Grains below the computed window are at rest (zero). A moving window keeps the sensors'
 grains until the observer's last time (:meth:`Sensors.protected`: the record must go on past
 the maximum, to show the pulse has passed); a grain dropped behind one all the same is an
@@ -31,7 +31,7 @@ import numpy as np
 import pandas as pd
 
 from granular_column.errors import ConfigError, MovingWindowError
-from granular_column.measure.peaks import peaks
+from granular_column.models.peak import peaks
 
 # The table of sensor maxima: one row per sensor grain n.
 SENSOR_COLUMNS = ("n", "force_max", "t_force", "v_max", "t_v")

@@ -17,8 +17,8 @@ import pandas as pd
 
 from granular_column.errors import ConfigError
 from granular_column.measure.observers import PeakTrack, Snapshots
-from granular_column.measure.peaks import TRACK_COLUMNS
 from granular_column.models.column import Column
+from granular_column.models.peak import TRACK_COLUMNS
 from granular_column.solvers import base
 
 

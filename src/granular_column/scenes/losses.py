@@ -32,12 +32,13 @@ import pandas as pd
 from granular_column.errors import ConfigError
 from granular_column.measure.losses import LOSS_FROM, peak_change
 from granular_column.measure.observers import BottomAtRest, PeakTrack
-from granular_column.measure.peaks import TRACK_COLUMNS, check_advancing
+from granular_column.measure.peaks import check_advancing
 from granular_column.measure.validity import linear_at
 from granular_column.models import theory
 from granular_column.models.beads import bead, elastic_units, material_units
 from granular_column.models.dashpot import dashpot_restitution, eta_for_restitution, material_gamma
 from granular_column.models.hertz import HertzColumn
+from granular_column.models.peak import TRACK_COLUMNS
 from granular_column.models.restitution import damping_for_restitution, restitution
 from granular_column.scenes.grid import interval_times
 from granular_column.solvers import get_method, observe, stable_dt

@@ -25,16 +25,16 @@ impact speed, directly comparable with the linear model's (the same for every ep
 import numpy as np
 
 from granular_column.errors import ConfigError, RunError, StepTooCoarseError
-from granular_column.measure.observers import BottomAtRest, MinOverlap, PeakTrack, Snapshots
-from granular_column.measure.peaks import LOBE_JUMP, PULSE_MARGIN, check_advancing
+from granular_column.measure.observers import BOTTOM_GUARD, BottomAtRest, MinOverlap, PeakTrack, Snapshots
+from granular_column.measure.peaks import PULSE_MARGIN, check_advancing
 from granular_column.measure.sensors import Sensors, check_grains
 from granular_column.models import theory
+from granular_column.models.peak import LOBE_JUMP
 from granular_column.scenes.grid import interval_times
 from granular_column.solvers.base import observe
-from granular_column.solvers.window import GUARD
 
 
-def max_stop_depth(column, span, guard=GUARD):
+def max_stop_depth(column, span, guard=BOTTOM_GUARD):
     """The deepest ``stop_depth`` whose run keeps the pulse inside ``column``.
 
     The run stops at the first output after the velocity peak passes ``stop_depth``; in the

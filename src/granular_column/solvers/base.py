@@ -13,7 +13,13 @@ from granular_column.errors import ConfigError, UnstableIntegrationError
 from granular_column.models.column import Column
 from granular_column.solvers.kernels import at_rest, moving_extent, padded, padded_pair
 from granular_column.solvers.laws import ColumnModel, force_law
-from granular_column.solvers.window import GUARD, window_size
+from granular_column.solvers.window import WINDOW_GUARD, window_size
+
+
+def energy_bound(energy, growth):
+    """The most energy a run from ``energy`` may reach, with the explicit methods' allowed
+    ``growth`` (option max_energy_growth): what their stable steps and windows are bounded at."""
+    return energy * (1 + growth)
 
 
 @dataclass
@@ -154,7 +160,7 @@ class Solver:
         windowed = self.options["window"]
         # a margin below the moving grains: a state may hold more than (w, v) (Gear's higher
         # derivatives of the kick reach two grains further down)
-        m = min(n, self._edge(w0, v0) + GUARD) if windowed else n
+        m = min(n, self._edge(w0, v0) + WINDOW_GUARD) if windowed else n
         state = self.start(w0[:m], v0[:m])
         t_now = 0.0
         for t in times:
@@ -184,8 +190,8 @@ class Solver:
         return moving_extent(w, v, self._rest)
 
     def _quiet(self, w, v):
-        """Whether the last GUARD grains stay at the rest level."""
-        return at_rest(w, v, max(0, len(w) - GUARD), self._rest)
+        """Whether the last WINDOW_GUARD grains stay at the rest level."""
+        return at_rest(w, v, max(0, len(w) - WINDOW_GUARD), self._rest)
 
     def _advance_windowed(self, state, span):
         n = self.column.n_grains
@@ -197,6 +203,11 @@ class Solver:
                 return new
             m = min(n, 2 * m)
 
+    def energy_bound(self, energy=None):
+        """The most energy a run may reach before :meth:`check` stops it: its initial energy
+        (or ``energy``) times 1 + max_energy_growth (:func:`energy_bound`)."""
+        return energy_bound(self._energy0 if energy is None else energy, self.options["max_energy_growth"])
+
     def check(self, w, v, t):
         """Explicit methods: fail loudly on non-finite fields or energy growth."""
         if not self.explicit:
@@ -205,7 +216,7 @@ class Solver:
         quiet = np.errstate(over="ignore", invalid="ignore") if self.law.energy_warns else nullcontext()
         with quiet:
             energy = self.law.energy(w, v)
-        bound = (1 + self.options["max_energy_growth"]) * self._energy0
+        bound = self.energy_bound()
         if not (math.isfinite(energy) and energy <= bound):
             dt = self.options["dt"]
             omega = self.column.omega_bound(bound)

@@ -14,7 +14,7 @@ which was most of the rule's. Another column (the linear one: a closed form) tak
 import numpy as np
 from numba import njit
 
-from granular_column.measure.peaks import LOBE_JUMP
+from granular_column.models.peak import LOBE_JUMP
 from granular_column.models.travel import reach
 from granular_column.solvers.moving import PEAK_SPAN
 

@@ -63,10 +63,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from granular_column.errors import MovingWindowError
-from granular_column.measure.peaks import TRACK_COLUMNS, field_peaks
 from granular_column.models import theory
+from granular_column.models.peak import TRACK_COLUMNS, field_peaks
 from granular_column.solvers.base import _pad
-from granular_column.solvers.window import GUARD, window_size
+from granular_column.solvers.window import WINDOW_GUARD, window_size
 
 BACK_BCS = ("frozen", "coast", "free")
 # Grains the measurement needs beside the peak grain: the parabola's two neighbours and one
@@ -292,7 +292,7 @@ class MovingRun:
     def _cut(self, win, cone, i, t_c):
         z_b = cone.back_edge(i, t_c)
         lo = max(win.lo, int(np.floor(z_b)) - 1)
-        lo = min(lo, win.lo + len(win.w) - 2 * GUARD)
+        lo = min(lo, win.lo + len(win.w) - 2 * WINDOW_GUARD)
         if lo <= win.lo:
             return None
         drop = lo - win.lo
@@ -306,7 +306,7 @@ class MovingRun:
     # --- the run -----------------------------------------------------------------------
     def stream(self, w0, v0):
         solver, times = self.solver, self.times
-        m = min(self.column.n_grains, solver._edge(w0, v0) + GUARD)
+        m = min(self.column.n_grains, solver._edge(w0, v0) + WINDOW_GUARD)
         win = Window(0, w0[:m].copy(), v0[:m].copy())
         shadow = None
         t_now = 0.0

@@ -48,7 +48,7 @@ from granular_column.solvers.moving import (
     window_peaks,
 )
 from granular_column.solvers.step_cone import SPEED_SAFETY, ConeCheck, StepCone, Wake
-from granular_column.solvers.window import GUARD, window_size
+from granular_column.solvers.window import WINDOW_GUARD, window_size
 
 # The options of the stepper's moving window (only in a run's options when it uses it).
 # The cut rule costs about as much as this many forces on one grain (StepCone.back_edge:
@@ -151,7 +151,7 @@ class SteppingRun:
             raise ConfigError(f"window_step must be true or false, got window_step={self.window_step!r}")
         if self.window_step and self.solver.law.linear:
             raise ConfigError("window_step needs a nonlinear column (its frequency bound by depth)")
-        self.energy = solver._energy0 * (1 + opts["max_energy_growth"])
+        self.energy = solver.energy_bound()
         protect = np.full(len(self.times), np.inf)
         for obs in observers:
             if hasattr(obs, "protected"):
@@ -200,7 +200,7 @@ class SteppingRun:
     def _cut(self, win, cone, i, t_c):
         z_b = cone.back_edge(i, t_c)
         m = len(self.solver.fields(win.state)[0])
-        lo = min(max(win.lo, int(np.floor(z_b)) - 1), win.lo + m - 2 * GUARD)
+        lo = min(max(win.lo, int(np.floor(z_b)) - 1), win.lo + m - 2 * WINDOW_GUARD)
         if lo <= win.lo:
             return None
         win.state = self.solver.drop(win.state, lo - win.lo)
@@ -218,7 +218,7 @@ class SteppingRun:
 
     def stream(self, w0, v0):
         solver, times = self.solver, self.times
-        m = min(self.column.n_grains, solver._edge(w0, v0) + GUARD)
+        m = min(self.column.n_grains, solver._edge(w0, v0) + WINDOW_GUARD)
         win = _Window(0, solver.start(w0[:m], v0[:m]))
         shadow = None
         t_now = 0.0

@@ -47,9 +47,9 @@ import math
 
 import numpy as np
 
-from granular_column.measure.peaks import LOBE_JUMP
 from granular_column.models import theory
 from granular_column.models.column import NUMBER
+from granular_column.models.peak import LOBE_JUMP
 from granular_column.solvers.cone_tables import EDGE_TRIES, Tables, later_outputs, suffix_max, wake_ratio
 from granular_column.solvers.moving import _OFFSETS, PEAK_SPAN
 

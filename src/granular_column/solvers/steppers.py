@@ -167,7 +167,7 @@ class Stepper(Solver):
 
     def _control(self, first, v):
         """The step of the next output interval (:mod:`.step_control`, option pulse_steps)."""
-        energy = self._energy0 * (1 + self.options["max_energy_growth"])
+        energy = self.energy_bound()
         steps = forming(first, v, self.options["pulse_steps"], self.options["forming_steps"])
         self._passage_step = controlled_step(self.column, first, v, energy, np.inf, steps)
         self._set_step()
@@ -183,7 +183,7 @@ class Stepper(Solver):
         bound. The window's own energy never exceeds the column's, and grains below it are at
         rest, so the window is as stable at that step as the column is at dt."""
         if depth != self._window_depth:  # (a shadow window asks again for the same depth)
-            energy = self._energy0 * (1 + self.options["max_energy_growth"])
+            energy = self.energy_bound()
             omega = self.column.omega_bound(energy, depth)
             self._base_dt = self.options["dt"] * (self.step_interval(omega) / omega) / self._stable_dt
             self._window_depth = depth
@@ -196,7 +196,7 @@ class Stepper(Solver):
     def omega_bound(self, w0, v0):
         """The column's frequency bound at the energy of (w0, v0) times 1 + max_energy_growth
         (the most a run may reach before :meth:`check` stops it)."""
-        energy = self.law.energy(w0, v0) * (1 + self.options["max_energy_growth"])
+        energy = self.energy_bound(self.law.energy(w0, v0))
         return self.column.omega_bound(energy)
 
     def step_interval(self, omega):
@@ -225,7 +225,7 @@ class Stepper(Solver):
         """A nonlinear column: refuse a dt above the stability bound at the run's energy."""
         if self.law.linear:
             return
-        energy = self._energy0 * (1 + self.options["max_energy_growth"])
+        energy = self.energy_bound()
         omega = self.column.omega_bound(energy)
         interval = self.step_interval(omega)
         self._stable_dt = interval / omega

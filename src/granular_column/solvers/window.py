@@ -8,8 +8,8 @@ import numpy as np
 from granular_column.models.column import NUMBER
 
 # Grains at the window's end that must stay at rest over an interval (else it is redone on a
-# larger window), and that a measured run keeps clear of the pulse.
-GUARD = 16
+# larger window).
+WINDOW_GUARD = 16
 # The growing window's margin ahead of the long-wave reach: a quarter of the depth reached.
 REACH_MARGIN = 1.25
 
@@ -19,7 +19,7 @@ def window_size(column, edge, span, energy=None, airy=None, widen=1.0):
     when grain ``edge`` (1-based) is the last one above the rest level: where a long wave
     from there can travel (``column.front_reach``, at ``energy`` for a nonlinear column;
     None: the column's default), plus a margin for the dispersive front ahead of it, plus
-    2 GUARD grains that must stay at rest.
+    2 WINDOW_GUARD grains that must stay at rest.
 
     The margin is ``REACH_MARGIN`` times the reach (the growing window), or, with ``airy``,
     ``airy`` grains per cube root of the reach (the moving window's Airy tail), the span
@@ -29,12 +29,12 @@ def window_size(column, edge, span, energy=None, airy=None, widen=1.0):
     reach = column.front_reach(edge, span) if energy is None else column.front_reach(edge, span, energy)
     if isinstance(reach, NUMBER) and isinstance(edge, NUMBER) and math.isfinite(reach):  # one query:
         if airy is None:  # the same arithmetic without numpy's per-call cost
-            size = math.ceil(REACH_MARGIN * reach) + 2 * GUARD
+            size = math.ceil(REACH_MARGIN * reach) + 2 * WINDOW_GUARD
         else:
-            size = math.ceil(edge + widen * (reach - edge + airy * math.cbrt(reach) + 2 * GUARD))
+            size = math.ceil(edge + widen * (reach - edge + airy * math.cbrt(reach) + 2 * WINDOW_GUARD))
         return float(min(column.n_grains, size))
     if airy is None:
-        size = np.ceil(REACH_MARGIN * reach) + 2 * GUARD
+        size = np.ceil(REACH_MARGIN * reach) + 2 * WINDOW_GUARD
     else:
-        size = np.ceil(edge + widen * (reach - edge + airy * np.cbrt(reach) + 2 * GUARD))
+        size = np.ceil(edge + widen * (reach - edge + airy * np.cbrt(reach) + 2 * WINDOW_GUARD))
     return np.minimum(column.n_grains, size)

@@ -1,0 +1,61 @@
+"""The peak of a field along the column, as the paper takes it: the grain with the largest value
+and a parabola through it and its two neighbours. Below the solvers, whose moving windows keep
+the grains of the peaks they follow; the peak track and its checks are in
+:mod:`granular_column.measure.peaks`."""
+
+import numpy as np
+from numba import njit
+
+# The peak track: one row per time, the depth and value of the peak of w and of v.
+TRACK_COLUMNS = ("t", "z_w", "w_max", "z_v", "v_max")
+
+
+def peaks(fields):
+    """Interpolated maximum of each row of ``fields`` (times x grains), as the paper does:
+    the grain with the largest value and a parabola through it and its two neighbours.
+
+    Returns (z, value): the depth of the maximum in grain units (grain 1 is the top) and
+    the maximum itself. A maximum on the first or last grain is taken as it is.
+    """
+    fields = np.atleast_2d(fields)
+    rows = np.arange(fields.shape[0])
+    i = np.argmax(fields, axis=1)
+    if fields.shape[1] < 3:  # no grain has two neighbours
+        return i + 1.0, fields[rows, i]
+    inner = np.clip(i, 1, fields.shape[1] - 2)
+    left, mid, right = (fields[rows, inner + s] for s in (-1, 0, 1))
+    curvature = left - 2 * mid + right
+    interior = (i == inner) & (curvature < 0)
+    shift = np.where(interior, 0.5 * (left - right) / np.where(interior, curvature, -1.0), 0.0)
+    value = np.where(interior, mid - 0.25 * (left - right) * shift, fields[rows, i])
+    return i + 1 + shift, value
+
+
+@njit(cache=True)
+def peak(field):
+    """:func:`peaks` of one row (a 1-D ``field``) as floats (z, value): the same arithmetic on
+    scalars, in numba, for the run loops, which take a few peaks per output (numpy's
+    per-call overhead on a few scalars costs more than the argmax)."""
+    i = np.argmax(field)
+    if 1 <= i <= field.shape[0] - 2:
+        left, mid, right = field[i - 1], field[i], field[i + 1]
+        curvature = left - 2 * mid + right
+        if curvature < 0:
+            shift = 0.5 * (left - right) / curvature
+            return i + 1 + shift, mid - 0.25 * (left - right) * shift
+    return i + 1.0, field[i]
+
+
+# How far the peak of a nonlinear pulse may fall back to a lobe behind it that has grown as
+# high, in pulse lengths (at eps = 30, N = 10^6: 87 grains, 1.3 pulse lengths, at depth 2.9e5);
+# the moving window's cut rule allows for it too (solvers.step_cone)
+LOBE_JUMP = 2.0
+
+
+@njit(cache=True)
+def field_peaks(w, v):
+    """(z_w, w_max, z_v, v_max): :func:`peak` of ``w`` and of ``v`` in one call (a run loop
+    takes both at every output)."""
+    z_w, w_max = peak(w)
+    z_v, v_max = peak(v)
+    return z_w, w_max, z_v, v_max
