@@ -250,7 +250,6 @@ def test_the_step_check_meets_its_tolerance(epsilon):
 @pytest.mark.parametrize("epsilon", [1.0, None], ids=["hertz", "linear"])
 def test_the_window_energy_is_the_columns_with_the_dropped_grains_at_rest(epsilon):
     from granular_column.solvers.laws import force_law
-    from granular_column.solvers.moving_steps import WindowLaw
 
     n, lo = 400, 150
     column = Column(1.5, n) if epsilon is None else HertzColumn(1.5, n, epsilon)
@@ -258,7 +257,7 @@ def test_the_window_energy_is_the_columns_with_the_dropped_grains_at_rest(epsilo
     w, v = 1e-3 * rng.standard_normal(n - lo), 1e-3 * rng.standard_normal(n - lo)
     w[-20:] = v[-20:] = 0.0  # at rest ahead, as in a window
     whole = column.energy(np.concatenate([np.full(lo, w[0]), w]), np.concatenate([np.zeros(lo), v]))
-    np.testing.assert_allclose(WindowLaw(force_law(column), lo).energy(w, v), whole, rtol=1e-12)
+    np.testing.assert_allclose(force_law(column).window(lo).energy(w, v), whole, rtol=1e-12)
 
 
 class StopAt:

@@ -13,7 +13,7 @@ It mirrors :mod:`granular_column.solvers.moving` (chebyshev's moving window); wh
   every observer with a ``protected(times)`` method declares (the shallowest grain, 1-based,
   it needs at each time; e.g. ``measure.sensors.Sensors``).
 * The back boundary: free. The window's kernels see the law's per-contact arrays from the
-  first computed grain on (:class:`WindowLaw`), so the top grain of the window has no force
+  first computed grain on (``ForceLaw.window``, :class:`.laws.stepping.WindowLaw`), so the top grain of the window has no force
   from above beyond the static load (G_{-1} = 0: for the Hertz law the contact above keeps
   its static overlap; for the linear law the spring above is gone, moving.py's free end).
   The window's own energy is conserved and never exceeds the column's, so the frequency
@@ -30,15 +30,9 @@ the lag runs beside the first, from its state; their peaks (z_w, w_max, z_v, v_m
 agree to ``check_tol`` (relative). The report is ``self_check`` of the result.
 """
 
-from functools import cache
-from typing import ClassVar
-
 import numpy as np
 
 from granular_column.errors import ConfigError, MovingWindowError
-from granular_column.models.hertz import bregman_series
-from granular_column.solvers.laws import hertz
-from granular_column.solvers.laws.stepping import ForceLaw
 from granular_column.solvers.moving import (
     PEAK_SPAN,
     check_moving_options,
@@ -81,49 +75,6 @@ MOVING_DEFAULTS: dict = {
 }
 
 
-class WindowLaw(ForceLaw):
-    """A force law on the grains lo .. lo + m - 1 of its column: the law's arguments (arrays
-    over the contacts, and numbers, see :mod:`.laws.stepping`) from contact lo on. The
-    kernels then see grain lo as the top: no contact force above it beyond the static load."""
-
-    linear: ClassVar[bool] = False
-
-    def __init__(self, law, lo):
-        super().__init__(law.column)
-        self.base, self.lo, self.kernels = law, int(lo), law.kernels
-        self.energy_warns = law.energy_warns  # the window's energy is its law's arithmetic
-        self._series = _series(law.column.alpha) if isinstance(law, hertz.HertzLaw) else None
-        self._last = (None, None)  # (m, arguments): the step and the energy check ask for the same m
-
-    def arguments(self, m):
-        if m != self._last[0]:
-            lo = self.lo
-            window = tuple(
-                a[lo : lo + m] if isinstance(a, np.ndarray) else a for a in self.base.arguments(lo + m)
-            )
-            self._last = (m, window)
-        return self._last[1]
-
-    def energy(self, w, v):
-        """The window's energy: the law's, with the dropped grains at rest beside grain lo
-        (the same displacement, so no contact above the window holds any energy). The Hertz
-        law's numba pass runs on the window's contacts alone (the dropped contacts have x = 0,
-        which it skips, and v = 0: the same sums, bit for bit); another law's on the column."""
-        if self.lo == 0:
-            return self.base.energy(w, v)
-        if isinstance(self.base, hertz.HertzLaw):
-            col = self.column
-            s, sp = self.arguments(len(w))[:2]
-            return hertz.energy(w, v, s, sp, col.epsilon, col.alpha, col.three_halves, self._series)
-        lo = self.lo
-        return self.base.energy(np.concatenate([np.full(lo, w[0]), w]), np.concatenate([np.zeros(lo), v]))
-
-
-@cache
-def _series(alpha):
-    return bregman_series(alpha)
-
-
 class _Window:
     """The computed grains lo .. lo + m - 1 (0-based) and the stepper's state on them."""
 
@@ -132,9 +83,9 @@ class _Window:
         self._law = None
 
     def law(self, base):
-        """The WindowLaw of ``base`` on these grains (made again once lo has moved)."""
+        """``base`` on these grains (``base.window``, made again once lo has moved)."""
         if self._law is None or self._law.lo != self.lo:
-            self._law = WindowLaw(base, self.lo)
+            self._law = base.window(self.lo)
         return self._law
 
 

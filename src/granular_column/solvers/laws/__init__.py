@@ -25,7 +25,9 @@ Adding a law is one module in this package that defines
    loaded from numba's on-disk cache);
 3. a subclass of :class:`.stepping.ForceLaw` decorated with :func:`register_law`: ``name``
    (the columns' ``force_law``), ``linear``, ``kernels``, ``arguments(m)``, ``energy(w, v)``
-   and ``derivatives(w, v)`` (and ``damping``, for a velocity-dependent law);
+   and ``derivatives(w, v)`` (and ``damping``, for a velocity-dependent law; and
+   ``window_energy(w, v, lo)``, a pass over a moving window's own contacts, where the default
+   rebuilds the whole column: tests/test_plugin_law.py adds such a law from outside);
 
 and its name in the import at the end of this file, which registers it and puts it into the
 import closure that :mod:`granular_column.pipeline.provenance` hashes (it reads import

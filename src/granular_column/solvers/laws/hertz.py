@@ -127,6 +127,13 @@ class HertzLaw(ForceLaw):
         m = len(w)
         return energy(w, v, self._s[:m], self._sp[:m], col.epsilon, col.alpha, col.three_halves, self._series)
 
+    def window_energy(self, w, v, lo):
+        """The energy of a moving window's grains lo on: the numba pass on its own contacts
+        (the dropped contacts have x = 0, which it skips, and v = 0: the same sums, bit for bit)."""
+        col, m = self.column, len(w)
+        s, sp = self._s[lo : lo + m], self._sp[lo : lo + m]
+        return energy(w, v, s, sp, col.epsilon, col.alpha, col.three_halves, self._series)
+
     def derivatives(self, w, v):
         """[x, x', ..., x^(5)] by the chain rule on F = d^alpha of each closed contact
         (d > 0); an open or just touching contact contributes no derivatives (its force is

@@ -335,6 +335,18 @@ class ForceLaw:
         """The conserved energy of one state (the driver checks it after every output)."""
         raise NotImplementedError
 
+    def window(self, lo: int) -> "WindowLaw":
+        """This law on the grains lo, lo + 1, ... of its column (0-based): what a moving
+        window steps, grain lo its top."""
+        return WindowLaw(self, lo)
+
+    def window_energy(self, w, v, lo: int) -> float:
+        """The energy of the grains lo, lo + 1, ... in state (w, v), the grains above at rest
+        beside grain lo (the same displacement: no contact above holds any energy). By default
+        :meth:`energy` of the whole column so rebuilt; a law whose energy sums over contacts
+        overrides it with a pass over the window's own contacts."""
+        return self.energy(np.concatenate([np.full(lo, w[0]), w]), np.concatenate([np.zeros(lo), v]))
+
     def derivatives(self, w, v):
         """[x, x', ..., x^(5)] from the equations of motion (Gear's start), and the number of
         force evaluations they took."""
@@ -357,3 +369,32 @@ class ForceLaw:
 
     def gear5(self, r, dt, n_steps, corrector):
         self.kernels.gear5(r, self.arguments(r.shape[1]), dt, n_steps, corrector)
+
+
+class WindowLaw(ForceLaw):
+    """A force law on the grains lo .. lo + m - 1 of its column (:meth:`ForceLaw.window`): the
+    law's arguments (arrays over the contacts, and numbers) from contact lo on. The kernels
+    then see grain lo as the top: no contact force above it beyond the static load."""
+
+    linear: ClassVar[bool] = False
+
+    def __init__(self, law, lo):
+        super().__init__(law.column)
+        self.base, self.lo, self.kernels = law, int(lo), law.kernels
+        self.energy_warns = law.energy_warns  # the window's energy is its law's arithmetic
+        self._last = (None, None)  # (m, arguments): the step and the energy check ask for the same m
+
+    def arguments(self, m):
+        if m != self._last[0]:
+            lo = self.lo
+            window = tuple(
+                a[lo : lo + m] if isinstance(a, np.ndarray) else a for a in self.base.arguments(lo + m)
+            )
+            self._last = (m, window)
+        return self._last[1]
+
+    def energy(self, w, v):
+        """The window's energy: its law's :meth:`~ForceLaw.window_energy`."""
+        if self.lo == 0:
+            return self.base.energy(w, v)
+        return self.base.window_energy(w, v, self.lo)
