@@ -120,13 +120,15 @@ class Solver:
     def copy(self, state):
         return tuple(x.copy() for x in state)
 
-    def advance(self, state, span):
-        """Advance ``state`` (on its current number of grains) by time ``span``."""
+    def advance(self, state, span, law=None):
+        """Advance ``state`` (on its current number of grains) by time ``span`` under ``law``
+        (None: the column's; a moving window passes its own, ``ForceLaw.window``)."""
         raise NotImplementedError
 
-    def blocks(self, m):
-        """A restricted to the top ``m`` grains, with the wall just below grain m."""
-        return self._diag[:m], self._off[: m - 1]
+    def blocks(self, m, lo=0):
+        """A restricted to the ``m`` grains from lo on (0-based; the top ``m`` by default), with
+        the wall just below the last."""
+        return self._diag[lo : lo + m], self._off[lo : lo + m - 1]
 
     def count(self, m, matvecs):
         self.work["matvecs"] += matvecs
@@ -160,7 +162,7 @@ class Solver:
         windowed = self.options["window"]
         # a margin below the moving grains: a state may hold more than (w, v) (Gear's higher
         # derivatives of the kick reach two grains further down)
-        m = min(n, self._edge(w0, v0) + WINDOW_GUARD) if windowed else n
+        m = min(n, self.edge(w0, v0) + WINDOW_GUARD) if windowed else n
         state = self.start(w0[:m], v0[:m])
         t_now = 0.0
         for t in times:
@@ -176,7 +178,7 @@ class Solver:
     def _start_run(self, w0, v0):
         scale = max(np.abs(w0).max(), np.abs(v0).max())
         self._rest = self.options["window_tol"] * scale
-        self._energy0 = self.law.energy(w0, v0)
+        self.initial_energy = self.law.energy(w0, v0)
         self.prepare()
 
     def prepare(self):
@@ -185,37 +187,41 @@ class Solver:
     def progress(self, t, t_end):
         """Called after every output; replaced by :func:`simulate`'s ``progress`` callback."""
 
-    def _edge(self, w, v):
+    def edge(self, w, v):
         """Number of leading grains that hold every value above the rest level."""
         return moving_extent(w, v, self._rest)
 
-    def _quiet(self, w, v):
+    def quiet(self, w, v):
         """Whether the last WINDOW_GUARD grains stay at the rest level."""
         return at_rest(w, v, max(0, len(w) - WINDOW_GUARD), self._rest)
 
     def _advance_windowed(self, state, span):
         n = self.column.n_grains
-        edge = self._edge(*self.fields(state))
-        m = max(int(window_size(self.column, edge, span, self._energy0)), len(self.fields(state)[0]))
+        edge = self.edge(*self.fields(state))
+        m = max(int(window_size(self.column, edge, span, self.initial_energy)), len(self.fields(state)[0]))
         while True:
             new = self.advance(self.resize(state, m), span)
-            if m == n or self._quiet(*self.fields(new)):
+            if m == n or self.quiet(*self.fields(new)):
                 return new
             m = min(n, 2 * m)
 
     def energy_bound(self, energy=None):
         """The most energy a run may reach before :meth:`check` stops it: its initial energy
         (or ``energy``) times 1 + max_energy_growth (:func:`energy_bound`)."""
-        return energy_bound(self._energy0 if energy is None else energy, self.options["max_energy_growth"])
+        return energy_bound(
+            self.initial_energy if energy is None else energy, self.options["max_energy_growth"]
+        )
 
-    def check(self, w, v, t):
-        """Explicit methods: fail loudly on non-finite fields or energy growth."""
+    def check(self, w, v, t, law=None):
+        """Explicit methods: fail loudly on non-finite fields or energy growth (the energy of
+        ``law``: None, the column's; a moving window's, its own)."""
         if not self.explicit:
             return
         # numpy arithmetic warns on overflow, which is the failure reported below; numba does not
-        quiet = np.errstate(over="ignore", invalid="ignore") if self.law.energy_warns else nullcontext()
+        law = self.law if law is None else law
+        quiet = np.errstate(over="ignore", invalid="ignore") if law.energy_warns else nullcontext()
         with quiet:
-            energy = self.law.energy(w, v)
+            energy = law.energy(w, v)
         bound = self.energy_bound()
         if not (math.isfinite(energy) and energy <= bound):
             dt = self.options["dt"]

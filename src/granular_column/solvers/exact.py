@@ -162,7 +162,7 @@ class Chebyshev(Solver):
             if self.options["window"] == "moving":
                 self.progress(out[0], times[-1])
 
-    def advance(self, state, span):
+    def advance(self, state, span, law=None):  # the linear column's A: no law to pass
         w, v = state
         diag, off = self.blocks(len(w))
         return self.propagate(w, v, diag, off, span)
@@ -246,10 +246,10 @@ class Modal(Solver):
         self._rest = self.options["window_tol"] * max(np.abs(w0).max(), np.abs(v0).max())
         m = n
         if self.options["window"]:
-            m = int(window_size(self.column, self._edge(w0, v0), times[-1]))
+            m = int(window_size(self.column, self.edge(w0, v0), times[-1]))
         while True:
             w, v = self._solve(w0[:m], v0[:m], times)
-            if m == n or self._quiet(w[-1], v[-1]):
+            if m == n or self.quiet(w[-1], v[-1]):
                 break
             m = min(n, 2 * m)
         for i, t in enumerate(times):

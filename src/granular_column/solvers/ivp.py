@@ -22,13 +22,14 @@ class DOP853(Solver):
                 raise ValueError(f"{key} must be a finite number > 0, got {key}={self.options[key]!r}")
         self.work.update(rhs_evaluations=0)
 
-    def advance(self, state, span):
+    def advance(self, state, span, law=None):
         w, v = state
         m = len(w)
         force = np.empty(m)
+        law = self.law if law is None else law
 
         def rhs(_t, y):
-            self.law.acceleration(np.ascontiguousarray(y[:m]), force, np.ascontiguousarray(y[m:]))
+            law.acceleration(np.ascontiguousarray(y[:m]), force, np.ascontiguousarray(y[m:]))
             return np.concatenate([y[m:], force])
 
         sol = solve_ivp(

@@ -261,8 +261,8 @@ class MovingRun:
 
     # --- propagation -----------------------------------------------------------------
     def _blocks(self, lo, m):
-        diag = self.solver._diag[lo : lo + m].copy()
-        off = self.solver._off[lo : lo + m - 1]
+        diag, off = self.solver.blocks(m, lo)
+        diag = diag.copy()
         if lo > 0 and self.bc == "free":
             diag[0] -= self.column.springs[lo - 1]
         return diag, off
@@ -272,7 +272,7 @@ class MovingRun:
         solver, n = self.solver, self.column.n_grains
         # ahead: the long-wave reach of the last moving grain, its Airy tail (down to the rest
         # level), and the guard; where that is short, the interval is redone with more
-        edge = win.lo + solver._edge(win.w, win.v)
+        edge = win.lo + solver.edge(win.w, win.v)
         ghost = None
         if win.lo > 0 and self.bc != "free":
             k = self.column.springs[win.lo - 1]
@@ -284,7 +284,7 @@ class MovingRun:
             m = max(end - win.lo, len(win.w))
             diag, off = self._blocks(win.lo, m)
             w, v = solver.propagate(_pad(win.w, m), _pad(win.v, m), diag, off, span, ghost)
-            if win.lo + m >= n or solver._quiet(w, v):
+            if win.lo + m >= n or solver.quiet(w, v):
                 break
             widen *= 2
         win.w, win.v = w, v
@@ -306,7 +306,7 @@ class MovingRun:
     # --- the run -----------------------------------------------------------------------
     def stream(self, w0, v0):
         solver, times = self.solver, self.times
-        m = min(self.column.n_grains, solver._edge(w0, v0) + WINDOW_GUARD)
+        m = min(self.column.n_grains, solver.edge(w0, v0) + WINDOW_GUARD)
         win = Window(0, w0[:m].copy(), v0[:m].copy())
         shadow = None
         t_now = 0.0

@@ -13,9 +13,10 @@ It mirrors :mod:`granular_column.solvers.moving` (chebyshev's moving window); wh
   every observer with a ``protected(times)`` method declares (the shallowest grain, 1-based,
   it needs at each time; e.g. ``measure.sensors.Sensors``).
 * The back boundary: free. The window's kernels see the law's per-contact arrays from the
-  first computed grain on (``ForceLaw.window``, :class:`.laws.stepping.WindowLaw`), so the top grain of the window has no force
-  from above beyond the static load (G_{-1} = 0: for the Hertz law the contact above keeps
-  its static overlap; for the linear law the spring above is gone, moving.py's free end).
+  first computed grain on (the law's own restriction, ``ForceLaw.window``, passed to the
+  stepper), so the top grain of the window has no force from above beyond the static load
+  (G_{-1} = 0: for the Hertz law the contact above keeps its static overlap; for the linear
+  law the spring above is gone, moving.py's free end).
   The window's own energy is conserved and never exceeds the column's, so the frequency
   bound, the step and the energy check of the full column stay valid.
 * The time step is the full column's (fixed): safe everywhere, and the windowed run takes
@@ -127,24 +128,23 @@ class SteppingRun:
         redone with twice the span ahead until the guard stays at rest), or first at ``end``
         where given (the shadow takes the main window's: the same front). Returns where it
         ended."""
-        solver, n, base = self.solver, self.column.n_grains, self.solver.law
+        solver, n = self.solver, self.column.n_grains
         w, v = solver.fields(win.state)
-        solver.law = win.law(base)
+        law = win.law(solver.law)
         widen = 1.0
-        try:
-            while True:
-                if end is None:
-                    edge = win.lo + solver._edge(w, v)
-                    end = window_size(self.column, edge, span, solver._energy0, airy=AHEAD_AIRY, widen=widen)
-                m = max(int(end) - win.lo, len(w))
-                if self.window_step:  # the step of the window's deepest contact (a shadow: the same)
-                    solver.follow_window(win.lo + m)
-                new = solver.advance(solver.resize(win.state, m), span)  # resize copies
-                if win.lo + m >= n or solver._quiet(*solver.fields(new)):
-                    break
-                widen, end = 2 * widen, None
-        finally:
-            solver.law = base
+        while True:
+            if end is None:
+                edge = win.lo + solver.edge(w, v)
+                end = window_size(
+                    self.column, edge, span, solver.initial_energy, airy=AHEAD_AIRY, widen=widen
+                )
+            m = max(int(end) - win.lo, len(w))
+            if self.window_step:  # the step of the window's deepest contact (a shadow: the same)
+                solver.follow_window(win.lo + m)
+            new = solver.advance(solver.resize(win.state, m), span, law)  # resize copies
+            if win.lo + m >= n or solver.quiet(*solver.fields(new)):
+                break
+            widen, end = 2 * widen, None
         win.state = new
         return win.lo + m
 
@@ -160,16 +160,11 @@ class SteppingRun:
 
     def _check(self, win, t):
         """The driver's energy check on the window's own energy."""
-        base = self.solver.law
-        self.solver.law = win.law(base)
-        try:
-            self.solver.check(*self.solver.fields(win.state), t)
-        finally:
-            self.solver.law = base
+        self.solver.check(*self.solver.fields(win.state), t, win.law(self.solver.law))
 
     def stream(self, w0, v0):
         solver, times = self.solver, self.times
-        m = min(self.column.n_grains, solver._edge(w0, v0) + WINDOW_GUARD)
+        m = min(self.column.n_grains, solver.edge(w0, v0) + WINDOW_GUARD)
         win = _Window(0, solver.start(w0[:m], v0[:m]))
         shadow = None
         t_now = 0.0

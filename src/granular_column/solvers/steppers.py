@@ -239,18 +239,18 @@ class Stepper(Solver):
                 f"{damped if self.law.damping else ''}); see stable_dt"
             )
 
-    def advance(self, state, span):
+    def advance(self, state, span, law=None):
         n_steps = math.ceil(span / self._dt * (1 - 1e-12))
         dt = span / n_steps
         m = self.fields(state)[0].shape[-1]
-        state, matvecs = self.step(state, dt, n_steps)
+        state, matvecs = self.step(state, dt, n_steps, self.law if law is None else law)
         self.work["steps"] += n_steps
         self.work["grain_steps"] += m * n_steps
         self.count(m, matvecs)
         return state
 
-    def step(self, state, dt, n_steps):
-        """Advance ``state`` by ``n_steps`` of ``dt``; return it and the forces it took."""
+    def step(self, state, dt, n_steps, law):
+        """Advance ``state`` by ``n_steps`` of ``dt`` under ``law``; return it and the forces it took."""
         raise NotImplementedError
 
     @classmethod
@@ -305,8 +305,8 @@ class _KickDrift(Stepper):
     kicks: ClassVar[np.ndarray]
     drifts: ClassVar[np.ndarray]
 
-    def step(self, state, dt, n_steps):
-        self.law.kick_drift(*state, dt, n_steps, self.kicks, self.drifts)
+    def step(self, state, dt, n_steps, law):
+        law.kick_drift(*state, dt, n_steps, self.kicks, self.drifts)
         return state, n_steps * len(self.drifts) + 1
 
     @classmethod
@@ -359,8 +359,8 @@ class RK4(Stepper):
     name = "rk4"
     matvecs_per_step = 4
 
-    def step(self, state, dt, n_steps):
-        self.law.rk4(*state, dt, n_steps)
+    def step(self, state, dt, n_steps, law):
+        law.rk4(*state, dt, n_steps)
         return state, 4 * n_steps
 
     @staticmethod
@@ -416,11 +416,11 @@ class Gear5(Stepper):
     def drop(self, state, k):
         return state[0][:, k:].copy(), state[1]
 
-    def step(self, state, dt, n_steps):
+    def step(self, state, dt, n_steps, law):
         r, dt_r = state
         if dt != dt_r:  # rescale the scaled derivatives to the new step
             r = r * ((dt / dt_r) ** np.arange(6))[:, None]
-        self.law.gear5(r, dt, n_steps, GEAR_CORRECTORS[self.options["corrector"]])
+        law.gear5(r, dt, n_steps, GEAR_CORRECTORS[self.options["corrector"]])
         return (r, dt), n_steps
 
     @staticmethod
