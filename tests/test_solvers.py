@@ -524,3 +524,22 @@ def test_unknown_method_lists_the_known_ones():
         simulate(COLUMN, [1.0], "euler")
     for method in METHODS:
         assert method in str(info.value)
+
+
+def test_the_library_observers_are_observers():
+    from granular_column.measure.observers import BottomAtRest, MinOverlap, PeakTrack, Snapshots
+    from granular_column.measure.sensors import Sensors
+    from granular_column.models.hertz import HertzColumn
+    from granular_column.solvers.base import Fields, Observer
+
+    column, times = HertzColumn(1.5, 100, 1.0), np.array([1.0, 2.0, 3.0])
+    observers = [
+        PeakTrack(times),
+        Snapshots(times),
+        MinOverlap(column),
+        BottomAtRest(column),
+        Sensors(column, [10], times),
+        Fields(100, 3),
+    ]
+    assert all(isinstance(obs, Observer) for obs in observers)
+    assert not isinstance(object(), Observer)  # the protocol asks for observe, result and times

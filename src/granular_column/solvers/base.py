@@ -5,7 +5,7 @@ import math
 import time
 from contextlib import nullcontext
 from dataclasses import dataclass, field
-from typing import ClassVar
+from typing import ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -140,8 +140,7 @@ class Solver:
         times (see :func:`observe`); stop after the first time at which an observer asks to.
         Returns the times the run reached."""
         wanted = [_observer_mask(obs, times) for obs in observers]
-        self._observers = observers  # a moving window asks them what they need (``protected``)
-        outputs = self.stream(w0, v0, times)
+        outputs = self.stream(w0, v0, times, observers)  # a moving window asks them (``protected``)
         for i, (t, first, w, v) in enumerate(outputs):
             stop = False
             for obs, mask in zip(observers, wanted, strict=True):
@@ -152,10 +151,11 @@ class Solver:
                 return times[: i + 1]
         return times
 
-    def stream(self, w0, v0, times):
+    def stream(self, w0, v0, times, observers=()):
         """Yield ``(t, first, w, v)`` for each output time: the fields of the computed grains
         ``first .. first + len(w) - 1`` (0-based); every other grain is at rest (w = v = 0)
         for the growing window. The arrays are the solver's own: copy them to keep them.
+        ``observers`` (:class:`Observer`): a moving window keeps what they protect.
         """
         n = self.column.n_grains
         self._start_run(w0, v0)
@@ -318,19 +318,30 @@ class ObservedRun:
     self_check: dict = field(default_factory=dict)
 
 
+@runtime_checkable
+class Observer(Protocol):
+    """What :func:`observe` asks of an observer. ``observe(t, first, w, v)`` is called at each
+    of its ``times`` (None: every time of the run; else among the run's) with the fields of the
+    computed grains ``first .. first + len(w) - 1`` (0-based; every other grain is at rest, or
+    dropped behind a moving window); the arrays are the solver's own, to copy if kept. If it
+    returns True, the run stops once every observer has seen that time (an observer that
+    finds the run invalid raises instead). ``result()`` gives what it measured. An observer
+    may also declare ``protected(times)``: the shallowest grain (1-based) it needs at each
+    time, which a moving window keeps."""
+
+    times: object  # None, or the times it observes
+
+    def observe(self, t: float, first: int, w: np.ndarray, v: np.ndarray) -> bool | None: ...
+
+    def result(self): ...
+
+
 def observe(
     column: Column, times, observers, method: str = "chebyshev", w0=None, v0=None, progress=None, **options
 ):
     """One run of ``column`` from (w0, v0) through ``times``, measured by ``observers``
-    while it goes (the fields are never stored unless an observer stores them).
-
-    An observer has ``observe(t, first, w, v)``, called at each of its times with the fields
-    of the computed grains ``first .. first + len(w) - 1`` (0-based; every other grain is at
-    rest, or dropped behind a moving window); the arrays are the solver's own, to copy if
-    kept. Its attribute ``times`` (None: every time of the run) must be among ``times``.
-    If ``observe`` returns True, the run stops once every observer has seen that time (an
-    observer that finds the run invalid raises instead). ``result()`` gives what it
-    measured. Arguments otherwise as :func:`simulate`; returns an :class:`ObservedRun`.
+    (:class:`Observer`) while it goes (the fields are never stored unless an observer stores
+    them). Arguments otherwise as :func:`simulate`; returns an :class:`ObservedRun`.
     """
     cls = get_method(method)
     times = _check_times(times)

@@ -146,7 +146,7 @@ class Chebyshev(Solver):
         self._series = {}
         self._n_intervals, self._w_scale = 1, 0.0  # set by each run (see ``truncation``)
 
-    def stream(self, w0, v0, times):
+    def stream(self, w0, v0, times, observers=()):
         self._n_intervals = max(1, int(np.count_nonzero(np.diff(np.concatenate([[0.0], times])) > 0)))
         self._w_scale = 0.0
         if self.options["window"] == "moving":
@@ -155,7 +155,7 @@ class Chebyshev(Solver):
             self.self_check = run.report
             outputs = run.stream(w0, v0)
         else:
-            outputs = super().stream(w0, v0, times)
+            outputs = super().stream(w0, v0, times, observers)
         for out in outputs:
             self._w_scale = max(self._w_scale, float(np.abs(out[2]).max()))
             yield out
@@ -241,7 +241,7 @@ class Modal(Solver):
             raise ValueError(f"omega_cut must be > 0, got omega_cut={self.options['omega_cut']!r}")
         self.work.update(modes=0, eigensolves=0)
 
-    def stream(self, w0, v0, times):
+    def stream(self, w0, v0, times, observers=()):
         n = self.column.n_grains
         self._rest = self.options["window_tol"] * max(np.abs(w0).max(), np.abs(v0).max())
         m = n

@@ -23,6 +23,9 @@ contacts open (the force is not smooth at an opening contact, and the steppers l
 order), ``forming_steps`` (if larger) takes K's place (:func:`forming`). Nothing here makes
 the step right: a run with a tolerance checks it (``scenes.nonlinear.check_step``, which
 reruns at dt / 2 with 2 K and twice forming_steps).
+
+:class:`StepController` holds all of it for one run, as diffrax's step-size controllers do:
+the cap ``dt``, the pulse's passage, and a moving window's own stable step (``window_step``).
 """
 
 import numpy as np
@@ -85,3 +88,43 @@ def forming(first, v, pulse_steps, forming_steps):
     if first + int(np.argmax(v)) + 1 < FORMING_DEPTH:
         return forming_steps
     return pulse_steps
+
+
+class StepController:
+    """The step of each output interval of one run (:meth:`next_dt`): the method's ``dt``
+    capped by the pulse's passage over ``pulse_steps`` (``forming_steps`` while it forms,
+    :meth:`observe`), and under a moving window with ``window_step`` dt scaled to the stable
+    step of the window's grains (:meth:`follow_window`).
+
+    ``column`` and ``energy`` (the run's energy bound) give the passage and the frequency
+    bound; ``interval(omega)`` is the method's stable omega dt for every mode up to omega and
+    ``stable_dt`` the whole column's stable step (needed by :meth:`follow_window` alone)."""
+
+    def __init__(self, column, dt, energy, pulse_steps=0, forming_steps=0, interval=None, stable_dt=None):
+        self.column, self.dt, self.energy = column, dt, energy
+        self.pulse_steps, self.forming_steps = pulse_steps, forming_steps
+        self.interval, self.stable_dt = interval, stable_dt
+        self.cap = dt  # dt, or with window_step the window's (follow_window)
+        self.passage = np.inf  # the pulse's passage step (observe)
+        self.window_depth = None  # the depth of the last follow_window
+
+    def next_dt(self) -> float:
+        """The step of the next output interval."""
+        return min(self.cap, self.passage)
+
+    def observe(self, first, v):
+        """After an output with velocities ``v`` of grains first, first + 1, ... (0-based):
+        the pulse's passage step for the next interval (option pulse_steps)."""
+        steps = forming(first, v, self.pulse_steps, self.forming_steps)
+        self.passage = controlled_step(self.column, first, v, self.energy, np.inf, steps)
+
+    def follow_window(self, depth):
+        """The moving window's option ``window_step``: the next interval's cap is dt times the
+        ratio of the stable step of the grains 1 .. ``depth`` (the window's deepest contact,
+        where the frequency bound sits) to the whole column's, at the run's energy bound. The
+        window's own energy never exceeds the column's, and grains below it are at rest, so
+        the window is as stable at that step as the column is at dt."""
+        if depth != self.window_depth:  # (a shadow window asks again for the same depth)
+            omega = self.column.omega_bound(self.energy, depth)
+            self.cap = self.dt * (self.interval(omega) / omega) / self.stable_dt
+            self.window_depth = depth

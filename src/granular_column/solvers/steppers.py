@@ -67,7 +67,7 @@ from scipy.optimize import brentq
 from granular_column.errors import ConfigError
 from granular_column.solvers import moving_steps
 from granular_column.solvers.base import Solver, _pad, register
-from granular_column.solvers.step_control import controlled_step, forming
+from granular_column.solvers.step_control import StepController
 
 # Largest growth of a mode's amplitude per step that still counts as stable (see above).
 STEP_GROWTH = 1e-6
@@ -137,19 +137,17 @@ class Stepper(Solver):
             if not (np.isfinite(steps) and steps >= 0):
                 raise ValueError(f"{key} must be a finite number >= 0, got {key}={steps!r}")
         self.work.update(steps=0, grain_steps=0, dt_min=float(dt))
-        self._dt = dt  # the step of the next output interval (_control, follow_window)
-        self._base_dt = dt  # its cap: dt, or with window_step the window's (follow_window)
-        self._passage_step = np.inf  # the step control's (pulse_steps)
+        self.stable_dt = None  # the whole column's stable step (prepare: a nonlinear column)
         self.self_check = {}
 
-    def stream(self, w0, v0, times):
+    def stream(self, w0, v0, times, observers=()):
         if self.options["window"] != "moving":
-            for t, first, w, v in super().stream(w0, v0, times):
+            for t, first, w, v in super().stream(w0, v0, times, observers):
                 yield t, first, w, v
                 self._control(first, v)
             return
         self._start_run(w0, v0)
-        run = moving_steps.SteppingRun(self, times, getattr(self, "_observers", ()))
+        run = moving_steps.SteppingRun(self, times, observers)
         self.self_check = run.report
         outputs = run.stream(w0, v0)
         try:
@@ -162,32 +160,30 @@ class Stepper(Solver):
 
     def _start_run(self, w0, v0):
         super()._start_run(w0, v0)
-        self._window_depth = None  # the depth of the last follow_window (its bound: this run's energy)
+        opts = self.options
+        self.controller = StepController(
+            self.column,
+            opts["dt"],
+            self.energy_bound(),
+            opts["pulse_steps"],
+            opts["forming_steps"],
+            self.step_interval,
+            self.stable_dt,
+        )
         self._control(0, v0)
 
     def _control(self, first, v):
-        """The step of the next output interval (:mod:`.step_control`, option pulse_steps)."""
-        energy = self.energy_bound()
-        steps = forming(first, v, self.options["pulse_steps"], self.options["forming_steps"])
-        self._passage_step = controlled_step(self.column, first, v, energy, np.inf, steps)
-        self._set_step()
+        """After an output: the pulse's step for the next interval (:class:`.StepController`)."""
+        self.controller.observe(first, v)
+        self._record_step()
 
-    def _set_step(self):
-        self._dt = min(self._base_dt, self._passage_step)
-        self.work["dt_min"] = min(self.work["dt_min"], self._dt)
+    def _record_step(self):
+        self.work["dt_min"] = min(self.work["dt_min"], self.controller.next_dt())
 
     def follow_window(self, depth):
-        """The moving window's option ``window_step``: the next interval's step cap is dt times
-        the ratio of the stable step of the grains 1 .. ``depth`` (the window's deepest
-        contact, where the frequency bound sits) to the whole column's, at the run's energy
-        bound. The window's own energy never exceeds the column's, and grains below it are at
-        rest, so the window is as stable at that step as the column is at dt."""
-        if depth != self._window_depth:  # (a shadow window asks again for the same depth)
-            energy = self.energy_bound()
-            omega = self.column.omega_bound(energy, depth)
-            self._base_dt = self.options["dt"] * (self.step_interval(omega) / omega) / self._stable_dt
-            self._window_depth = depth
-        self._set_step()
+        """The moving window's ``window_step``: :meth:`.StepController.follow_window`."""
+        self.controller.follow_window(depth)
+        self._record_step()
 
     def drop(self, state, k):
         """``state`` without its first ``k`` grains (behind a moving window)."""
@@ -228,7 +224,7 @@ class Stepper(Solver):
         energy = self.energy_bound()
         omega = self.column.omega_bound(energy)
         interval = self.step_interval(omega)
-        self._stable_dt = interval / omega
+        self.stable_dt = interval / omega  # the whole column's, at the run's energy bound
         dt = self.options["dt"]
         if dt > interval / omega:
             damped = f", damping tau={self.law.damping:g}: mu = omega tau = {omega * self.law.damping:.4g}"
@@ -240,7 +236,7 @@ class Stepper(Solver):
             )
 
     def advance(self, state, span, law=None):
-        n_steps = math.ceil(span / self._dt * (1 - 1e-12))
+        n_steps = math.ceil(span / self.controller.next_dt() * (1 - 1e-12))
         dt = span / n_steps
         m = self.fields(state)[0].shape[-1]
         state, matvecs = self.step(state, dt, n_steps, self.law if law is None else law)
