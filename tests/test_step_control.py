@@ -147,3 +147,14 @@ def test_the_step_check_takes_a_lobe_tie_for_a_tie_not_a_step_error():
     tied.loc[row + 1 : row + 2, "z_v"] -= 2 * LOBE_TIE * length
     with pytest.raises(StepTooCoarseError, match="another lobe .* at 3 of"):
         check_step(column, tied, None, "rkn4", 1e-4, dt=dt, pulse_steps=16)
+
+
+def test_refined_options_halve_every_step_the_run_takes():
+    from granular_column.solvers.step_control import refined_options
+
+    options = {"dt": 0.2, "pulse_steps": 6, "forming_steps": 0, "window": "moving", "back_margin": 8.0}
+    assert refined_options(options) == {**options, "dt": 0.1, "pulse_steps": 12}
+    assert refined_options(options, shadow=False)["check_fraction"] == 0.0
+    assert refined_options({"dt": 0.2}, factor=4) == {"dt": 0.05}
+    assert "check_fraction" not in refined_options({"dt": 0.2, "window": True}, shadow=False)
+    assert options["dt"] == 0.2  # the run's own options untouched

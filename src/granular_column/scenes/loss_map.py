@@ -34,6 +34,7 @@ from granular_column.models.dashpot import DashpotColumn
 from granular_column.models.hertz import HertzColumn
 from granular_column.scenes.losses import Twin, loss_times, measure_losses
 from granular_column.solvers import stable_dt
+from granular_column.solvers.step_control import refined_options
 
 # The contact losses a cell may have: Kuwabara-Kono's (damping tau) or a dashpot's (gamma)
 LOSS_LAWS = {"kuwabara_kono": HertzColumn, "dashpot": DashpotColumn}
@@ -182,9 +183,7 @@ def measure_cells(
     args = (scene, epsilon, taus, n_grains, stop_depth, tolerances)
     table = _cells(*args, dt, run_options, progress, law)
     if step_tol is not None:
-        # the step control's steps per pulse halved too (as scenes.nonlinear.check_step does)
-        halved = {k: 2 * v for k, v in run_options.items() if k in ("pulse_steps", "forming_steps") and v}
-        half = _cells(*args, 0.5 * dt, {**run_options, **halved}, progress, law)
+        half = _cells(*args, 0.5 * dt, refined_options(run_options), progress, law)
         table["step_change"] = depth_deviation(table["loss_depth"], half["loss_depth"])
         worst = table.loc[table["step_change"].idxmax()]
         if worst["step_change"] > step_tol:

@@ -32,6 +32,7 @@ from granular_column.models import theory
 from granular_column.models.peak import LOBE_JUMP
 from granular_column.scenes.grid import interval_times
 from granular_column.solvers.base import observe
+from granular_column.solvers.step_control import refined_options
 
 
 def max_stop_depth(column, span, guard=BOTTOM_GUARD):
@@ -195,14 +196,7 @@ def check_step(column, track, snapshot, method, peak_tol, **options):
     """
     if "dt" not in options:
         raise ConfigError(f"peak_tol needs a fixed-step method with a dt option, got method={method!r}")
-    half = {**options, "dt": 0.5 * options["dt"]}
-    for key in ("pulse_steps", "forming_steps"):  # the step control's steps halved too
-        if options.get(key):
-            half[key] = 2 * options[key]
-    if options.get("window") == "moving":
-        # no shadow window: the run's own self-check bounds what its cuts change (1e-9), and
-        # the rerun cuts by the same rule, so a cut error would show here, not hide
-        half["check_fraction"] = 0.0
+    half = refined_options(options, shadow=False)
     t = track["t"].to_numpy()
     main = track[list(track.columns[1:])].to_numpy()
     stretches = [(0, max(3, int(np.ceil(STEP_CHECK_FRACTION * len(t)))), None)]

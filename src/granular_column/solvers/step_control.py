@@ -21,8 +21,8 @@ the pulse is short.
 While the velocity peak lies within the top FORMING_DEPTH grains, where the pulse forms and
 contacts open (the force is not smooth at an opening contact, and the steppers lose their
 order), ``forming_steps`` (if larger) takes K's place (:func:`forming`). Nothing here makes
-the step right: a run with a tolerance checks it (``scenes.nonlinear.check_step``, which
-reruns at dt / 2 with 2 K and twice forming_steps).
+the step right: a run with a tolerance checks it at :func:`refined_options` (dt / 2 with 2 K
+and twice forming_steps; ``scenes.nonlinear.check_step``, ``scenes.loss_map``).
 
 :class:`StepController` holds all of it for one run, as diffrax's step-size controllers do:
 the cap ``dt``, the pulse's passage, and a moving window's own stable step (``window_step``).
@@ -128,3 +128,20 @@ class StepController:
             omega = self.column.omega_bound(self.energy, depth)
             self.cap = self.dt * (self.interval(omega) / omega) / self.stable_dt
             self.window_depth = depth
+
+
+def refined_options(options, factor=2, shadow=True):
+    """A stepper's ``options`` for the same run at ``factor`` times finer steps, the step check
+    of a run with a tolerance: dt / factor (where given) and the step control's steps per
+    passage (pulse_steps, forming_steps) times factor. ``shadow=False``: a moving window
+    without its shadow (check_fraction 0; the run's own self-check bounds what its cuts
+    change, and the rerun cuts by the same rule, so a cut error would show, not hide)."""
+    refined = dict(options)
+    if "dt" in options:
+        refined["dt"] = options["dt"] / factor
+    for key in ("pulse_steps", "forming_steps"):
+        if options.get(key):
+            refined[key] = factor * options[key]
+    if not shadow and options.get("window") == "moving":
+        refined["check_fraction"] = 0.0
+    return refined
