@@ -17,6 +17,7 @@ from granular_column import Column, UnstableIntegrationError, simulate, stable_d
 from granular_column.errors import ConfigError
 from granular_column.models.hertz import HertzColumn
 from granular_column.scenes.config import check_config
+from granular_column.solvers import timing
 from granular_column.studies import (
     nonlinear_precision,
     pareto,
@@ -167,8 +168,8 @@ def clock(monkeypatch):
         return "result"
 
     clock.now = 0.0
-    monkeypatch.setattr(work_precision, "simulate", stub)
-    monkeypatch.setattr(work_precision.time, "perf_counter", lambda: clock.now)
+    monkeypatch.setattr(timing, "simulate", stub)
+    monkeypatch.setattr(timing.time, "perf_counter", lambda: clock.now)
     return clock
 
 

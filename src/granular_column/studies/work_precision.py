@@ -1,7 +1,6 @@
 """Work-precision: every method swept over its accuracy setting on the decay task, timed."""
 
 import logging
-import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -11,7 +10,8 @@ from granular_column.measure.exponents import fit_exponent
 from granular_column.measure.peaks import peak_track
 from granular_column.models.column import Column
 from granular_column.scenes import linear as scenes
-from granular_column.solvers import UnstableIntegrationError, simulate, stable_dt
+from granular_column.solvers import simulate, stable_dt
+from granular_column.solvers.timing import timed_run  # the one timer, shared with benchmarks/
 from granular_column.studies.pareto import mark_pareto
 from granular_column.studies.variants import Variant, as_variants, warm_up
 
@@ -58,29 +58,6 @@ def reference(column, times, lags, z_min, method="chebyshev", **options) -> Refe
     result = simulate(column, times, method, **options)
     beta1, beta2 = exponents(result.times, result.w, result.v, lags, z_min)
     return Reference(result.times, result.w, beta1, beta2, result.wall_time)
-
-
-def timed_run(column, times, method, options, repeats=3, single_run_above_s=1.0):
-    """Run ``method`` and time it, the one timing of both work-precision studies: the median
-    of ``repeats`` runs, or one run if the first takes longer than ``single_run_above_s``.
-    Warm the method up first (:func:`~granular_column.studies.variants.warm_up`).
-
-    Returns (result, wall_s, runs, error): ``result`` is None and ``error`` the message
-    when the method went unstable; ``wall_s`` is then the time at which it was stopped.
-    """
-    walls = []
-    result = None
-    for i in range(repeats):
-        start = time.perf_counter()
-        try:
-            out = simulate(column, times, method, **options)
-        except UnstableIntegrationError as error:
-            return None, time.perf_counter() - start, i + 1, str(error)
-        walls.append(time.perf_counter() - start)
-        result = out if result is None else result
-        if walls[0] > single_run_above_s:
-            break
-    return result, float(np.median(walls)), len(walls), ""
 
 
 def field_error(result, ref: Reference) -> float:
