@@ -11,43 +11,27 @@ and ends with the line
 of w and v). ``--moving-only`` skips the growing run (N = 10^6, 10^7). Wall times: the
 kernels are compiled by a small run first; every run pays its own Bessel evaluations (the
 series are cached per run only). The moving run is repeated ``--repeats`` times (median)
-when it takes under 10 s. Everything is pinned to one core.
+when it takes under 10 s. Pinned to one core; each run appends a record (benchmarks/results/deep/).
 
-    python benchmarks/bench_deep.py --n-grains 100000 --alpha 2
-    python benchmarks/bench_deep.py --n-grains 1000000 --alpha 2 --moving-only
-    python benchmarks/bench_deep.py --n-grains 20000 --alpha 2 --scan   # back edge: bc x margin
+    python -m benchmarks.bench_deep --n-grains 100000 --alpha 2
+    python -m benchmarks.bench_deep --n-grains 1000000 --alpha 2 --moving-only
+    python -m benchmarks.bench_deep --n-grains 20000 --alpha 2 --scan   # back edge: bc x margin
 
 ``--scan``: the growing run once, then the moving window for every back-edge boundary
 condition and margin (self-check off), each with its peak deviation from the growing run.
 """
 
-import os
+from benchmarks import _common  # noqa: I001  (first: it sets the thread counts)
 
-for _var in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
-    os.environ[_var] = "1"
+import resource
+import time
 
-import argparse  # noqa: E402
-import platform  # noqa: E402
-import resource  # noqa: E402
-import statistics  # noqa: E402
-import subprocess  # noqa: E402
-import time  # noqa: E402
+import numpy as np
 
-import numpy as np  # noqa: E402
-
-from granular_column import Column  # noqa: E402
-from granular_column.models import theory  # noqa: E402
-from granular_column.scenes.deep import peak_deviation, track_peaks  # noqa: E402
-from granular_column.solvers.moving import BACK_BCS, MovingWindowError  # noqa: E402
-
-
-def machine():
-    try:
-        lscpu = subprocess.run(["lscpu"], capture_output=True, text=True, check=True).stdout
-        lines = lscpu.splitlines()
-        return next(line.split(":", 1)[1].strip() for line in lines if line.startswith("Model name"))
-    except (OSError, subprocess.CalledProcessError, StopIteration):
-        return platform.processor() or "unknown"
+from granular_column import Column
+from granular_column.models import theory
+from granular_column.scenes.deep import peak_deviation, track_peaks
+from granular_column.solvers.moving import BACK_BCS, MovingWindowError
 
 
 def scan(column, times):
@@ -70,7 +54,7 @@ def scan(column, times):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = _common.parser(__doc__)
     parser.add_argument("--n-grains", type=int, default=100_000)
     parser.add_argument("--alpha", type=float, default=2.0)
     parser.add_argument("--depth", type=float, default=0.9, help="last front depth, a fraction of N")
@@ -78,11 +62,8 @@ def main():
     parser.add_argument("--moving-only", action="store_true", help="skip the growing-window run")
     parser.add_argument("--repeats", type=int, default=3, help="moving runs (median) when under 10 s")
     parser.add_argument("--scan", action="store_true", help="deviation for each back_bc and back_margin")
-    parser.add_argument("--cpu", type=int, default=None, help="core to pin to (default: the first allowed)")
     args = parser.parse_args()
-    if hasattr(os, "sched_setaffinity"):
-        cpu = args.cpu if args.cpu is not None else min(os.sched_getaffinity(0))
-        os.sched_setaffinity(0, {cpu})
+    record = _common.start("deep", args)
 
     column = Column(args.alpha, args.n_grains)
     depth = args.depth * args.n_grains
@@ -91,26 +72,19 @@ def main():
     warm = np.arange(10.0, float(theory.front_arrival_time(1000, args.alpha)), 10.0)
     track_peaks(Column(args.alpha, 2000), warm)  # compile the kernels
     print(
-        f"# Deep decay task: alpha={args.alpha:g}, N={args.n_grains}, {len(times)} outputs every "
+        f"Deep decay task: alpha={args.alpha:g}, N={args.n_grains}, {len(times)} outputs every "
         f"{args.interval:g} to t={times[-1]:g} (front at {depth:.0f})"
-    )
-    print(
-        f"machine: {machine()}; pinned to core {sorted(os.sched_getaffinity(0))}, NUMBA_NUM_THREADS=1; "
-        f"load average {os.getloadavg()[0]:.2f} at start"
     )
     if args.scan:
         scan(column, times)
         return
     cpu0 = time.process_time()
-    runs = [track_peaks(column, times)]
-    cpu_moving = time.process_time() - cpu0
-    while runs[0].wall_time < 10.0 and len(runs) < args.repeats:
-        runs.append(track_peaks(column, times))
-    moving = runs[0]
-    wall_moving = statistics.median(r.wall_time for r in runs)
+    timing = _common.time_calls(lambda: track_peaks(column, times), args.repeats, single_run_above_s=10.0)
+    cpu_moving = (time.process_time() - cpu0) / timing.runs
+    moving = timing.result
     check = moving.self_check
     print(
-        f"moving:  {wall_moving:8.2f} s (median of {len(runs)}; first run {cpu_moving:.2f} s of CPU), "
+        f"moving:  {timing.median:8.2f} s (median of {timing.runs}; {cpu_moving:.2f} s of CPU a run), "
         f"window max {check['window_max']} grains, "
         f"at the end {check['window_at_end']} (grains {check['first_grain_at_end'] + 1}..), "
         f"grain-matvecs {moving.work['grain_matvecs']:.3e}, degree max {moving.work['degree_max']}"
@@ -123,22 +97,32 @@ def main():
     )
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"         peak memory (max RSS) so far {rss:.0f} MB")
-    if args.moving_only:
-        print(f"moving only: wall = {wall_moving:.2f} s, CPU = {cpu_moving:.2f} s (first run)")
-        return
-    cpu0 = time.process_time()
-    growing = track_peaks(column, times, method_options={"window": True})
-    cpu_growing = time.process_time() - cpu0
-    print(
-        f"growing: {growing.wall_time:8.2f} s (one run; {cpu_growing:.2f} s of CPU), "
-        f"grain-matvecs {growing.work['grain_matvecs']:.3e}, "
-        f"degree max {growing.work['degree_max']}"
-    )
-    deviation = peak_deviation(moving.track, growing.track)
-    print(f"load average {os.getloadavg()[0]:.2f} at the end")
-    print(f"CPU-time ratio growing/moving = {cpu_growing / cpu_moving:.1f}")
-    speedup = growing.wall_time / wall_moving
-    print(f"speedup moving/growing = {speedup:.1f}x, max peak deviation = {deviation:.2e}")
+    record.time("moving/wall", timing)
+    record.time("moving/cpu", cpu_moving)
+    record.value("moving/grain_matvecs", moving.work["grain_matvecs"])
+    record.value("moving/window_max", check["window_max"])
+    record.value("moving/self_check_deviation", check["check_max_dev"])
+    record.value("max_rss_mb", rss, "MB")
+    if not args.moving_only:
+        cpu0 = time.process_time()
+        growing = _common.time_calls(lambda: track_peaks(column, times, method_options={"window": True}), 1)
+        cpu_growing = time.process_time() - cpu0
+        print(
+            f"growing: {growing.median:8.2f} s (one run; {cpu_growing:.2f} s of CPU), "
+            f"grain-matvecs {growing.result.work['grain_matvecs']:.3e}, "
+            f"degree max {growing.result.work['degree_max']}"
+        )
+        deviation = peak_deviation(moving.track, growing.result.track)
+        print(f"CPU-time ratio growing/moving = {cpu_growing / cpu_moving:.1f}")
+        print(
+            f"speedup moving/growing = {growing.median / timing.median:.1f}x, "
+            f"max peak deviation = {deviation:.2e}"
+        )
+        record.time("growing/wall", growing)
+        record.time("growing/cpu", cpu_growing)
+        record.value("growing/grain_matvecs", growing.result.work["grain_matvecs"])
+        record.value("moving/peak_deviation_from_growing", deviation)
+    _common.finish(record, args)
 
 
 if __name__ == "__main__":
