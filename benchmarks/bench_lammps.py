@@ -1,6 +1,6 @@
 """LAMMPS against the project on the same column: cost per grain-step, and agreement.
 
-The column of tests/lammps_column.py (10 mm steel beads on a frozen bead, gravity, the top bead
+The column of granular_column.models.lammps (10 mm steel beads on a frozen bead, gravity, the top bead
 kicked at V = epsilon Delta_1 / T; LAMMPS's pair_style gran/hertz/history, serial) with
 N = 10^4 beads, 2000 steps of dt = 0.1 T (half the verlet bound), epsilon = 1000, one core:
 this process is pinned to it and LAMMPS, its child, inherits the pinning. Costs, median of 3:
@@ -15,67 +15,62 @@ own count is printed too). Agreement: max |w'_project - w'_LAMMPS| over the grai
 in units of V (the same step, so rounding only).
 
 A second table does the same for the damped column (10 mm steel with config.yaml's steel
-restitution, now e = 0.85 at 1 m/s: A = 0.917 us, tau = 0.020; tests/lammps_column.py):
+restitution at its impact speed; granular_column.models.lammps):
 LAMMPS's pair_style granular (hertz/material, damping viscoelastic, limit_damping) against
 the project's damped law (velocity Verlet with the damping at the half-step velocity in both
-codes). ``--no-damped`` skips it.
+codes). ``--no-damped`` skips it. Each run appends a record (benchmarks/results/lammps/).
 
-    python benchmarks/bench_lammps.py [--grains 10000] [--steps 2000] [--dt 0.1]
-                                      [--epsilon 1000] [--repeats 3] [--cpu 0] [--no-damped]
+    python -m benchmarks.bench_lammps [--grains 10000] [--steps 2000] [--dt 0.1]
+                                     [--epsilon 1000] [--repeats 3] [--cpu 0] [--no-damped]
 """
 
-import os
+from benchmarks import _common  # noqa: I001  (first: it sets the thread counts)
 
-for _var in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
-    os.environ[_var] = "1"
+import re
+import statistics
+import sys
+import tempfile
+from pathlib import Path
 
-import argparse  # noqa: E402
-import re  # noqa: E402
-import statistics  # noqa: E402
-import sys  # noqa: E402
-import tempfile  # noqa: E402
-from pathlib import Path  # noqa: E402
+import numpy as np
+import yaml
 
-import numpy as np  # noqa: E402
-import yaml  # noqa: E402
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from granular_column import HertzColumn, simulate, stable_dt  # noqa: E402
-from granular_column.models.beads import STEEL_10MM, bead_units  # noqa: E402
-from granular_column.models.restitution import damping_for_restitution  # noqa: E402
-from lammps_column import LammpsColumn, lammps_binary  # noqa: E402
+from granular_column import HertzColumn, stable_dt
+from granular_column.models.beads import STEEL_10MM, bead, bead_units
+from granular_column.models.lammps import LammpsColumn, lammps_binary
+from granular_column.models.restitution import damping_for_restitution
 
 STEEL = bead_units(**STEEL_10MM)
 # the damped table's A (s): the config's steel (its restitution at its impact speed)
-_config = yaml.safe_load((Path(__file__).resolve().parents[1] / "config.yaml").read_text())
-_steel = _config["materials"]["steel"]
+_config = yaml.safe_load(_common.CONFIG.read_text())
+_steel = bead(_config["materials"]["steel"], _config["restitution"]["steel"])
 STEEL_DAMPING = damping_for_restitution(
     _steel["restitution"], _steel["impact_speed"], STEEL.stiffness, STEEL.mass / 2
 )
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = _common.parser(__doc__)
     parser.add_argument("--grains", type=int, default=10_000)
     parser.add_argument("--steps", type=int, default=2000)
     parser.add_argument("--dt", type=float, default=0.1, help="step, units of T")
     parser.add_argument("--epsilon", type=float, default=1000.0)
     parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--cpu", type=int, default=None, help="core to pin to (default: the last allowed)")
     parser.add_argument("--no-damped", action="store_true", help="skip the damped column's table")
     args = parser.parse_args()
     binary = lammps_binary()
     if binary is None:
         sys.exit("no LAMMPS binary (lmp) on PATH; Debian: apt-get install lammps")
-    cpu = max(os.sched_getaffinity(0)) if args.cpu is None else args.cpu
-    os.sched_setaffinity(0, {cpu})
-    compare(args, binary, cpu, 0.0)
+    record = _common.start("lammps", args)
+    cpu = record.data["machine"]["affinity"]
+    compare(args, binary, cpu, 0.0, record, "undamped")
     if not args.no_damped:
         print()
-        compare(args, binary, cpu, STEEL_DAMPING)
+        compare(args, binary, cpu, STEEL_DAMPING, record, "damped")
+    _common.finish(record, args)
 
 
-def compare(args, binary, cpu, damping):
+def compare(args, binary, cpu, damping, record, name):
     """One table: LAMMPS and the project on the column with dissipative constant ``damping`` (A, s)."""
     n, steps, dt = args.grains, args.steps, args.dt
     column = HertzColumn(1.5, n, args.epsilon, damping=damping / STEEL.time)
@@ -95,14 +90,13 @@ def compare(args, binary, cpu, damping):
         lammps_times.append(loop)
         lammps_v = v[-1]
 
-    project = {}
+    project, walls = {}, {}
     # the window needs grains at rest ahead of the wave: there the static state without
     # LAMMPS's rounding (w0 = 0), which then shows in the agreement
     for label, window, start in (("project, whole column", False, w0), ("project, window", True, None)):
         options = {"dt": dt, "window": window, "w0": start}
-        simulate(column, times[:1], "verlet", **options)  # warm-up
-        runs = [simulate(column, times, "verlet", **options) for _ in range(args.repeats)]
-        project[label] = runs[-1], statistics.median(r.wall_time for r in runs)
+        walls[label] = _common.timed(column, times, "verlet", options, args.repeats)
+        project[label] = walls[label].result, walls[label].median
 
     grain_steps = n * steps
     lammps_ns = 1e9 * statistics.median(lammps_times) / grain_steps
@@ -122,6 +116,9 @@ def compare(args, binary, cpu, damping):
         dv = float(np.abs(result.v[-1] - lammps_v).max())
         done = result.work["grain_steps"]
         print(f"| {label} | {wall:.4f} | {done} | {ns:.3f} | {lammps_ns / ns:.1f} | {dv:.2e} |")
+        record.time(f"{name}/{label}/wall", walls[label])
+        record.value(f"{name}/{label}/max_dv_at_end", dv, "V")
+    record.time(f"{name}/LAMMPS/loop_time", lammps_times)
     print(f"\nLAMMPS's own '% CPU use' of its runs: {', '.join(cpu_use)} (below 100: the core was shared)")
 
 

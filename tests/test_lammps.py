@@ -1,6 +1,6 @@
 """HertzColumn against LAMMPS: the same column of steel beads in an independent code.
 
-LAMMPS (pair_style gran/hertz/history, no damping, no friction; tests/lammps_column.py has the
+LAMMPS (pair_style gran/hertz/history, no damping, no friction; granular_column/models/lammps.py has the
 mapping kn = K / sqrt(R_eff) and the placement) runs N = 200 beads of 10 mm steel on a frozen
 bead under gravity, the top one kicked down at V = epsilon Delta_1 / T. Its state, converted to
 the paper's units, is compared grain by grain at three times with HertzColumn:
@@ -28,7 +28,7 @@ off by 1.9e-5 (epsilon = 100) and 2.0e-4 (1000) in velocity at 0.002 T, by 4.8e-
 
 Damped contacts (HertzColumn(..., damping=tau), pair_style granular with hertz/material,
 damping viscoelastic and limit_damping: the mapping eta_n0 = 2 A E_eff / m_eff is in
-tests/lammps_column.py). 10 mm steel with e = 0.85 at 1 m/s: A = 9.17e-7 s, tau = A / T = 0.0200.
+granular_column/models/lammps.py). 10 mm steel with e = 0.85 at 1 m/s: A = 9.17e-7 s, tau = A / T = 0.0200.
 
 - Two beads: a head-on collision at 1 m/s, and a bead falling on the frozen bead (the column's
   wall), in LAMMPS and in the project (its verlet at the same step, a 2-grain column without
@@ -50,7 +50,7 @@ tests/lammps_column.py). 10 mm steel with e = 0.85 at 1 m/s: A = 9.17e-7 s, tau 
 
 Dashpot contacts (DashpotColumn(..., damping=gamma), granular_column.models.dashpot;
 pair_style granular with hertz/material, damping velocity and limit_damping: eta_n0 = eta,
-tests/lammps_column.py). The same steel, e = 0.85 at 1 m/s (eta from
+granular_column/models/lammps.py). The same steel, e = 0.85 at 1 m/s (eta from
 models.dashpot.eta_for_restitution, gamma = alpha eta T / m).
 
 - The collisions (as above, at dt = 1e-4, 5e-5, 2.5e-5 T) and the column at LAMMPS's step
@@ -75,8 +75,8 @@ import pytest
 from granular_column import HertzColumn, simulate
 from granular_column.models.beads import STEEL_10MM, bead_units
 from granular_column.models.dashpot import DashpotColumn, dashpot_restitution, eta_for_restitution, gamma_for
+from granular_column.models.lammps import LammpsColumn, collision, gran_hertz_kn, lammps_binary, pair_force
 from granular_column.models.restitution import damping_for_restitution, restitution
-from lammps_column import LammpsColumn, collision, gran_hertz_kn, lammps_binary, pair_force
 
 N_GRAINS = 200
 STEEL = bead_units(**STEEL_10MM)

@@ -1,4 +1,4 @@
-"""The steel column of HertzColumn built in LAMMPS, for tests/test_lammps.py and
+"""The steel column of HertzColumn built in LAMMPS, the peer code of tests/test_lammps.py and
 benchmarks/bench_lammps.py.
 
 LAMMPS (Debian's ``lammps`` package, binary ``lmp``) runs N beads of one material in SI units,
@@ -184,7 +184,7 @@ class LammpsColumn:
         z = self.static_z
         margin = 4 * d
         lines = [
-            "granular column (tests/lammps_column.py)",
+            "granular column (granular_column.models.lammps)",
             "",
             f"{self.n_grains + 1} atoms",
             "1 atom types",
