@@ -275,16 +275,16 @@ nonlinear_deep:
   # 16 steps per solitary wave, not the 10^4 scene's 20: its runs meet peak_tol at 16 (1e4:
   # 1.1e-5, 3e4: 2.2e-5 at dt/2); 128 while the pulse forms in the top grains, where contacts
   # open (solvers.step_control.forming: at eps = 1e5, N = 2e4, the track's error at 32 falls
-  # from 2.5e-5 to 1.3e-6 with it; benchmarks/bench_window_cut.py --tables 5)
+  # from 2.5e-5 to 1.3e-6 with it; python -m benchmarks.bench_pulse_steps --tables forming)
   options: {window: moving, window_step: true, pulse_steps: 16, forming_steps: 128}
   # single runs' options over those. eps = 30: at t = 4.3e4 (depth 2.9e5) its velocity peak
   # jumps back 170 grains to a lobe behind that has grown as high (the lag ratio goes from
   # 0.51 to 2.30 pulse lengths and stays), and at lag_safety 1.5 the cone check refuses the
   # window at depth 6.7e5 (2: at 8.1e5); 3 passes, its cuts at least 69 grains behind the
   # measured span (2.5 with speed_safety 3: 27). Rerun one with these options changed:
-  # python benchmarks/bench_hertz.py --deep-run --epsilon 30 --cpu 1
+  # python -m benchmarks.bench_hertz --tables deep-run --epsilon 30 --cpu 1
   # eps = 1e5: its solitary wave is 2 grains wide; at 16 steps per passage the step check
-  # moves v_max by 1.2e-4 (at t = 6.8e4), at 24 by 2.2e-5 (--deep-run --epsilon 1e5)
+  # moves v_max by 1.2e-4 (at t = 6.8e4), at 24 by 2.2e-5 (--tables deep-run --epsilon 1e5)
   epsilon_options:
     - {epsilon: 30.0, options: {lag_safety: 3.0}}
     - {epsilon: 1.0e+5, options: {pulse_steps: 24}}

@@ -89,3 +89,25 @@ def test_compare_pairs_the_latest_run_with_the_previous_of_the_same_settings(tmp
     assert "SLOWER" in text and '{"n": 10}' in text and '{"n": 99}' not in text
     text, slower = records.compare_latest(tmp_path, machine="another-machine")
     assert slower == 0 and text.startswith("no benchmark")
+
+
+def test_fit_resources_writes_the_constants_that_cost_reads(tmp_path):
+    """tools/fit_resources.py --write's format is constants.json's: the current values written
+    back give the same file, and cost.linear reads what it wrote."""
+    import subprocess
+    import sys
+
+    from granular_column.cost import constants, linear
+
+    source = Path(constants.__file__).with_name(constants.FILE)
+    copy = tmp_path / "constants.json"
+    copy.write_text(source.read_text())
+    changed = {**linear.SECONDS_PER_UPDATE, "verlet": 9.9e-9}
+    code = (
+        "import json, sys; from tools.fit_resources import write_constants; "
+        "write_constants(json.loads(sys.argv[1]), sys.argv[2])"
+    )
+    for values in (changed, linear.SECONDS_PER_UPDATE):
+        subprocess.run([sys.executable, "-c", code, json.dumps(values), str(copy)], cwd=ROOT, check=True)
+        assert json.loads(copy.read_text())["linear"]["seconds_per_update"] == values
+    assert copy.read_text() == source.read_text()

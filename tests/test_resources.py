@@ -148,7 +148,7 @@ def test_every_rule_that_runs_declares_mem_mb_and_runtime():
 
 
 def test_every_rule_that_runs_is_benchmarked():
-    """benchmarks/fit_resources.py compares every job's benchmark with its request."""
+    """tools/fit_resources.py compares every job's benchmark with its request."""
     unbenchmarked = [
         name for name, (runs, _, benchmarked) in rules_of_workflow().items() if runs and not benchmarked
     ]

@@ -3,7 +3,9 @@
 1. Seconds per grain update of every method: each runs (after a warm-up; best of 3) on two
    tasks at alpha = 2, the decay task to t = 200 on N = 10^4 and the decay task of
    .test/config.yaml (N = 2000, every 10 until the front is at 1800, the reflection
-   included); the constant is the larger of the two ratios wall / grain_updates.
+   included); the constant is the larger of the two ratios wall / grain_updates. ``--write``
+   puts them into granular_column/cost/constants.json (section ``linear``), which
+   granular_column.cost.linear reads.
 2. For a finished run (``--results DIR`` with the ``--configfile`` it used): every job's
    benchmark (``DIR/benchmarks/**.tsv``: wall s, max_rss MB) beside what the job asked for
    (``snakemake -n --forceall`` of the same target); the start-up time is the smallest
@@ -12,28 +14,32 @@
 3. ``--requests``: what the jobs of ``--target`` ask for, per rule, as a markdown table
    (from ``snakemake -n --forceall``; the README's "On a cluster" table).
 
-    python benchmarks/fit_resources.py                      # 1 only
-    python benchmarks/fit_resources.py --skip-methods --results scratch/measure --configfile config.yaml
-    python benchmarks/fit_resources.py --skip-methods --requests --target all --configfile config.yaml
+    python -m tools.fit_resources [--write]                 # 1 only
+    python -m tools.fit_resources --skip-methods --results scratch/measure --configfile config.yaml
+    python -m tools.fit_resources --skip-methods --requests --target all --configfile config.yaml
+
+(from the repository root). The other constants of constants.json and the commands that
+measure them: docs/benchmarks.md.
 """
 
-import os
+from benchmarks import _common  # noqa: I001  (first: it sets the thread counts)
 
-for _var in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
-    os.environ[_var] = "1"
+import argparse
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
 
-import argparse  # noqa: E402
-import re  # noqa: E402
-import subprocess  # noqa: E402
-import sys  # noqa: E402
-from pathlib import Path  # noqa: E402
+import numpy as np
+import pandas as pd
 
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
+from granular_column import Column, stable_dt
+from granular_column.cost import constants
+from granular_column.cost import linear as resources
+from granular_column.scenes import linear as scenes
 
-from granular_column import Column, simulate, stable_dt  # noqa: E402
-from granular_column.cost import linear as resources  # noqa: E402
-from granular_column.scenes import linear as scenes  # noqa: E402
+CONSTANTS = Path(constants.__file__).with_name(constants.FILE)
 
 CASES = [
     ("chebyshev", {}),
@@ -60,13 +66,22 @@ def per_update():
             opts = dict(options)
             if "dt" in opts:
                 opts["dt"] = 0.9 * stable_dt(column, method)
-            simulate(column, times[:1], method, **opts)  # warm-up
-            wall = min(simulate(column, times, method, **opts).wall_time for _ in range(3))
+            wall = _common.timed(column, times, method, opts).min  # best of 3, after a warm-up
             updates = resources.grain_updates(2.0, n, times, method, opts)
             ratio = wall / updates
             worst[method] = max(worst.get(method, 0.0), ratio)
             print(f"| {method} | {n} | {wall:.4f} | {updates:.3e} | {ratio:.2e} |", flush=True)
-    print("\nSECONDS_PER_UPDATE = {" + ", ".join(f'"{m}": {r:.1e}' for m, r in worst.items()) + "}")
+    fitted = {m: float(f"{r:.1e}") for m, r in worst.items()}
+    print(f"\nseconds_per_update = {fitted}")
+    return fitted
+
+
+def write_constants(seconds_per_update, path=CONSTANTS):
+    """Put the fitted seconds per update into constants.json's ``linear`` section, the rest as
+    it was, in the file's format (JSON, one-space indent)."""
+    data = json.loads(Path(path).read_text())
+    data["linear"]["seconds_per_update"] = seconds_per_update
+    Path(path).write_text(json.dumps(data, indent=1) + "\n")
 
 
 def dry_run(target, configfile, results):
@@ -157,9 +172,13 @@ def main():
     parser.add_argument("--target", default="paper")
     parser.add_argument("--skip-methods", action="store_true", help="do not time the methods")
     parser.add_argument("--requests", action="store_true", help="print what each rule's jobs ask for")
+    parser.add_argument("--write", action="store_true", help="write the fitted constants to constants.json")
     args = parser.parse_args()
     if not args.skip_methods:
-        per_update()
+        fitted = per_update()
+        if args.write:
+            write_constants(fitted)
+            print(f"written to {CONSTANTS}")
     if args.requests:
         requests_table(args.target, args.configfile)
     if args.results:

@@ -10,18 +10,18 @@ largest overlap the energy allows, times EDGE_LEAD (fitted: at small epsilon the
 of the precursor runs ahead of the front). tests/test_hertz.py checks the estimate against
 the grain-steps runs count (1.0 .. 1.42 times).
 
-The cost per grain-step of each method was measured with benchmarks/bench_hertz.py (table 1:
-alpha = 3/2, N = 10^4, 236 outputs, one core of the shared 2-core development machine under
-load ~6, so these are pessimistic); dop853 is counted per grain and right-hand side, with
-the right-hand sides per time unit it took at rtol = 1e-8. Other alpha use pow (scalar), which
-the ALPHA_PENALTY factor covers. The start-up and the memory baseline are those of every job
-(:mod:`granular_column.cost.request`; bench_hertz measured 136 MB in-process, a job more).
+The cost per grain-step of each method (``NS_PER_GRAIN_STEP``, constants.json) is measured by
+``python -m benchmarks.bench_hertz --tables cost`` (docs/benchmarks.md); dop853 is counted
+per grain and right-hand side, with the right-hand sides per time unit it takes at
+rtol = 1e-8. Other alpha use pow (scalar), which the ALPHA_PENALTY factor covers. The
+start-up and the memory baseline are those of every job (:mod:`granular_column.cost.request`).
 """
 
 from functools import lru_cache
 
 import numpy as np
 
+from granular_column.cost.constants import section
 from granular_column.cost.request import request
 from granular_column.errors import ConfigError
 from granular_column.models import theory
@@ -30,19 +30,16 @@ from granular_column.scenes.grid import interval_times
 from granular_column.solvers.window import window_size
 
 # The real edge (where the fields pass 1e-13) runs ahead of the front at small epsilon (the
-# linear precursor): measured 0.92 .. 0.98 of the counted grain-steps without this factor
+# linear precursor); without this factor the model counts fewer grain-steps than a run
 EDGE_LEAD = 1.1
 # ns per grain-step (per grain and force for dop853), including the driver's per-output work
-# (table 1 at epsilon = 0.01, load average 6.4: verlet 3.85, rkn4 19.3, rk4 18.1, gear5 8.8;
-# dop853 over the whole run: 6.1e9 grain-rhs in 200 s)
-NS_PER_GRAIN_STEP = {"verlet": 4.0, "rkn4": 20.0, "rk4": 18.0, "gear5": 9.0, "dop853": 35.0}
-# right-hand-side evaluations of dop853 (rtol = 1e-8) per time unit, N = 10^4 to t = 2360
-# (1.1e6 in all; 46 .. 52 per time unit while the window is still short, t <= 200)
+NS_PER_GRAIN_STEP = section("hertz")["ns_per_grain_step"]
+# right-hand-side evaluations of dop853 (rtol = 1e-8) per time unit, over a whole decay run
+# (fewer while the window is still short)
 DOP853_RHS_PER_TIME = 500.0
 ALPHA_PENALTY = 20.0  # pow instead of d sqrt(d)
-# the driver's and the observers' Python work per output, which dominates a run sampled
-# finely (the sensors' run: 11500 samples in 2.7 s, of which the kernels took 0.12 s)
-OUTPUT_S = 2.5e-4
+# the driver's and the observers' Python work per output, which dominates a run sampled finely
+OUTPUT_S = section("hertz")["output_s"]
 STATE_ARRAYS = 24  # arrays of N doubles a run holds besides its outputs: the state, its copies
 
 
@@ -106,8 +103,8 @@ def scene_job(scene, epsilon, dt) -> dict:
     the sensors' run (:func:`~granular_column.scenes.nonlinear.measure_sensors`, sampled every
     ``sensor_interval`` until the pulse has passed the deepest sensor); the memory of the state
     and the observers' two arrays per grain (the overlaps and their minimum), no fields being
-    stored (measured: max_rss 219 MB at N = 10^4, the baseline; the sensors' samples, 2 x
-    sensors x samples floats, are far less)."""
+    stored (at N = 10^4 the job stays at the baseline; the sensors' samples, 2 x sensors x
+    samples floats, are far less)."""
     from granular_column.scenes.nonlinear import sensor_stop_depth
 
     args = (scene["alpha"], scene["n_grains"])
@@ -179,14 +176,9 @@ def loss_map_job(scene, epsilon) -> dict:
 # The steppers' moving window, replayed: the cut rule's back edge at this many outputs
 # (interpolated between), in a wake at rest (step_cone.Wake: the static sound speed) and from
 # the linear front alone (no peak seen). The rule runs only when it pays and its lag ratio
-# grows, so the runs keep more grains than the replay; MOVING_LEAD covers that. Measured at
-# N = 20 000, front to 18 000, rkn4 at 0.9 stable_dt (tests/test_nonlinear_deep.py): the
-# replay counts 1.16, 1.10 and 1.21 times the run's grain-steps at eps = 1, 100 and 1e3 (and
-# 1.42 at 1e4 in an earlier measurement, the run then with a lead ahead: the solitary wave
-# reaches 18 000 before the linear front). At 10^6 grains, eps = 100, the run computes
-# 2.29e9 grain-steps with its shadow (bench_hertz.py --deep-run; 2.47e9 with a lead ahead) and
-# the replay 5.32e9: the deep scene's requests are 11-13 min per run (22 at eps = 1e5)
-# against 0.6-1.9 min measured (4.9 at 1e5; snakemake all in this change's session).
+# grows, so the runs keep more grains than the replay; MOVING_LEAD covers that
+# (tests/test_nonlinear_deep.py checks the replay against the runs' grain-steps; the
+# measurements at 10^6 grains: docs/benchmarks.md).
 REPLAY_POINTS = 200
 MOVING_LEAD = 1.75
 # The replay's window ahead starts from the linear front z0, behind the run's (the last grain
@@ -232,8 +224,8 @@ def moving_grain_steps(
 @lru_cache(maxsize=4)
 def _column(alpha, n_grains, epsilon) -> HertzColumn:
     """One column per (alpha, N, epsilon) across the requests of a workflow, so that the
-    energy bound its window replay needs (``max_overlap``, 0.3 s at 10^6 grains) is
-    computed once for a deep run and its sensors' run."""
+    energy bound its window replay needs (``max_overlap``) is computed once for a deep run
+    and its sensors' run."""
     return HertzColumn(alpha, n_grains, epsilon)
 
 

@@ -12,29 +12,21 @@ frequency of a window of m grains is at most ``2 m^(gamma/2)`` (Gershgorin), and
 * ``dop853`` and ``modal`` are counted as ``omega * span`` per grain, like chebyshev
   without the constant terms.
 
-Measured (``benchmarks/fit_resources.py``, 2-core Xeon VM under load, 1-min load ~4): the
-seconds per grain update of each method (``SECONDS_PER_UPDATE``, the largest of two runs of
-its two tasks) and the memory a simulate job holds above the baseline, ``ARRAY_COPIES``
-times its fields (1.0-1.44 x: decay scene, 15 alphas, N = 10^4: the result's arrays plus
-part of a copy on saving).
+The seconds per grain update of each method (``SECONDS_PER_UPDATE``) are measured by
+``tools/fit_resources.py`` (constants.json; docs/benchmarks.md); a simulate job holds
+``ARRAY_COPIES`` times its fields above the baseline (the result's arrays plus part of a copy
+on saving).
 """
 
 import numpy as np
 
+from granular_column.cost.constants import section
 from granular_column.cost.request import LIGHT_BASELINE_MB, request
 from granular_column.errors import ConfigError
 from granular_column.models.column import Column
 from granular_column.solvers.window import window_size
 
-SECONDS_PER_UPDATE = {
-    "chebyshev": 2.9e-9,
-    "modal": 3.2e-7,
-    "dop853": 2.7e-7,
-    "verlet": 2.4e-9,
-    "rkn4": 1.1e-8,
-    "rk4": 1.3e-8,
-    "gear5": 5.9e-9,
-}
+SECONDS_PER_UPDATE = section("linear")["seconds_per_update"]
 ARRAY_COPIES = 1.5
 
 
@@ -91,6 +83,5 @@ def simulation(alpha, n_grains, times, method, options=None) -> dict:
 def fields_job(n_outputs: int, n_grains: int) -> dict:
     """A job that loads one simulation's fields and reduces them (peaks, pulses, Figs 1-2)."""
     arrays = fields_mb(n_outputs, n_grains)
-    # a few passes over the arrays, counted at 1 s per 100 MB (measured: extract_peaks took
-    # under 4 s for the 20-40 MB of a decay simulation, most of it start-up)
+    # a few passes over the arrays, counted at 1 s per 100 MB (docs/benchmarks.md)
     return request(arrays / 100, ARRAY_COPIES * arrays, baseline_mb=LIGHT_BASELINE_MB)

@@ -3,27 +3,24 @@ seconds and arrays, for :func:`~granular_column.cost.request.request`."""
 
 import numpy as np
 
+from granular_column.cost.constants import section
 from granular_column.cost.request import request
 from granular_column.errors import ConfigError
 from granular_column.models import theory
 from granular_column.scenes.grid import interval_times
 
-# The cost model of moving_run_cost, fitted to runs of benchmarks/bench_deep.py (front to
-# 0.9 N, outputs every 10): the window behind the front is WINDOW_COEFFICIENT z_end^(e -
-# gamma/2) z^(gamma/2), e = max(1/3, gamma/2), which reproduces the counted grain-matvecs of
-# alpha = 1.5 .. 5 at N = 1e5 and 3e5 and of alpha = 2 at N = 1e6 within 0.94 .. 1.41
-# (1.5 is the high one). Seconds per grain-matvec and per output interval (the Python
-# around the kernel): CPU seconds of alpha = 2 at N = 1e5 (0.69 s, 2.94e8 grain-matvecs, 692
-# intervals) and N = 1e6 (8.30 s, 5.63e9, 3896), on one core of the development machine (an
-# Intel Xeon; shared, so wall times were up to 6x longer). Memory: max RSS of the same runs
-# (223 and 260 MB): the job's baseline (cost.request.BASELINE_MB) and MB_PER_GRAIN.
+# The cost model of moving_run_cost, fitted to runs of ``python -m benchmarks.bench_deep`` (front to
+# 0.9 N, outputs every 10; docs/benchmarks.md): the window behind the front is
+# WINDOW_COEFFICIENT z_end^(e - gamma/2) z^(gamma/2), e = max(1/3, gamma/2). Seconds per
+# grain-matvec and per output interval (the Python around the kernel), from CPU seconds on one
+# core; memory: the job's baseline (cost.request.BASELINE_MB) and MB_PER_GRAIN (constants.json).
 WINDOW_COEFFICIENT = 10.0
 
-SECONDS_PER_GRAIN_MATVEC = 1.1e-9
+SECONDS_PER_GRAIN_MATVEC = section("moving")["seconds_per_grain_matvec"]
 
-SECONDS_PER_INTERVAL = 5e-4
+SECONDS_PER_INTERVAL = section("moving")["seconds_per_interval"]
 
-MB_PER_GRAIN = 40e-6  # springs, the tridiagonal and their copies: about 5 arrays of N doubles
+MB_PER_GRAIN = section("moving")["mb_per_grain"]  # springs, the tridiagonal, copies: ~5 arrays of N
 
 
 def moving_run_work(alpha, n_grains, depth, interval=10.0):

@@ -5,13 +5,12 @@ Every work model (:mod:`~granular_column.cost.linear`, :mod:`~granular_column.co
 seconds of a job's computation and the MB of the arrays it holds, from costs measured for
 its solver family; :func:`request` adds what every job shares and the safety margins.
 
-Measured (``benchmarks/fit_resources.py`` on a finished run, a 2-core Xeon VM under load):
+Measured (``tools/fit_resources.py --results`` on a finished run; constants.json,
+docs/benchmarks.md):
 
-* ``STARTUP_S``: a job's Python start, imports and numba cache load (simulate jobs whose
-  computation took under 0.5 s took 5.5-11.3 s in ``snakemake paper``);
-* ``BASELINE_MB``: max_rss of a job that loads numpy, scipy, numba and the solvers (simulate
-  jobs: 215 MB at N = 1000, 265 MB at most; the deep runs' 223 MB at N = 10^5);
-* ``LIGHT_BASELINE_MB``: max_rss of the plot, fit and table jobs (52-135 MB).
+* ``STARTUP_S``: a job's Python start, imports and numba cache load;
+* ``BASELINE_MB``: max_rss of a job that loads numpy, scipy, numba and the solvers;
+* ``LIGHT_BASELINE_MB``: max_rss of the plot, fit and table jobs.
 
 Policy (chosen, not measured): a job asks for ``SAFETY`` times its estimated time, start-up
 included, in whole minutes and at least ``MIN_RUNTIME``; and for its baseline plus
@@ -24,9 +23,11 @@ No function here imports snakemake: the rules call them from ``resources:``.
 
 import math
 
-STARTUP_S = 12.0
-BASELINE_MB = 250.0
-LIGHT_BASELINE_MB = 150.0
+from granular_column.cost.constants import section
+
+STARTUP_S = section("request")["startup_s"]
+BASELINE_MB = section("request")["baseline_mb"]
+LIGHT_BASELINE_MB = section("request")["light_baseline_mb"]
 
 SAFETY = 3.0
 MEM_SAFETY = 1.5

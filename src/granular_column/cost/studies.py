@@ -4,10 +4,10 @@ column), for :func:`~granular_column.cost.request.request`.
 A stability job's work is that of its bisection (:func:`bisection_runs` runs of every method
 on every column); a work-precision job's time is bounded by its own config (every method's
 sweep stops once it has used ``sweep_budget_s``), so it asks for that bound without the time
-safety factor. Measured (``benchmarks/fit_resources.py`` on a finished ``snakemake all``):
-``stability_map`` held 400 B per grain above the baseline (N up to 10^5); ``work_precision`` at
-alpha = 2, N = 10^4 reached max_rss 1033 MB (``WORK_PRECISION_MB_PER_GRAIN``: the modal
-method's dense eigenvectors, far more than the fields).
+safety factor. The memory per grain of ``stability_map`` and of ``work_precision`` (the
+modal method's dense eigenvectors, far more than the fields) is measured by
+``tools/fit_resources.py --results`` on a finished ``snakemake all`` (constants.json,
+docs/benchmarks.md).
 """
 
 import inspect
@@ -16,6 +16,7 @@ import math
 import numpy as np
 
 from granular_column.cost import hertz, linear
+from granular_column.cost.constants import section
 from granular_column.cost.request import SAFETY, request
 from granular_column.models.hertz import HertzColumn
 from granular_column.scenes.grid import interval_times
@@ -23,8 +24,8 @@ from granular_column.solvers import METHODS, stable_dt
 from granular_column.studies import work_precision
 from granular_column.studies.stability import BRACKET, StabilityTest
 
-STABILITY_BYTES_PER_GRAIN = 400
-WORK_PRECISION_MB_PER_GRAIN = 0.082
+STABILITY_BYTES_PER_GRAIN = section("studies")["stability_bytes_per_grain"]
+WORK_PRECISION_MB_PER_GRAIN = section("studies")["work_precision_mb_per_grain"]
 
 
 def bisection_runs(rel_tol: float) -> int:
@@ -93,10 +94,9 @@ def nonlinear_work_precision_job(scene: dict, epsilon: float, study: dict) -> di
     which nothing bounds, so it gets the time safety factor: rkn4 at three steps (the output
     interval over 2^i whole steps, h = ``reference_fraction`` of the bound the middle one) and,
     counted always (it runs where a contact opens), dop853 at ``reference_rtol`` and ten times
-    that, by the Hertz work model (dop853 at its rate measured at rtol = 1e-8: at eps = 100
-    both runs took 11 s, counted 37 s). Memory: the three rkn4 runs' fields, their two
-    extrapolations and a sweep run's, ``ARRAY_COPIES`` each (measured: the jobs at eps = 1
-    and 100 took 41 and 51 s and 257 and 280 MB, load ~5)."""
+    that, by the Hertz work model (dop853 at its rate measured at rtol = 1e-8). Memory: the
+    three rkn4 runs' fields, their two extrapolations and a sweep run's, ``ARRAY_COPIES``
+    each."""
     alpha, n_grains, interval = scene["alpha"], scene["n_grains"], scene["interval"]
     times = interval_times(interval, study["stop_depth"], alpha)
     bound = stable_dt(HertzColumn(alpha, n_grains, float(epsilon)), "rkn4")

@@ -65,7 +65,8 @@ the top's frequency bound grows as epsilon^((alpha-1)/(alpha+1)) (not epsilon^((
 the peak overlap grows as epsilon^(2/(alpha+1)), the energy being fixed). The maximum over n
 sits at the bottom contact (its static overlap N^(1/alpha) plus the excursion the energy
 allows), so the growth shows only once that excursion dominates: for N = 10^4, alpha = 3/2,
-over epsilon = 1e-3 .. 1e3 the stable dt falls by 9 % (benchmarks/bench_hertz.py, table 2).
+over epsilon = 1e-3 .. 1e3 the stable dt falls by 9 % (``python -m benchmarks.bench_hertz
+--tables bounds``).
 The bound is rigorous (for energies up to E_0 (1 + max_energy_growth), which the driver checks
 at every output) but pessimistic deep down, where the pulse has decayed: it lets the whole
 energy sit in any one contact.

@@ -1,5 +1,5 @@
 """The steel column of HertzColumn built in LAMMPS, the peer code of tests/test_lammps.py and
-benchmarks/bench_lammps.py.
+benchmarks/bench_lammps.py (``python -m benchmarks.bench_lammps``).
 
 LAMMPS (Debian's ``lammps`` package, binary ``lmp``) runs N beads of one material in SI units,
 ``atom_style sphere``, on a vertical line (x = y = 0) above one more bead of the same material

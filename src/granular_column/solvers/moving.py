@@ -13,10 +13,9 @@ anything measured before the run ends. The rule is causal:
 
       R(z_b, tau) = F + K (F - z_b)^(1/3) + 2 K,   F = front_reach(z_b, tau),  tau = t - t_c,
 
-  with K = ``back_margin`` (default 8). Measured (``benchmarks/bench_deep.py --scan``,
-  N = 2e4, alpha = 2, front to 0.9 N): the largest relative peak deviation from the full
-  column falls from 2.5e-4 at K = 0.25 through 1e-5 (K = 1), 3e-7 (K = 2), 4e-11 (K = 4)
-  to 3e-13 (K = 8, rounding level), while the window grows by 13 % only (681 -> 772 grains).
+  with K = ``back_margin`` (default 8: the peaks' deviation from the full column is then at
+  the rounding level, for a window a little wider than at K = 1; the deviation against K is
+  measured by ``python -m benchmarks.bench_deep --scan``, docs/benchmarks.md).
 * What is measured at output t_j lies ahead of P_j = min(z0(t_j) - trail_j, z_peak(t_j)) - 3:
   the two peaks (of w and v) with the grains the parabola uses, and the span ``trail``
   behind the k=0 front z0 that a snapshot needs. The future peak positions are predicted
@@ -24,9 +23,8 @@ anything measured before the run ends. The rule is causal:
   times the largest lag ratio (z0 - z_peak) / L seen so far.
 * Before each output interval the back edge moves to the deepest z_b with R(z_b, t_j - t_c)
   <= P_j for every later output j (for 1 < alpha < 3 the last output decides: the window is
-  then constant in u). Measured at the last output, front at 0.9 N: 24, 28, 38 z^(1/3)
-  grains at alpha = 1.5, 2, 3 and 28 z^(gamma/2) at alpha = 5 (N = 1e5), 27 z^(1/3) at
-  alpha = 2, N = 1e6: a few tens of z^(1/3), not z.
+  then constant in u). At the last output the window is a few tens of z^(1/3) grains, not z
+  (``python -m benchmarks.bench_deep`` records its size).
 
 Two checks run with every run; a failure raises :class:`MovingWindowError`:
 

@@ -51,8 +51,8 @@ from granular_column.solvers.step_cone import SPEED_SAFETY, ConeCheck, StepCone,
 from granular_column.solvers.window import GUARD, window_size
 
 # The options of the stepper's moving window (only in a run's options when it uses it).
-# The cut rule costs about as much as this many forces on one grain (StepCone.back_edge:
-# ~0.15 ms, a few flows over ~200 later outputs; a force ~1.6 ns, rkn4 at N = 10^5). It is
+# The cut rule costs about as much as this many forces on one grain (StepCone.back_edge, a few
+# flows over ~200 later outputs, against one force of rkn4; docs/benchmarks.md). It is
 # evaluated once the forces it could have saved since it last was (the linear front's
 # advance since then, which the back edge follows, times the forces taken) reach that cost:
 # a few more grains kept a few outputs longer, which is safe (the cone check tests the cuts
@@ -62,13 +62,10 @@ RULE_COST = 1e5
 # The window ahead: grains of Airy tail per cube root of the reach beyond the reach itself
 # (moving.py's AHEAD_AIRY is 8). Here none: the energy bound's reach over one interval outruns
 # the tail (it bounds every contact's speed), and the guard redoes an interval over which the
-# window's end did not stay at the rest level, so the window stays exact to that level. At
-# N = 10^5, front to 9e4 (bench_window_cut.py --tables 7), no interval was redone at
-# eps = 1e-3, 1, 100 or 1e4 without a lead, in 6-8 % fewer grain-steps than with 2 (its
-# previous value); rkn4's tracks came out the same bit for bit, verlet's within 4.2e-12 (at
-# the rest level: window_tol, 1e-13 of the kick's velocity). With window_step the lead also
-# moves the step (the window's deepest contact sets it): the track then changes within the
-# step tolerance.
+# window's end did not stay at the rest level, so the window stays exact to that level
+# (a lead against none: bench_window_cut's ``ahead`` table, docs/benchmarks.md). With
+# window_step the lead also moves the step (the window's deepest contact sets it): the track
+# then changes within the step tolerance.
 AHEAD_AIRY = 0.0
 
 MOVING_DEFAULTS: dict = {

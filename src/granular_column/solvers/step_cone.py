@@ -56,12 +56,9 @@ from granular_column.solvers.moving import _OFFSETS, PEAK_SPAN
 # The wake's measured excess over the static sound speed, times this, in the rule (the check
 # takes the measured speeds as they come)
 SPEED_SAFETY = 2.0
-# The lag ratio (z0 - z_peak) / L the rule assumes before any peak is seen. Taken together
-# with a lead ahead of 2 in place of 8 (moving_steps.AHEAD_AIRY, since lowered to 0), 1.0 in
-# place of 2.0 cut the grain-steps of bench_hertz.py --window-speedup by 20 % at eps = 100
-# (1.68e8 against 2.11e8, the shadow included), 23 % at 1e-3, 9 % at 1000 and 4 % at 3000;
-# the largest lag ratio seen is 1.36 at 1e-3 and below 1.0 at eps >= 100, whose pulse outruns
-# the linear front (the cone check tests every cut)
+# The lag ratio (z0 - z_peak) / L the rule assumes before any peak is seen: about the largest
+# seen, so that the early cuts keep no more grains than they need (the cone check tests every
+# cut; the grain-steps it saves: docs/benchmarks.md)
 INITIAL_LAG_RATIO = 1.0
 
 

@@ -43,8 +43,7 @@ tested: tests/test_damping.py) it falls monotonically in mu, so the mode at omeg
 the binding one: dt <= h_c(omega_bound tau) / omega_bound (``Stepper.step_interval``). Verlet's
 is analytic: trace 2 - h^2 - h mu and determinant 1 - h mu of its step matrix give
 h_c = sqrt(4 + mu^2) - mu = 2 - mu + mu^2 / 4 - ..., so for omega_bound tau << 1 the bound
-moves by the fraction omega_bound tau / 2 (10 mm steel, e = 0.85 at 1 m/s: tau = 0.020,
-omega_bound = 8.5 .. 10 for N = 200 .. 10^4 at epsilon = 1000: mu = 0.17 .. 0.20, 8 .. 10 %).
+moves by the fraction omega_bound tau / 2.
 The others first gain: the weak growth that sets rkn4's and gear5's undamped bounds (the
 band at 3.1635, the C h^8 growth) is damped away, and rk4's region bulges left of the
 imaginary axis; measured h_c(mu) at mu = 0, 0.1, 0.5, 1: rkn4 3.16, 5.16, 4.36, 5.23; rk4

@@ -1,0 +1,1 @@
+"""Developer tools: the calibration of the cost constants (fit_resources)."""
