@@ -102,7 +102,7 @@ def main():
     record.value("moving/grain_matvecs", moving.work["grain_matvecs"])
     record.value("moving/window_max", check["window_max"])
     record.value("moving/self_check_deviation", check["check_max_dev"])
-    record.value("max_rss_mb", rss, "MB")
+    record.memory("max_rss", rss)
     if not args.moving_only:
         cpu0 = time.process_time()
         growing = _common.time_calls(lambda: track_peaks(column, times, method_options={"window": True}), 1)

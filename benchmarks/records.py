@@ -3,8 +3,9 @@
 A record is one run of one benchmark: its name, the machine (``_common.machine``), the commit,
 the date, its settings and every figure it measured. A figure holds all its samples
 (``values``: one per repeat) with their median, min and max. Its ``kind`` says how two runs
-compare: a ``time`` is noisy (its ratio is judged against the spread of the samples), a
-``value`` (a count, an error, a deviation) is deterministic (any change is reported).
+compare: a ``time`` is noisy (its ratio is judged against the spread of the samples), and so
+is a ``memory`` (a peak RSS); a ``value`` (a count, an error, a deviation) is deterministic
+(any change is reported).
 
 Records go to ``benchmarks/results/<benchmark>/<machine id>.json``, a list of runs, oldest
 first. :func:`compare_latest` pairs, for each benchmark, machine and settings, the latest run
@@ -24,12 +25,13 @@ RESULTS = Path(__file__).resolve().parent / "results"
 MIN_NOISE = 0.02
 UNMEASURED_NOISE = 0.25
 VALUE_TOLERANCE = 1e-9  # a value (deterministic) that moves by more than this has changed
+KINDS = ("time", "memory", "value")
 
 
 def figure(values, unit="", kind="value") -> dict:
     """A figure from its samples (a number, a sequence, or a ``Timing``'s ``walls``)."""
-    if kind not in ("time", "value"):
-        raise ValueError(f"kind must be 'time' or 'value', got {kind!r}")
+    if kind not in KINDS:
+        raise ValueError(f"kind must be one of {KINDS}, got {kind!r}")
     values = [float(v) for v in np.atleast_1d(getattr(values, "walls", values))]
     if not values:
         raise ValueError("a figure needs at least one sample")
@@ -62,6 +64,10 @@ class Record:
     def time(self, key: str, walls, unit="s"):
         """A wall time (or a time per unit of work) from its samples."""
         self._add(key, figure(walls, unit, "time"))
+
+    def memory(self, key: str, samples, unit="MB"):
+        """A memory use (noisy, as a time is)."""
+        self._add(key, figure(samples, unit, "memory"))
 
     def value(self, key: str, value, unit=""):
         """A deterministic figure: a count, an error, a deviation."""
@@ -100,8 +106,8 @@ def _spread(fig) -> float | None:
 def compare_figures(previous: dict, latest: dict) -> list:
     """One row per figure of ``latest``: (key, previous median, latest median, ratio, noise,
     verdict). A time is "slower" where the ratio exceeds 1 + noise, "faster" below
-    1 / (1 + noise); a value is "changed" where it moved at all; "new" where ``previous``
-    lacks it."""
+    1 / (1 + noise) (a memory: "larger", "smaller"); a value is "changed" where it moved at
+    all; "new" where ``previous`` lacks it."""
     rows = []
     for key, fig in latest["figures"].items():
         old = previous["figures"].get(key)
@@ -110,10 +116,11 @@ def compare_figures(previous: dict, latest: dict) -> list:
             continue
         a, b = old["median"], fig["median"]
         ratio = b / a if a not in (0.0,) and math.isfinite(a) and math.isfinite(b) else math.nan
-        if fig["kind"] == "time":
+        if fig["kind"] in ("time", "memory"):
             spreads = [s for s in (_spread(old), _spread(fig)) if s is not None]
             noise = max([MIN_NOISE, *spreads]) if spreads else UNMEASURED_NOISE
-            verdict = "slower" if ratio > 1 + noise else "faster" if ratio < 1 / (1 + noise) else ""
+            up, down = ("slower", "faster") if fig["kind"] == "time" else ("larger", "smaller")
+            verdict = up if ratio > 1 + noise else down if ratio < 1 / (1 + noise) else ""
         else:
             noise = math.nan
             same = a == b or (math.isnan(a) and math.isnan(b))
@@ -152,7 +159,7 @@ def report(previous: dict, latest: dict, everything=False) -> tuple[str, int]:
     ]
     units = {key: fig["unit"] for key, fig in latest["figures"].items()}
     for key, a, b, ratio, noise, verdict in rows:
-        if verdict or everything or latest["figures"][key]["kind"] == "time":
+        if verdict or everything or latest["figures"][key]["kind"] != "value":
             noise_text = "" if not math.isfinite(noise) else f"±{100 * noise:.0f} %"
             lines.append(
                 f"| {key} | {_number(a, units[key])} | {_number(b, units[key])} | "

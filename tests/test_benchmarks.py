@@ -111,3 +111,15 @@ def test_fit_resources_writes_the_constants_that_cost_reads(tmp_path):
         subprocess.run([sys.executable, "-c", code, json.dumps(values), str(copy)], cwd=ROOT, check=True)
         assert json.loads(copy.read_text())["linear"]["seconds_per_update"] == values
     assert copy.read_text() == source.read_text()
+
+
+def test_a_memory_is_noisy_and_no_slowdown():
+    def with_rss(rss):
+        data = run([1.0, 1.0, 1.0])
+        data["figures"]["rss"] = records.figure(rss, "MB", "memory")
+        return data
+
+    assert verdicts(with_rss([200.0]), with_rss([210.0]))["rss"] == ""  # within the unmeasured 25 %
+    assert verdicts(with_rss([200.0]), with_rss([400.0]))["rss"] == "larger"
+    _, slower = records.report(with_rss([200.0]), with_rss([400.0]))
+    assert slower == 0
