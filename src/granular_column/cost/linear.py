@@ -83,5 +83,6 @@ def simulation(alpha, n_grains, times, method, options=None) -> dict:
 def fields_job(n_outputs: int, n_grains: int) -> dict:
     """A job that loads one simulation's fields and reduces them (peaks, pulses, Figs 1-2)."""
     arrays = fields_mb(n_outputs, n_grains)
-    # a few passes over the arrays, counted at 1 s per 100 MB (docs/benchmarks.md)
+    # a few passes over the arrays, counted at 1 s per 100 MB (chosen; tools/fit_resources.py
+    # --results checks it against the jobs' benchmark records)
     return request(arrays / 100, ARRAY_COPIES * arrays, baseline_mb=LIGHT_BASELINE_MB)
