@@ -1,6 +1,17 @@
-"""Shared test fixtures: an exact reference solution from a dense eigendecomposition of A."""
+"""Shared test helpers and fixtures: the repository's root, the shipped config, the explicit
+steppers, error measures, and an exact reference solution from a dense eigendecomposition of A.
 
+Test files import the plain helpers with ``from conftest import ROOT, STEPPERS, ids, rel_error``
+(pytest puts ``tests/`` on ``sys.path``); fixtures (``config``, ``exact``, ``dense``) need no import.
+
+Tiers (markers registered in pyproject.toml): ``pytest -m "not slow and not pipeline"`` is the
+fast tier to run while developing; plain ``pytest`` runs everything.
+"""
+
+import copy
+import functools
 import os
+from pathlib import Path
 
 # Small dense problems only: threaded BLAS gains nothing and, on a loaded machine, loses 100x.
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
@@ -8,7 +19,41 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
+import yaml  # noqa: E402
 from scipy.linalg import eigh  # noqa: E402
+
+from granular_column.solvers.steppers import STEPPER_VARIANTS  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+
+# (method, options): every explicit method and corrector, as the library lists them
+STEPPERS = list(STEPPER_VARIANTS)
+
+
+def ids(cases):
+    """Test ids of (method, options) cases: the method and its options' values, e.g. gear5-3/16."""
+    return [m + "".join(f"-{v}" for v in o.values()) for m, o in cases]
+
+
+def rel_error(x, ref):
+    """max |x - ref| relative to max |ref|, over every element."""
+    return float(np.abs(x - ref).max() / np.abs(ref).max())
+
+
+@functools.cache
+def _shipped_config():
+    return yaml.safe_load((ROOT / "config.yaml").read_text())
+
+
+def load_config():
+    """The shipped config.yaml, read once per session; each call returns its own copy."""
+    return copy.deepcopy(_shipped_config())
+
+
+@pytest.fixture
+def config():
+    """The shipped config.yaml: a fresh copy for each test, which it may change."""
+    return load_config()
 
 
 def dense_matrix(column):

@@ -8,13 +8,13 @@ import inspect
 import math
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
 import yaml
 
+from conftest import ROOT
 from granular_column import cli
 from granular_column.errors import ConfigError
 from granular_column.models.beads import material_units
@@ -22,7 +22,6 @@ from granular_column.models.restitution import damping_for_restitution, tabulate
 from granular_column.report import bead, bead_maps
 from granular_column.scenes import bead_check
 
-ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "results"
 SCENE = yaml.safe_load((ROOT / "config.yaml").read_text())["nonlinear"]
 LOSS_MAP = RESULTS / "nonlinear" / "loss_map.csv"
@@ -176,6 +175,7 @@ def test_the_loss_depth_grows_as_the_restitution_goes_to_one(maps):
         assert np.all(np.diff(depths) > 0), depths
 
 
+@pytest.mark.slow
 def test_the_tabulated_units_are_material_units():
     # the map path's units (the tabulated inverse) against the exact ones
     for e in (0.02, 0.3, 0.6, 0.85, 0.97, 0.999, 0.99999):
@@ -407,6 +407,7 @@ def check_against_direct(answer):
     return got
 
 
+@pytest.mark.slow
 def test_steel_from_cells_computed_here_agrees_with_its_direct_run(maps):
     # the nine cells around (1.48, 0.020) on the map's grid, as the map measures them
     table = local_map([0.3, 1.0, 3.0], [1e-2, 3e-2, 1e-1])
@@ -429,6 +430,7 @@ def test_the_committed_map_agrees_with_direct_runs(maps, inputs):
         assert direct == pytest.approx(13, abs=1)
 
 
+@pytest.mark.slow
 def test_verify_through_the_cli_prints_both_answers(results_dir, capsys):
     assert (
         cli.main(

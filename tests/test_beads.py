@@ -9,7 +9,6 @@ the effective modulus and radius; the static balance K Delta_1^(3/2) = m g.
 """
 
 import copy
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -19,6 +18,7 @@ from scipy.special import gamma as gamma_function
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
+from conftest import ROOT
 from granular_column.errors import ConfigError
 from granular_column.models.beads import (
     STEEL_10MM,
@@ -31,7 +31,6 @@ from granular_column.models.beads import (
 )
 from granular_column.models.restitution import damping_for_restitution, restitution, scaled_restitution
 
-ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = str(ROOT / "workflow/schemas/config.schema.yaml")
 CONFIG = yaml.safe_load((ROOT / "config.yaml").read_text())
 MATERIALS = CONFIG["materials"]
@@ -319,6 +318,7 @@ def test_elastic_beads_have_no_damping():
     assert STEEL.damping == 0.0 and STEEL.tau == 0.0
 
 
+@pytest.mark.slow
 def test_the_restitution_table_is_what_the_solver_gives_and_its_inverse_is_close():
     """restitution_table.py is tabulate()'s output (regenerated, not edited), and the fast
     inverse it gives agrees with the exact one to 2e-7 in A across shipped-like e."""

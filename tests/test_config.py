@@ -1,14 +1,13 @@
 """The configuration is checked before anything runs; files are written and read safely."""
 
 import copy
-from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
+from conftest import ROOT
 from granular_column import Column, simulate
 from granular_column.errors import ConfigError
 from granular_column.models import theory
@@ -17,13 +16,7 @@ from granular_column.scenes import linear as scenes
 from granular_column.scenes.config import check_config
 from granular_column.scenes.grid import interval_times
 
-ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = str(ROOT / "workflow/schemas/config.schema.yaml")
-
-
-@pytest.fixture
-def config():
-    return yaml.safe_load((ROOT / "config.yaml").read_text())
 
 
 def changed(config, scene, key, value):

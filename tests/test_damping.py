@@ -13,6 +13,7 @@ from typing import ClassVar
 import numpy as np
 import pytest
 
+from conftest import STEPPERS, ids
 from granular_column import Column, HertzColumn, simulate, stable_dt
 from granular_column.errors import ConfigError
 from granular_column.models.beads import STEEL_10MM, bead_units, material_units
@@ -20,14 +21,9 @@ from granular_column.models.restitution import restitution, scaled_restitution
 from granular_column.solvers.base import METHODS
 from granular_column.solvers.laws import LAWS, force_law, register_law
 from granular_column.solvers.laws.stepping import ForceLaw, make_kernels
-from granular_column.solvers.steppers import GEAR_CORRECTORS, MU_CHECKED, STEPPER_VARIANTS
+from granular_column.solvers.steppers import GEAR_CORRECTORS, MU_CHECKED
 
-STEPPERS = STEPPER_VARIANTS
 CASES = [*STEPPERS, ("dop853", {"rtol": 1e-10, "atol": 1e-12})]
-
-
-def ids(cases):
-    return [m + "".join(f"-{v}" for v in o.values()) for m, o in cases]
 
 
 def options_for(method, options, dt=0.01):
@@ -42,6 +38,7 @@ class ForcedDamped(HertzColumn):
     force_laws: ClassVar[dict] = {False: "hertz_damped", True: "hertz_damped"}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("method", "options"), CASES, ids=ids(CASES))
 def test_zero_damping_is_the_elastic_column_bitwise(method, options):
     """damping=0 runs the elastic law itself; and the damped law's kernels at tau = 0 (the
@@ -286,6 +283,7 @@ def run_dashpot(method, options, state, h, mu, n_steps):
     return np.concatenate([w, v])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("method", "options"), STEPPERS, ids=ids(STEPPERS))
 @pytest.mark.parametrize(("h", "mu"), [(0.1, 0.3), (0.3, 1.0)])
 def test_damped_kernels_are_the_written_out_maps(method, options, h, mu):
@@ -332,6 +330,7 @@ def test_a_step_above_the_damped_bound_is_refused(method, options):
     simulate(column, [1.0], method, dt=0.99 * bound, **options)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("method", "options"), STEPPERS, ids=ids(STEPPERS))
 @pytest.mark.parametrize("tau", [0.02, 0.2])
 def test_runs_just_below_the_damped_bound_are_stable(method, options, tau):

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+from conftest import STEPPERS
 from granular_column import HertzColumn, simulate, stable_dt
 from granular_column.errors import ConfigError
 from granular_column.models import dashpot
@@ -21,7 +22,6 @@ from granular_column.models.beads import STEEL_10MM, bead_units
 from granular_column.models.dashpot import DashpotColumn, dashpot_restitution, eta_for_restitution, gamma_for
 from granular_column.models.restitution import damping_for_restitution, peak_compression, restitution
 from granular_column.solvers.laws import force_law
-from granular_column.solvers.steppers import STEPPER_VARIANTS as STEPPERS
 
 STEEL = bead_units(**STEEL_10MM)
 K, M_EFF = STEEL.stiffness, STEEL.mass / 2
@@ -41,6 +41,7 @@ class ForcedDashpot(DashpotColumn):
 BITWISE = [("rk4", {}), ("rkn4", {}), ("verlet", {}), ("gear5", {"corrector": "3/16"})]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("epsilon", [1.0, 100.0])
 @pytest.mark.parametrize(("method", "options"), BITWISE, ids=[m for m, _ in BITWISE])
 def test_zero_gamma_is_the_conservative_column_bitwise(method, options, epsilon):

@@ -25,10 +25,12 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+from conftest import ROOT
 from granular_column.pipeline.compare import compare_dirs
 from granular_column.plotting.style import STYLE
 
-ROOT = Path(__file__).resolve().parents[1]
+pytestmark = [pytest.mark.pipeline, pytest.mark.slow]
+
 BASELINE = ROOT / "tests/baselines/deep_small"
 SNAKEMAKE_DEEP = [sys.executable, "-m", "snakemake", "deep", "--configfile", ".test/config.yaml"]
 DEEP_OUTPUTS = ("deep/*", "figures/fig8.png", "table1_deep.csv")  # what the baseline holds

@@ -10,20 +10,10 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
+from conftest import STEPPERS, ids, rel_error
 from granular_column import Column, HertzColumn, UnstableIntegrationError, simulate, stable_dt
 from granular_column.models.beads import STEEL_10MM, bead_units
 from granular_column.models.hertz import bregman
-from granular_column.solvers.steppers import STEPPER_VARIANTS
-
-STEPPERS = STEPPER_VARIANTS
-
-
-def ids(cases):
-    return [m + "".join(f"-{v}" for v in o.values()) for m, o in cases]
-
-
-def rel_error(x, ref):
-    return np.abs(x - ref).max() / np.abs(ref).max()
 
 
 def equations_of_motion(alpha, epsilon, w, gravity=True):

@@ -78,6 +78,8 @@ from granular_column.models.dashpot import DashpotColumn, dashpot_restitution, e
 from granular_column.models.restitution import damping_for_restitution, restitution
 from lammps_column import LammpsColumn, collision, gran_hertz_kn, lammps_binary, pair_force
 
+pytestmark = pytest.mark.lammps
+
 N_GRAINS = 200
 STEEL = bead_units(**STEEL_10MM)
 # A of steel beads with e = 0.85 at 1 m/s (the config's steel): tau = A / T = 0.020
@@ -148,6 +150,7 @@ def test_two_beads_press_with_the_projects_stiffness(lmp, tmp_path):
     assert force[0] == pytest.approx(units.mass * 9.81, rel=1e-10)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("epsilon", EPSILONS)
 def test_verlet_matches_lammps_at_the_same_step(lammps, epsilon):
     theirs = lammps(epsilon, DT)
@@ -157,6 +160,7 @@ def test_verlet_matches_lammps_at_the_same_step(lammps, epsilon):
     assert dw <= TOLERANCE, f"displacement differs by {dw:.3g} V T"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("epsilon", EPSILONS)
 def test_rkn4_matches_lammps_extrapolated(lammps, epsilon):
     (w1, v1), (w2, v2) = lammps(epsilon, DT), lammps(epsilon, DT / 2)
@@ -207,6 +211,7 @@ def first_order_extrapolation(lammps, epsilon, damping, times=tuple(TIMES)):
     return (8 * w3 - 6 * w2 + w1) / 3, (8 * v3 - 6 * v2 + v1) / 3
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("epsilon", EPSILONS)
 def test_damped_verlet_matches_lammps_at_the_same_step(lammps, epsilon):
     theirs = lammps(epsilon, DT, 1.0, tuple(TIMES), DAMPING)
@@ -220,6 +225,7 @@ DAMPED_TOLERANCE = 1e-5  # in units of V and V T
 CONVERGED = {"rtol": 1e-12, "atol": 1e-14}  # the project's dop853: 3e-9 from rtol 1e-11
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("epsilon", EPSILONS)
 def test_damped_column_matches_lammps_extrapolated(lammps, epsilon):
     ours = project(epsilon, "dop853", damping=DAMPING, **CONVERGED)
@@ -232,6 +238,7 @@ def test_damped_column_matches_lammps_extrapolated(lammps, epsilon):
     assert np.allclose(np.array(errors[:-1]) / errors[1:], 2.0, rtol=0.1)
 
 
+@pytest.mark.slow
 def test_a_wrong_damping_fails(lammps):
     """Negative control: LAMMPS with A doubled, the same comparison at its first time."""
     times = tuple(TIMES[:1])
@@ -281,6 +288,7 @@ def extrapolated(runs):
     return tuple((8 * c - 6 * b + a) / 3 for a, b, c in zip(first, second, third, strict=True))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("frozen", [False, True], ids=["two-beads", "on-the-wall-bead"])
 def test_a_dashpot_collision_matches_the_project_and_the_restitution(lmp, tmp_path, frozen):
     """A dashpot on both contacts (no mass enters it): LAMMPS's rebound equals the project's
@@ -304,6 +312,7 @@ def test_a_dashpot_collision_matches_the_project_and_the_restitution(lmp, tmp_pa
     assert errors.min() > 1e-6 and np.allclose(errors[:-1] / errors[1:], 2.0, rtol=0.01)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("epsilon", EPSILONS)
 def test_dashpot_verlet_matches_lammps_at_the_same_step(lammps_dashpot, epsilon):
     theirs = lammps_dashpot(epsilon, DT)
@@ -313,6 +322,7 @@ def test_dashpot_verlet_matches_lammps_at_the_same_step(lammps_dashpot, epsilon)
     assert dw <= TOLERANCE, f"displacement differs by {dw:.3g} V T"
 
 
+@pytest.mark.slow
 def test_dashpot_column_matches_lammps_extrapolated(lammps_dashpot):
     """epsilon = 100 (at 1000 see the module docstring): the project's dop853 against three
     LAMMPS runs extrapolated; LAMMPS alone is far off, and first order."""
@@ -327,6 +337,7 @@ def test_dashpot_column_matches_lammps_extrapolated(lammps_dashpot):
     assert np.allclose(np.array(errors[:-1]) / errors[1:], 2.0, rtol=0.1)
 
 
+@pytest.mark.slow
 def test_a_wrong_dashpot_fails(lammps_dashpot):
     """Negative control: LAMMPS with eta doubled, the same-step comparison at its first time,
     and the extrapolated one."""

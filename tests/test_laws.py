@@ -128,6 +128,7 @@ CASES = [*STEPPER_VARIANTS, ("dop853", {"rtol": 1e-11, "atol": 1e-13})]
 CASE_IDS = [m + "".join(f"-{v}" for v in o.values()) for m, o in CASES]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("method, options", CASES, ids=CASE_IDS)
 def test_a_registered_law_runs_with_every_method(fpu, method, options):
     times = np.array([2.0, 5.0, 10.0])
@@ -192,6 +193,7 @@ def fresh_digests():
     return json.loads(run.stdout)
 
 
+@pytest.mark.slow
 def test_law_kernels_have_one_cache_key_in_every_process():
     """The cells must pickle to the same bytes in every process, else every job recompiles."""
     from granular_column.solvers.laws import linear

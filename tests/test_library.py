@@ -3,14 +3,16 @@ covers exactly the library code its script runs."""
 
 import subprocess
 import sys
-from pathlib import Path
 
+import pytest
+
+from conftest import ROOT
 from granular_column.pipeline import provenance
 
-ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "src" / "granular_column"
 
 
+@pytest.mark.slow
 def test_importing_every_module_changes_no_global_state():
     probe = """
 import os, pkgutil, importlib, matplotlib

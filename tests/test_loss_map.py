@@ -2,13 +2,13 @@
 one conservative twin per epsilon and column; each is checked at half the step."""
 
 import copy
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
 import yaml
 
+from conftest import ROOT
 from granular_column.errors import ConfigError, StepTooCoarseError
 from granular_column.measure.losses import loss_depth
 from granular_column.models.beads import bead, material_units
@@ -17,7 +17,6 @@ from granular_column.report.loss_map import depth_cell, map_markdown
 from granular_column.scenes import loss_map, losses
 from granular_column.scenes.config import check_config
 
-ROOT = Path(__file__).resolve().parent.parent
 CONFIG = yaml.safe_load((ROOT / "config.yaml").read_text())
 SCENE = CONFIG["nonlinear"]
 MAP = ROOT / "results" / "nonlinear" / "loss_map.csv"
@@ -37,6 +36,7 @@ def test_tau_zero_has_no_loss_depth():
     assert (cells["deepest"] > 1700).all()
 
 
+@pytest.mark.slow
 def test_shared_twin_gives_each_cell_its_own_twins_answer():
     """One twin for every tau reads the same outputs as a twin of each run's own, bit for bit."""
     scene = small()
@@ -52,6 +52,7 @@ def test_shared_twin_gives_each_cell_its_own_twins_answer():
         assert loss_depth(track["z_v"], track["change"], 0.1) == depth
 
 
+@pytest.mark.slow
 def test_the_loss_depth_grows_as_tau_falls_and_forgets_epsilon_as_it_vanishes():
     """Each direction alone: at fixed epsilon the depth grows as tau falls (about as tau^-2);
     at fixed tau it tends to one value as epsilon -> 0 (the damping term is linear in the
@@ -81,6 +82,7 @@ def test_steel_at_one_millimetre_per_second_loses_from_depth_13():
     assert cells["loss_depth"].iloc[0] == pytest.approx(13, abs=1)
 
 
+@pytest.mark.slow
 def test_a_step_check_stricter_than_the_step_refuses_the_cells():
     """Deep cells (depth ~500, where the step is no longer the outputs') move at dt/2."""
     with pytest.raises(StepTooCoarseError, match=r"epsilon=1, tau=0.003.*moved by"):

@@ -3,15 +3,13 @@ loss depth, the damped run beside its conservative twin, the table for each mate
 config checks. References: synthetic tracks with known answers, scipy's solve_ivp on a
 pure-numpy damped force, and separate runs of the conservative column."""
 
-import copy
-from pathlib import Path
-
 import numpy as np
 import pandas as pd
 import pytest
 import yaml
 from scipy.integrate import solve_ivp
 
+from conftest import ROOT
 from granular_column import simulate
 from granular_column.cost import hertz as hertz_cost
 from granular_column.errors import ConfigError
@@ -24,9 +22,6 @@ from granular_column.models.theory import front_arrival_time
 from granular_column.report import impact_speeds
 from granular_column.scenes import config as scene_config
 from granular_column.scenes import losses as loss_scene
-
-ROOT = Path(__file__).resolve().parents[1]
-CONFIG = yaml.safe_load((ROOT / "config.yaml").read_text())
 
 
 def synthetic_runs(length, z_damped):
@@ -146,11 +141,6 @@ def test_loss_times_are_fine_then_geometric():
     assert times[-2] < t_stop <= times[-1]
     short = loss_scene.loss_times({**scene, "stop_depth": 5})
     np.testing.assert_allclose(short, 0.02 * np.arange(1, len(short) + 1))
-
-
-@pytest.fixture
-def config():
-    return copy.deepcopy(CONFIG)
 
 
 def test_the_config_runs_every_material_at_the_epsilons_of_its_speeds(config):

@@ -25,6 +25,7 @@ def times_to(front, alpha=1.5):
     return np.arange(10.0, float(theory.front_arrival_time(front, alpha)), 10.0)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("epsilon", [1e-3, 1.0, 100.0, 1e4, None], ids=["1e-3", "1", "100", "1e4", "linear"])
 def test_moving_window_matches_the_full_column(epsilon):
     n = 10_000
@@ -54,6 +55,7 @@ def test_every_stepper_moves_its_window(method, options):
     assert run.self_check["first_grain_at_end"] > 300
 
 
+@pytest.mark.slow
 def test_the_wake_bound_keeps_the_window_short_where_the_pulse_outruns_the_energy_bound():
     """At eps = 1e4 the energy's sound-speed bound outruns the solitary wave, so a cut under it
     alone must stay far behind; the wake the run measures is near its static speed, slower

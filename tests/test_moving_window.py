@@ -41,6 +41,7 @@ def growing():
     return get
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("alpha", [1.5, 2.0, 3.0, 5.0])
 def test_moving_window_peaks_match_the_full_column(growing, alpha):
     column = Column(alpha, N_DEEP)

@@ -4,7 +4,6 @@ table for real beads, and the config checks. References are independent: closed 
 synthetic data with known answers, and scipy's solve_ivp on a pure-numpy force."""
 
 import copy
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -12,6 +11,7 @@ import pytest
 import yaml
 from scipy.integrate import solve_ivp
 
+from conftest import ROOT
 from granular_column import Column, simulate
 from granular_column.cost import hertz as hertz_cost
 from granular_column.cost.request import request
@@ -22,8 +22,6 @@ from granular_column.models.hertz import HertzColumn
 from granular_column.report import impact_speeds
 from granular_column.scenes import nonlinear
 from granular_column.scenes.grid import interval_times
-
-ROOT = Path(__file__).resolve().parents[1]
 
 
 def ivp_fields(alpha, n, epsilon, times):
@@ -236,6 +234,7 @@ def test_schema_refuses_duplicate_epsilon(scene, tmp_path):
         jsonschema.validate(config, schema)
 
 
+@pytest.mark.slow
 def test_resources_grow_with_the_work(scene):
     small = hertz_cost.scene_job({**scene, "n_grains": 2000, "stop_depth": 1500}, 1.0, 0.3)
     big = hertz_cost.scene_job({**scene, "n_grains": 10**6, "stop_depth": 9 * 10**5}, 1.0, 0.3)

@@ -3,14 +3,11 @@ the request's replay of the moving window against the grain-steps a run takes, a
 sensors recorded only while the pulse passes. (The scene end to end at CI size is in
 test_nonlinear_pipeline.py.)"""
 
-import copy
 import re
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
-import yaml
 
 from granular_column import Column, HertzColumn, stable_dt
 from granular_column.cost.hertz import moving_grain_steps
@@ -33,14 +30,6 @@ from granular_column.scenes.nonlinear_deep import (
 from granular_column.solvers.base import observe
 from granular_column.solvers.moving import _OFFSETS
 from granular_column.solvers.step_cone import StepCone
-
-ROOT = Path(__file__).resolve().parents[1]
-CONFIG = yaml.safe_load((ROOT / "config.yaml").read_text())
-
-
-@pytest.fixture
-def config():
-    return copy.deepcopy(CONFIG)
 
 
 def test_the_shipped_scene_takes_the_nonlinear_scenes_method_and_tolerance(config):
@@ -162,6 +151,7 @@ def test_the_request_replays_the_window_from_above(epsilon):
     assert np.isfinite(ratio)
 
 
+@pytest.mark.slow
 def test_small_epsilon_follows_the_exact_linear_deep_track_to_first_order(config):
     """At epsilon -> 0 the shipped scene's Hertz run (its method, step and window; without the
     step check) follows the exact linear run of the deep scene (chebyshev) to depth 9e5 within
@@ -207,6 +197,7 @@ def peak_track(column, dt, depth=1500):
     return observe(column, times, [PeakTrack(times)], "rkn4", dt=dt, window="moving").results[0]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("epsilon", [1.0, 100.0])
 def test_passage_records_match_sensors_sampled_from_the_kick(epsilon):
     """Sampled only around each passage, under the moving window, the maxima agree with the

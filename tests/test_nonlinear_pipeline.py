@@ -12,11 +12,14 @@ tests/baselines/nonlinear_small/. To regenerate the baseline on purpose:
 
 import subprocess
 import sys
-from pathlib import Path
 
+import pytest
+
+from conftest import ROOT
 from granular_column.pipeline.compare import compare_dirs
 
-ROOT = Path(__file__).resolve().parents[1]
+pytestmark = [pytest.mark.pipeline, pytest.mark.slow]
+
 CONFIG = ROOT / ".test/nonlinear_small.yaml"
 BASELINE = ROOT / "tests/baselines/nonlinear_small"
 TARGETS = [

@@ -11,15 +11,16 @@ import signal
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import pytest
 import yaml
 
+from conftest import ROOT
 from granular_column.pipeline import io
 from granular_column.pipeline.compare import compare_dirs
 
-ROOT = Path(__file__).resolve().parents[1]
+pytestmark = [pytest.mark.pipeline, pytest.mark.slow]
+
 SNAKEMAKE = [sys.executable, "-m", "snakemake", "--cores", "2"]
 # Timing studies measure wall times, which differ from run to run: they are not diffed.
 # Their per-alpha parts (results/work_precision/, results/stability/) are kept but not committed.

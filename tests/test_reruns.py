@@ -11,12 +11,14 @@ import re
 import shutil
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 import yaml
 
-ROOT = Path(__file__).resolve().parents[1]
+from conftest import ROOT
+
+pytestmark = [pytest.mark.pipeline, pytest.mark.slow]
+
 COPIED = ("Snakefile", "config.yaml", "workflow", "scripts", "src")
 PAPER_FIGURES = {"plot_profiles", "plot_local_exponents", "plot_exponents", "plot_fig7"}  # Figs 1-7
 STUDY_FIGURES = {"plot_work_precision", "plot_stability"}

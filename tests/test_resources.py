@@ -1,21 +1,32 @@
 """What jobs ask a scheduler for: the work model against the solvers' own counts, and
 every rule of the workflow declaring mem_mb and runtime."""
 
+import inspect
 import re
 import subprocess
 import sys
-from pathlib import Path
 
+import pandas as pd
 import pytest
 
+from conftest import ROOT, load_config
 from granular_column import Column, simulate, stable_dt
 from granular_column.cost import linear as resources
 from granular_column.cost import studies as study_cost
-from granular_column.cost.request import MIN_RUNTIME, at_attempt, light_job, request
+from granular_column.cost.request import (
+    BASELINE_MB,
+    LIGHT_BASELINE_MB,
+    MEM_SAFETY,
+    MIN_RUNTIME,
+    SAFETY,
+    STARTUP_S,
+    at_attempt,
+    light_job,
+    request,
+)
 from granular_column.scenes import linear as scenes
+from granular_column.studies import work_precision
 from granular_column.studies.stability import stability_limit
-
-ROOT = Path(__file__).resolve().parents[1]
 
 
 def decay_times(alpha, n):
@@ -63,22 +74,34 @@ def test_requests_grow_with_the_scene():
 
 
 @pytest.mark.parametrize(
-    ("seconds", "arrays_mb", "options", "expected"),
+    ("seconds", "arrays_mb", "options"),
     [
-        # 3 x (12 s start-up + 100 s) = 5.6 min -> 6; 250 MB + 1.5 x 70 MB = 355 MB -> 400
-        (100.0, 70.0, {}, {"mem_mb": 400, "runtime": 6}),
-        # 3 x 40 s = 2.0 min exactly; 250 + 1.5 x 100 = 400 MB exactly: no rounding up
-        (28.0, 100.0, {}, {"mem_mb": 400, "runtime": 2}),
-        (28.1, 100.1, {}, {"mem_mb": 500, "runtime": 3}),
-        (0.0, 0.0, {}, {"mem_mb": 300, "runtime": 2}),  # at least 2 minutes
-        (0.0, 0.0, {"baseline_mb": 150.0}, {"mem_mb": 200, "runtime": 2}),
+        (100.0, 70.0, {}),
+        # 3 x (12 s start-up + 28 s) is 2 minutes and 250 + 1.5 x 100 MB is 400 MB, exactly
+        (28.0, 100.0, {}),
+        (28.1, 100.1, {}),
+        (0.0, 0.0, {}),
+        (0.0, 0.0, {"baseline_mb": 150.0}),
         # a job whose config bounds its time: no safety factor
-        (228.0, 0.0, {"safety": 1.0}, {"mem_mb": 300, "runtime": 4}),
-        (228.1, 0.0, {"safety": 1.0}, {"mem_mb": 300, "runtime": 5}),
+        (228.0, 0.0, {"safety": 1.0}),
+        (228.1, 0.0, {"safety": 1.0}),
     ],
 )
-def test_requests_are_whole_minutes_and_hundreds_of_mb(seconds, arrays_mb, options, expected):
-    assert request(seconds, arrays_mb, **options) == expected
+def test_requests_are_whole_minutes_and_hundreds_of_mb(seconds, arrays_mb, options):
+    """The request is the smallest whole number of minutes (at least MIN_RUNTIME) that covers
+    the safety margin times the estimate, start-up included, and the smallest multiple of
+    100 MB that covers the baseline and the margin times the arrays."""
+    asked = request(seconds, arrays_mb, **options)
+    assert set(asked) == {"mem_mb", "runtime"}
+    assert all(isinstance(value, int) for value in asked.values())
+    need_s = options.get("safety", SAFETY) * (STARTUP_S + seconds)
+    assert asked["runtime"] >= MIN_RUNTIME and 60 * asked["runtime"] >= need_s
+    assert asked["runtime"] == MIN_RUNTIME or 60 * (asked["runtime"] - 1) < need_s
+    need_mb = options.get("baseline_mb", BASELINE_MB) + MEM_SAFETY * arrays_mb
+    assert asked["mem_mb"] % 100 == 0 and need_mb <= asked["mem_mb"] < need_mb + 100
+    # more work or larger arrays never ask for less
+    more = request(2 * seconds + 1.0, 2 * arrays_mb + 1.0, **options)
+    assert more["runtime"] >= asked["runtime"] and more["mem_mb"] >= asked["mem_mb"]
 
 
 def test_every_family_asks_through_the_one_policy():
@@ -86,12 +109,76 @@ def test_every_family_asks_through_the_one_policy():
     seconds = resources.simulation_seconds(3.0, 5000, times, "rk4", {"dt": 0.001})
     arrays = resources.ARRAY_COPIES * resources.fields_mb(len(times), 5000)
     assert resources.simulation(3.0, 5000, times, "rk4", {"dt": 0.001}) == request(seconds, arrays)
-    assert resources.fields_mb(100, 1000) == pytest.approx(1.6)  # 2 fields x 100 x 1000 doubles
-    assert light_job() == {"mem_mb": 200, "runtime": 2}
-    sweep = {"repeats": 3, "max_run_s": 2.0, "single_run_above_s": 5.0, "sweep_budget_s": 25.0}
-    # 15 s for the reference point, then 8 methods x (25 s + 2 x 15 s): 455 s + 12 s start-up
-    assert study_cost.sweep_seconds(8, sweep) == 455.0
-    assert study_cost.work_precision_job(124, 10_000, 8, sweep) == {"mem_mb": 1500, "runtime": 8}
+    # a light job asks for no more than a simulation job doing nothing, and for its baseline
+    light = light_job()
+    assert light == request(0.0, baseline_mb=LIGHT_BASELINE_MB)
+    assert LIGHT_BASELINE_MB <= light["mem_mb"] <= request(0.0)["mem_mb"]
+    assert light["runtime"] <= request(0.0)["runtime"]
+
+
+@pytest.mark.parametrize(("alpha", "n"), [(2.0, 1000), (5.0, 300)])
+def test_the_fields_model_is_the_size_of_the_fields_a_run_returns(alpha, n):
+    times = decay_times(alpha, n)
+    result = simulate(Column(alpha, n), times, "chebyshev")
+    assert result.w.shape == result.v.shape == (len(times), n)
+    assert resources.fields_mb(len(times), n) == pytest.approx((result.w.nbytes + result.v.nbytes) / 1e6)
+
+
+CONFIG = load_config()
+WORK_PRECISION = CONFIG["studies"]["work_precision"]
+WORK_PRECISION_CSV = ROOT / "results" / "work_precision.csv"
+SWEEP_SETTINGS = ("repeats", "max_run_s", "single_run_above_s", "sweep_budget_s")
+
+
+def test_the_sweep_bound_lets_every_method_use_its_budget_and_grows_with_every_setting():
+    sweep = WORK_PRECISION["sweep"]
+    n = len(WORK_PRECISION["methods"])
+    bound = study_cost.sweep_seconds(n, sweep)
+    assert bound >= n * sweep["sweep_budget_s"]
+    assert study_cost.sweep_seconds(n + 1, sweep) > bound > study_cost.sweep_seconds(n - 1, sweep)
+    for key in SWEEP_SETTINGS:
+        assert study_cost.sweep_seconds(n, {**sweep, key: 2 * sweep[key]}) >= bound, key
+    # a setting the config leaves out is the sweep's own default
+    defaults = inspect.signature(work_precision.sweep).parameters
+    for key in SWEEP_SETTINGS:
+        rest = {k: v for k, v in sweep.items() if k != key}
+        assert study_cost.sweep_seconds(n, rest) == study_cost.sweep_seconds(
+            n, {**rest, key: defaults[key].default}
+        ), key
+
+
+@pytest.mark.skipif(not WORK_PRECISION_CSV.exists(), reason="results/work_precision.csv not made yet")
+def test_the_sweep_bound_bounds_the_committed_sweeps():
+    """Every run of the committed work-precision table (wall_s x runs, per alpha), summed,
+    within the bound the job asked for; the table's methods are the config's."""
+    table = pd.read_csv(WORK_PRECISION_CSV)
+    bound = study_cost.sweep_seconds(len(WORK_PRECISION["methods"]), WORK_PRECISION["sweep"])
+    assert sorted(table["alpha"].unique()) == sorted(WORK_PRECISION["alpha"])
+    for alpha, runs in table.groupby("alpha"):
+        assert runs["method"].nunique() == len(WORK_PRECISION["methods"])
+        assert (runs["wall_s"] * runs["runs"]).sum() <= bound, alpha
+
+
+def test_the_work_precision_request_covers_its_bound_its_eigenvectors_and_its_fields():
+    """At the config's decay task: the time of the sweeps' bound (no safety factor: the
+    config bounds it) and memory above the baseline for the modal method's dense N x N
+    eigenvectors and for the fields; more grains or outputs never ask for less memory, nor
+    for another time."""
+    n_grains = CONFIG["decay"]["n_grains"]
+    sweep, n_methods = WORK_PRECISION["sweep"], len(WORK_PRECISION["methods"])
+    for alpha in WORK_PRECISION["alpha"]:
+        n_outputs = len(scenes.scene_times(CONFIG["decay"], alpha))
+        asked = study_cost.work_precision_job(n_outputs, n_grains, n_methods, sweep)
+        need_s = STARTUP_S + study_cost.sweep_seconds(n_methods, sweep)
+        assert 60 * asked["runtime"] >= need_s and 60 * (asked["runtime"] - 1) < need_s
+        modal = any(entry["method"] == "modal" for entry in WORK_PRECISION["methods"])
+        eigenvectors_mb = 8 * n_grains**2 / 1e6 if modal else 0.0  # float64
+        assert asked["mem_mb"] >= BASELINE_MB + eigenvectors_mb
+        # the reference's w beside a run's w and v
+        assert asked["mem_mb"] >= BASELINE_MB + 1.5 * resources.fields_mb(n_outputs, n_grains)
+        for bigger in ((2 * n_outputs, n_grains), (n_outputs, 2 * n_grains)):
+            larger = study_cost.work_precision_job(*bigger, n_methods, sweep)
+            assert larger["mem_mb"] >= asked["mem_mb"] and larger["runtime"] == asked["runtime"]
 
 
 def test_unknown_method_is_named():
@@ -126,6 +213,8 @@ def rules_of_workflow():
         }
 
 
+@pytest.mark.slow
+@pytest.mark.pipeline
 def test_every_rule_that_runs_declares_mem_mb_and_runtime():
     """Finds every rule by itself: rules added later are checked too."""
     rules = rules_of_workflow()
@@ -147,6 +236,7 @@ def test_every_rule_that_runs_declares_mem_mb_and_runtime():
     assert lacking == {}, f"rules without mem_mb/runtime: {lacking}"
 
 
+@pytest.mark.slow
 def test_every_rule_that_runs_is_benchmarked():
     """benchmarks/fit_resources.py compares every job's benchmark with its request."""
     unbenchmarked = [
@@ -184,6 +274,8 @@ def dry_run(tmp_path_factory):
     return at
 
 
+@pytest.mark.slow
+@pytest.mark.pipeline
 def test_dry_run_shows_the_resources_of_every_job(dry_run):
     jobs = dry_run(1)
     assert len(jobs) > 60
@@ -198,6 +290,7 @@ def test_dry_run_shows_the_resources_of_every_job(dry_run):
     assert without == []
 
 
+@pytest.mark.slurm
 def test_a_resubmitted_job_asks_for_attempt_times_its_first_request():
     first = {"mem_mb": 300, "runtime": 2}
     assert at_attempt(first, 1) == first
@@ -205,6 +298,9 @@ def test_a_resubmitted_job_asks_for_attempt_times_its_first_request():
     assert at_attempt(first, 3) == {"mem_mb": 900, "runtime": 6}
 
 
+@pytest.mark.slow
+@pytest.mark.slurm
+@pytest.mark.pipeline
 def test_every_job_asks_for_more_at_each_attempt(dry_run):
     """Each job's mem_mb and runtime at attempts 2 and 3 (the profile's retries: 2) are 2 and
     3 times those of attempt 1: a rule whose resources ignore the attempt fails this."""
@@ -225,6 +321,9 @@ def test_every_job_asks_for_more_at_each_attempt(dry_run):
         assert not_grown == {}, f"attempt {attempt}: jobs whose request is not {attempt}x the first"
 
 
+@pytest.mark.slow
+@pytest.mark.slurm
+@pytest.mark.pipeline
 def test_timing_studies_are_exclusive_on_slurm_and_locked_locally(tmp_path):
     """Every rule that asks for the whole machine_share gets a node of its own on SLURM, and the whole
     workflow plans under the SLURM profile (a rule taking workflow.cores would not)."""

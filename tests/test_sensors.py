@@ -4,7 +4,6 @@ sensors' parabola: the closed form of the uniform chain, the dense eigendecompos
 a very fine grid, the linear column as the limit epsilon -> 0, synthetic power laws."""
 
 import copy
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -13,6 +12,7 @@ import yaml
 from scipy.optimize import minimize_scalar
 from scipy.special import jv
 
+from conftest import ROOT
 from granular_column import Column
 from granular_column.errors import ConfigError, MovingWindowError, RunError
 from granular_column.measure.sensors import Sensors, passage, sensor_exponents
@@ -22,7 +22,6 @@ from granular_column.scenes import nonlinear
 from granular_column.scenes.grid import interval_times
 from granular_column.solvers import observe
 
-ROOT = Path(__file__).resolve().parents[1]
 H = 0.02  # the scene's sample interval
 
 

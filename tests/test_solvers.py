@@ -13,27 +13,13 @@ import numpy as np
 import pytest
 from scipy.linalg import eigh_tridiagonal
 
+from conftest import STEPPERS, ids, rel_error
 from granular_column import Column, UnstableIntegrationError, simulate, stable_dt
 from granular_column.solvers import METHODS, kernels, steppers
 from granular_column.solvers.base import SimulationResult, observe
 from granular_column.solvers.laws import linear
 
-STEPPERS = [  # (method, options): every explicit method and corrector
-    ("verlet", {}),
-    ("rkn4", {}),
-    ("rk4", {}),
-    ("gear5", {"corrector": "3/16"}),
-    ("gear5", {"corrector": "3/20"}),
-]
 ALL_METHODS = [("chebyshev", {}), ("modal", {}), ("dop853", {})] + STEPPERS
-
-
-def ids(cases):
-    return [m + "".join(f"-{v}" for v in o.values()) for m, o in cases]
-
-
-def rel_error(x, ref):
-    return np.abs(x - ref).max() / np.abs(ref).max()
 
 
 def test_registry():
@@ -365,6 +351,7 @@ def test_no_subnormal_numbers_ahead_of_the_wave(method, options):
 WINDOW_TOLERANCE = {"dop853": 1e-6}  # adaptive steps: the error norm depends on the window
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("method, options", ALL_METHODS, ids=ids(ALL_METHODS))
 def test_window_matches_full_column(method, options):
     column = Column(2.0, 2000)

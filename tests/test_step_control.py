@@ -87,6 +87,7 @@ def test_forming_steps_take_over_while_the_peak_is_shallow():
     assert forming(FORMING_DEPTH - 1, v, 16, 128) == 16  # from there on the peak lies deeper
 
 
+@pytest.mark.slow
 def test_forming_steps_remove_the_error_made_where_contacts_open():
     # eps = 1e5: the solitary wave forms in the top grains, where contacts open; at 32 steps
     # per passage the error made there dominates the track (measured 3.5e-6 against 1.8e-7

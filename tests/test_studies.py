@@ -6,13 +6,13 @@ import json
 import re
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
 import yaml
 
+from conftest import ROOT, STEPPERS
 from granular_column import Column, UnstableIntegrationError, simulate, stable_dt
 from granular_column.errors import ConfigError
 from granular_column.models.hertz import HertzColumn
@@ -26,20 +26,7 @@ from granular_column.studies import (
     work_precision,
 )
 
-ROOT = Path(__file__).resolve().parents[1]
-EXPLICIT = [
-    ("verlet", {}),
-    ("rkn4", {}),
-    ("rk4", {}),
-    ("gear5", {"corrector": "3/16"}),
-    ("gear5", {"corrector": "3/20"}),
-]
 TEST = {"periods": 200, "energy_growth": 10.0, "checks": 20, "rel_tol": 0.005}
-
-
-@pytest.fixture
-def config():
-    return yaml.safe_load((ROOT / "config.yaml").read_text())
 
 
 # --- Pareto front -------------------------------------------------------------------------
@@ -145,6 +132,7 @@ print(json.dumps(report))
 """
 
 
+@pytest.mark.slow
 def test_no_timed_run_includes_jit_compilation():
     run = subprocess.run(
         [sys.executable, "-c", COMPILES_IN_TIMED_RUNS], capture_output=True, text=True, cwd=ROOT, check=True
@@ -225,7 +213,8 @@ def test_bisection_finds_the_verlet_and_rk4_limits():
         assert limit["dt_max"] < limit["dt_fail"] <= limit["dt_max"] * 1.006
 
 
-@pytest.mark.parametrize(("method", "options"), EXPLICIT, ids=lambda x: str(x) if x else "")
+@pytest.mark.slow
+@pytest.mark.parametrize(("method", "options"), STEPPERS, ids=lambda x: str(x) if x else "")
 def test_each_method_fails_just_above_its_measured_limit(method, options):
     column = Column(5.0, 10_000)
     limit = stability.stability_limit(column, method, options, TEST)
@@ -284,6 +273,8 @@ def test_check_config_quotes_the_bound(config, method, options):
     assert f"dt must be < {bound:.6g}" in str(error.value)
 
 
+@pytest.mark.slow
+@pytest.mark.pipeline
 def test_dry_run_refuses_a_dt_above_the_bound(config, tmp_path):
     config["decay"]["method"] = "rk4"
     config["decay"]["options"] = {"dt": 0.1}

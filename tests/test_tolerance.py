@@ -4,6 +4,7 @@ and grains of |w - w_exact| / max |w_exact| is below tol (issue 8, section 4).""
 import numpy as np
 import pytest
 
+from conftest import rel_error
 from granular_column import Column, simulate
 from granular_column.models import theory
 from granular_column.solvers import exact
@@ -21,10 +22,7 @@ def task(request):
     return column, times, fine, modal
 
 
-def rel_error(w, ref):
-    return float(np.abs(w - ref).max() / np.abs(ref).max())
-
-
+@pytest.mark.slow
 @pytest.mark.parametrize("tol", [1e-2, 1e-4, 1e-8, 1e-12])
 def test_tol_bounds_the_field_error_of_the_run(task, tol):
     column, times, fine, modal = task
@@ -36,6 +34,7 @@ def test_tol_bounds_the_field_error_of_the_run(task, tol):
         assert rel_error(w, fine) >= 1e-3 * tol
 
 
+@pytest.mark.slow
 def test_the_reference_agrees_with_the_modal_solution(task):
     _, _, fine, modal = task
     assert rel_error(fine, modal) <= 1e-9
