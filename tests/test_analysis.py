@@ -187,6 +187,7 @@ def test_table_one_never_prints_a_zero_error_bar(err, shown):
     assert not re.search(r"± 0\.0+(?!\d)", markdown)  # no ± 0.0000, at any number of digits
 
 
+@pytest.mark.slow
 def test_saved_figures_carry_no_volatile_metadata(tmp_path, monkeypatch):
     from granular_column.plotting import style as plotting
 

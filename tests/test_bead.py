@@ -417,6 +417,7 @@ def test_steel_from_cells_computed_here_agrees_with_its_direct_run(maps):
     assert direct == pytest.approx(13, abs=1)
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not LOSS_MAP.exists(), reason="results/nonlinear/loss_map.csv not made yet")
 @pytest.mark.parametrize("inputs", [STEEL, GLASS], ids=["steel_1mm_s", "glass_3mm_s"])
 def test_the_committed_map_agrees_with_direct_runs(maps, inputs):
@@ -446,6 +447,7 @@ def test_verify_through_the_cli_prints_both_answers(results_dir, capsys):
     assert "Table I's law within 1 % below depth 100 (1 m) in 10000 grains; the 10000-grain map: 100" in out
 
 
+@pytest.mark.slow
 def test_verify_runs_a_bead_outside_the_map(maps):
     # e = 0.2: tau = 0.29, beyond the map; the direct run answers alone
     answer = bead.bead_answer(

@@ -381,6 +381,7 @@ class DashpotColumn:
         return float(self.n_grains)
 
 
+@pytest.mark.slow
 def test_a_registered_velocity_law_runs_and_is_bounded(monkeypatch):
     monkeypatch.setitem(LAWS, DashpotLaw.name, None)
     register_law(DashpotLaw)

@@ -329,6 +329,7 @@ def test_the_window_step_grows_with_the_window_and_stays_stable(method):
     assert grown.self_check["check_max_dev"] <= 1e-9
 
 
+@pytest.mark.slow
 def test_the_window_step_under_the_step_control_keeps_the_scenes_tolerance():
     """With the scene's step control (the longer steps near the top alone would not resolve
     the young pulse), rkn4's track stays within peak_tol of a run at a tenth of the step

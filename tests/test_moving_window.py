@@ -59,6 +59,7 @@ def test_moving_window_peaks_match_the_full_column(growing, alpha):
     assert run.work["grain_matvecs"] < reference.work["grain_matvecs"] / 10
 
 
+@pytest.mark.slow
 def test_a_short_margin_gives_errors_the_self_check_catches(growing):
     alpha = 2.0
     column = Column(alpha, N_DEEP)
