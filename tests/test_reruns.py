@@ -79,6 +79,7 @@ def workflow(tmp_path_factory):
         for path in line.split(",")
     ]
     assert len(outputs) > 80
+    (workdir / "outputs.txt").write_text("\n".join(outputs))  # every output of `all`
     for path in outputs:
         (workdir / path).parent.mkdir(parents=True, exist_ok=True)
         (workdir / path).touch()
@@ -281,3 +282,20 @@ def test_a_loss_map_epsilon_runs_its_cells_alone(workflow, tmp_path):
         workflow, tmp_path, lambda c: c["nonlinear"]["loss_map"]["epsilon"].insert(0, 3.0e-4)
     )
     assert counts == {"loss_map_cells": 1, "loss_map": 1, "plot_loss_map": 1}
+
+
+def test_the_first_command_regenerates_every_committed_result(workflow):
+    # a fresh clone cannot trust results/ (no .snakemake/ records, no intermediates, git's
+    # mtimes): the README's first command reruns every job on purpose, and that covers every
+    # committed file; what it makes beyond them is ignored by git (the intermediates)
+    readme = (ROOT / "README.md").read_text()
+    first = next(line for line in readme.splitlines() if "pip install" in line and "snakemake all" in line)
+    assert first.split("&&")[-1].split() == ["snakemake", "all", "--cores", "2", "--forceall"]
+    outputs = set((workflow / "outputs.txt").read_text().split("\n"))
+
+    def git(*args):
+        return subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True).stdout.split()
+
+    committed = set(git("ls-files", "results"))
+    assert len(committed) > 300 and committed <= outputs, sorted(committed - outputs)
+    assert sorted(outputs - committed) == sorted(git("check-ignore", *(outputs - committed)))

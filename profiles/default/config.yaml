@@ -10,3 +10,9 @@ resources:
   - machine_share=1000
 default-resources:
   - machine_share=1
+# A run killed partway (SIGKILL, a lost terminal) leaves its lock (`snakemake --unlock` clears
+# it) and may leave a job with some of its outputs written (each file is complete: every
+# script writes through granular_column.pipeline.io, to a temporary file renamed into place),
+# which Snakemake still marks incomplete. The next run reruns such a job instead of stopping
+# on it; every finished job is kept (tests/test_fault.py).
+rerun-incomplete: true

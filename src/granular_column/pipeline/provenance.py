@@ -5,8 +5,16 @@ A rule passes ``code_hash(script)`` as a param instead: the hash covers the scri
 module of this package that it imports, directly or through other modules (found by reading
 the import statements, without importing anything). Editing a kernel changes the hash of
 every rule whose script reaches that kernel, and Snakemake's params trigger reruns exactly
-those rules (and, through their outputs, everything downstream). Because it hashes content,
-not modification times, a fresh clone or a branch switch reruns nothing that did not change.
+those rules (and, through their outputs, everything downstream).
+
+The hash is of content, so it moves only when the code does; but Snakemake records it, like
+every param, in the ``.snakemake/`` of the checkout that ran the job, and also reruns a rule
+whose script is newer than its outputs. A fresh clone has no such record, none of the
+uncommitted intermediates (the simulated fields, the studies' per-alpha parts) and the
+modification times of its checkout, so it cannot tell the committed ``results/`` from stale
+ones: the README's first command regenerates everything on purpose (``--forceall``), and from
+then on a change reruns exactly the rules it affects (tests/test_reruns.py). A branch switch
+also reruns the rules whose script git rewrote.
 """
 
 import ast
