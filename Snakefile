@@ -2,7 +2,12 @@
 #   snakemake all --cores 2      the paper and every further study
 #   snakemake paper --cores 2    the paper only
 
-from snakemake.utils import min_version, validate
+import sys
+
+from snakemake.utils import min_version
+
+from granular_column.errors import ConfigError
+from granular_column.scenes.config import validate_config
 
 min_version("9.0")
 
@@ -10,7 +15,15 @@ min_version("9.0")
 configfile: "config.yaml"
 
 
-validate(config, "workflow/schemas/config.schema.yaml")
+# The schema and check_config: a bad config stops here with one line, the full report in the log
+try:
+    validate_config(
+        config,
+        f"{workflow.basedir}/workflow/schemas/config.schema.yaml",
+        log=".snakemake/log/config_error.log",
+    )
+except ConfigError as error:
+    sys.exit(f"ConfigError: {error}")
 
 
 include: "workflow/rules/common.smk"

@@ -25,17 +25,26 @@ BEAD_INPUTS = (
     ("density", "density rho, kg/m^3 (> 0)"),
     ("diameter", "bead diameter d, m (> 0)"),
     ("restitution", "coefficient of restitution e of two beads, in (0, 1)..."),
-    ("restitution_speed", "...measured at this relative speed u, m/s (> 0)"),
+    ("restitution_speed", "...measured at this relative speed u, m/s (0 < u < 10)"),
     ("impact_speed", "impact speed V of the kick on the top bead, m/s (> 0)"),
 )
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse's parser whose errors (a missing option, a value that is not a number) are one
+    line on stderr, naming the option, and exit status 2: as a ConfigError's (no usage dump;
+    ``--help`` gives it)."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="granular-column",
         description="Impulse waves in a vertical column of heavy grains (Phys. Rev. E 66, 011307).",
     )
-    commands = parser.add_subparsers(dest="command", required=True, metavar="command")
+    commands = parser.add_subparsers(dest="command", required=True, metavar="command", parser_class=_Parser)
     bead = commands.add_parser(
         "bead",
         help="below which depth Table I's decay law holds for your beads, beyond which the losses take over",

@@ -18,7 +18,9 @@ definitions:
   n_grains:
     type: integer
     minimum: 3
-    description: number of grains in the column; at least 3
+    maximum: 10000000
+    # at most ten times the deep scene's column: the checks at the start build arrays this long
+    description: number of grains in the column, 3 to 10^7
   options:
     type: object
     default: {}
@@ -472,9 +474,10 @@ properties:
       density: {type: [number, string], exclusiveMinimum: 0, description: "kg/m^3"}
       diameter: {type: [number, string], exclusiveMinimum: 0, description: "m"}
       restitution: {type: [number, string], exclusiveMinimum: 0, exclusiveMaximum: 1, description: "e"}
-      restitution_speed: {type: [number, string], exclusiveMinimum: 0, description: "the relative speed e was measured at, m/s"}
+      restitution_speed: {type: [number, string], exclusiveMinimum: 0, exclusiveMaximum: 10, description: "the relative speed e was measured at, m/s"}
       impact_speed: {type: [number, string], exclusiveMinimum: 0, description: "m/s"}
       tolerance: {type: [number, string], exclusiveMinimum: 0, exclusiveMaximum: 1, description: "the loss depth's, one of the loss map's (default 0.1)"}
       law: {type: string, enum: [kuwabara_kono, dashpot], description: "dashpot: with verify only (no map)"}
       verify: {type: [boolean, string], description: "also run the bead directly (default false)"}
-required: [profiles, decay, collapse, deep, table, studies]
+# every block the workflow reads at its start (common.smk); bead only for the bead rule
+required: [profiles, decay, collapse, deep, table, studies, nonlinear, nonlinear_deep, materials, restitution]

@@ -128,6 +128,25 @@ def _check_entry(entry, ranges, extra, at):
         check_number(f"{at}[{key!r}]", entry[key], low, high=high)
 
 
+def check_units(material, where):
+    """ConfigError naming ``where`` and the constants unless the units of ``material``'s beads
+    (:func:`elastic_units`: K, m, Delta_1, T) are finite and > 0: constants each in range can
+    still underflow or overflow together (a diameter of 1e-300 m has a mass of 0)."""
+    try:
+        with np.errstate(all="ignore"):
+            units = elastic_units(material)
+        values = {"K": units.stiffness, "m": units.mass, "Delta_1": units.overlap, "T": units.time}
+    except OverflowError:  # a float's power beyond 1.8e308
+        values = {"K": np.inf, "m": np.inf, "Delta_1": np.inf, "T": np.inf}
+    if not all(np.isfinite(value) and value > 0 for value in values.values()):
+        shown = ", ".join(f"{key}={value:.3g}" for key, value in values.items())
+        raise ConfigError(
+            f"{where}: its beads' units ({shown}) are not all finite and > 0: diameter="
+            f"{material['diameter']!r}, density={material['density']!r} and youngs_modulus="
+            f"{material['youngs_modulus']!r} are beyond what double precision can take"
+        )
+
+
 def check_materials(block, where="config['materials']"):
     """Checks of the ``materials`` block (name -> entry); ConfigError naming the material and key."""
     if not isinstance(block, dict) or not block:
@@ -140,12 +159,15 @@ def check_materials(block, where="config['materials']"):
             raise ConfigError(
                 f"{at}['sources'] must give a source for each of {list(SOURCED)}, got {sources!r}"
             )
+        check_units(material, at)
 
 
-def check_restitution(block, names, where="config['restitution']"):
+def check_restitution(block, names, where="config['restitution']", materials=None):
     """Checks of the ``restitution`` block: an entry (value, speed, source) for each material
     of ``names``, e reachable by the viscoelastic law, the source a citation or ``assumed``;
-    ConfigError naming the material, the key and the value."""
+    with ``materials`` (the ``materials`` block), each named material's damping found for its
+    e (:func:`material_units`, the tabulated inverse); ConfigError naming the material, the
+    key and the value."""
     if not isinstance(block, dict):
         raise ConfigError(f"{where} must map material names to (value, speed, source), got {block!r}")
     missing = sorted(set(names) - set(block))
@@ -161,6 +183,13 @@ def check_restitution(block, names, where="config['restitution']"):
                 f"{at}['value']={entry['value']!r} is not reachable by the viscoelastic law: it must be "
                 f"> {lowest_restitution():.3g}"
             )
+    for name in names if materials else ():
+        try:
+            material_units(bead(materials[name], block[name]), exact=False)
+        except ConfigError as error:
+            raise ConfigError(
+                f"{where}[{name!r}] of the beads of config['materials'][{name!r}]: {error}"
+            ) from None
 
 
 def elastic_units(material, g=9.81) -> BeadUnits:

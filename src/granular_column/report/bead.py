@@ -19,7 +19,7 @@ runs import the solvers when they start, and take the exact units.
 from dataclasses import replace
 
 from granular_column.errors import ConfigError
-from granular_column.models.beads import bead_units, material_units
+from granular_column.models.beads import RESTITUTION_RANGES, bead_units, check_units, material_units
 from granular_column.models.restitution import check_number
 from granular_column.report.bead_maps import (
     DECAY_TOLERANCES,
@@ -62,14 +62,18 @@ def check_inputs(
         ("youngs_modulus", youngs_modulus),
         ("density", density),
         ("diameter", diameter),
-        ("restitution_speed", restitution_speed),
         ("impact_speed", impact_speed),
     ):
         values[key] = check_number(key, value, 0.0)
+    # e measured at a relative speed below 10 m/s, as config.yaml's restitution entries
+    values["restitution_speed"] = check_number(
+        "restitution_speed", restitution_speed, 0.0, high=RESTITUTION_RANGES["speed"][1]
+    )
     values["poisson_ratio"] = check_number("poisson_ratio", poisson_ratio, -1.0, high=0.5)
     values["restitution"] = check_number("restitution", restitution, 0.0, high=1.0)
     check_number("tolerance", tolerance, 0.0, high=1.0)
     check_law(law, verify)
+    check_units(values, "the bead's inputs")
     return {key: values[key] for key in INPUT_KEYS}
 
 

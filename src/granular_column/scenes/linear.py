@@ -19,7 +19,12 @@ from granular_column.measure.peaks import PULSE_MARGIN
 from granular_column.models import theory
 from granular_column.models.column import Column
 from granular_column.scenes.grid import interval_times
+from granular_column.scenes.options import check_method_options
 from granular_column.solvers import METHODS, stable_dt
+
+# The most outputs an interval scene may ask for: far above any of config.yaml's (the deep
+# scene's: len(scene_times(config["deep"], 1.5))), far below what an array of times can hold
+MAX_OUTPUTS = 1e6
 
 
 def scene_names(config: dict) -> list[str]:
@@ -58,8 +63,29 @@ def alpha_label(alpha: float) -> str:
 
 
 def largest_front_depth(n_grains: int, alpha: float, margin: float) -> float:
-    """The deepest front z0 whose pulse, ``margin`` pulse lengths ahead of it, stays inside."""
-    return brentq(lambda z: z + margin * theory.pulse_length(z, alpha) - n_grains, 1.0, n_grains)
+    """The deepest front z0 whose pulse, ``margin`` pulse lengths ahead of it, stays inside;
+    0 if even the front at the first grain has its pulse reach beyond the bottom."""
+
+    def beyond(z):
+        return z + margin * theory.pulse_length(z, alpha) - n_grains
+
+    if beyond(1.0) >= 0:
+        return 0.0
+    return brentq(beyond, 1.0, n_grains)
+
+
+def check_outputs(scene: dict, where: str):
+    """Refuse a scene whose output grid (``interval`` up to the front's arrival at
+    ``stop_depth``, at the slowest alpha) has more than MAX_OUTPUTS times."""
+    if "stop_depth" not in scene:
+        return
+    t_stop = max(float(theory.front_arrival_time(float(scene["stop_depth"]), a)) for a in alphas(scene))
+    count = t_stop / float(scene["interval"])
+    if not count <= MAX_OUTPUTS:
+        raise ConfigError(
+            f"{where}['interval']={scene['interval']} and stop_depth={scene['stop_depth']} give "
+            f"{count:.3g} outputs: at most {MAX_OUTPUTS:g} are allowed (raise interval or lower stop_depth)"
+        )
 
 
 def check_front_inside(scene: dict, where: str, margin: float = PULSE_MARGIN):
@@ -67,6 +93,7 @@ def check_front_inside(scene: dict, where: str, margin: float = PULSE_MARGIN):
     ahead of it, beyond the bottom of the column: what it measures would include the wave
     reflected there. The error names the key and its largest allowed value."""
     n = scene["n_grains"]
+    check_outputs(scene, where)
     key = "stop_depth" if "stop_depth" in scene else "depths"
     allowed = []
     for alpha in alphas(scene):
@@ -110,6 +137,8 @@ def check_deep(scene: dict):
             f"{where}['fit']['lag']={fit['lag']} must be a multiple of interval={scene['interval']}"
         )
     METHODS["chebyshev"].check_option_names(scene.get("options", {}), f"{where}['options']")
+    column = Column(alphas(scene)[0], scene["n_grains"])
+    check_method_options("chebyshev", column, scene.get("options", {}), f"{where}['options']")
 
 
 def check_scenes(config: dict):
@@ -142,6 +171,8 @@ def check_scenes(config: dict):
         options = scene.get("options", {})
         solver = METHODS[method]
         solver.check_option_names(options, f"{where}['options']")
+        column = Column(alphas(scene)[0], scene["n_grains"])
+        check_method_options(method, column, options, f"{where}['options']")
         if solver.explicit:
             for alpha in alphas(scene):
                 column = Column(alpha, scene["n_grains"])

@@ -126,6 +126,14 @@ def check_losses(scene, materials):
             f"config['nonlinear']['axis_material']={axis!r} is not in config['materials']: "
             f"known materials are {known}"
         )
+    sweep = losses.get("restitution_sweep")
+    if sweep and axis is not None:
+        try:
+            restitution_dampings(materials[axis], sweep["values"], sweep["speed"], exact=False)
+        except ConfigError as error:
+            raise ConfigError(
+                f"{where}['restitution_sweep'] on the beads of config['materials'][{axis!r}]: {error}"
+            ) from None
 
 
 def damped_column(scene, material, epsilon):

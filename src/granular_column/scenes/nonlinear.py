@@ -29,7 +29,9 @@ from granular_column.measure.observers import BottomAtRest, MinOverlap, PeakTrac
 from granular_column.measure.peaks import LOBE_JUMP, PULSE_MARGIN, check_advancing
 from granular_column.measure.sensors import Sensors, check_grains
 from granular_column.models import theory
+from granular_column.models.column import Column
 from granular_column.scenes.grid import interval_times
+from granular_column.scenes.options import check_method_options
 from granular_column.solvers.base import observe
 from granular_column.solvers.window import GUARD
 
@@ -68,6 +70,12 @@ def check_scene(scene):
     n = scene["n_grains"]
     span = scene["interval"]
     fastest = HertzColumn(scene["alpha"], n, max(eps))
+    check_method_options(scene["method"], fastest, scene.get("options", {}), f"{where}['options']")
+    for key, column in (("linear", Column(scene["alpha"], n)), ("losses", fastest)):
+        block = scene[key]
+        check_method_options(
+            block["method"], column, block.get("options", {}), f"{where}[{key!r}]['options']"
+        )
     allowed = max_stop_depth(fastest, span)
     if scene["stop_depth"] > allowed:
         raise ConfigError(

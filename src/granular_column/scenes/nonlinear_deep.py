@@ -28,6 +28,8 @@ finely throughout would cost 500 outputs per interval over ~10^4 time units). A 
 begins or ends at its maximum (the window missed the passage) is an error.
 """
 
+from functools import lru_cache
+
 import numpy as np
 import pandas as pd
 
@@ -41,6 +43,7 @@ from granular_column.scenes.nonlinear import (
     sensor_samples,
     sensor_stop_depth,
 )
+from granular_column.scenes.options import check_method_options
 from granular_column.solvers.base import observe
 
 # What the deep scene takes from the ``nonlinear`` block
@@ -129,12 +132,22 @@ def unlinked_reason(config):
     )
 
 
+@lru_cache(maxsize=16)
+def _deep_limits(alpha, n_grains, epsilon, stop_depth, interval):
+    """(reach, allowed): the depth the last peak of a run to ``stop_depth`` may reach, and the
+    deepest stop_depth that keeps the pulse inside the column, at the fastest ``epsilon``.
+    Remembered: at 10^6 grains this is the longest of the checks, and the workflow's start
+    checks twice (the Snakefile's validate_config, common.smk's check_config)."""
+    from granular_column.models.hertz import HertzColumn
+
+    fastest = HertzColumn(alpha, n_grains, epsilon)
+    return float(fastest.front_reach(stop_depth, interval)), max_stop_depth(fastest, interval)
+
+
 def check_deep(config):
     """Every peak it measures must lie inside the linear run's track and the column, and the
     sensors above its stop_depth; else ConfigError naming the key. (Nothing to check when it
     is not :func:`linked`.)"""
-    from granular_column.models.hertz import HertzColumn
-
     where = "config['nonlinear_deep']"
     scene, deep = deep_scene(config), config["deep"]
     for speed in scene["speed_runs"]:
@@ -157,9 +170,13 @@ def check_deep(config):
             )
     if not linked(config):
         return
-    fastest = HertzColumn(scene["alpha"], scene["n_grains"], max(map(float, scene["epsilon"])))
-    reach = float(fastest.front_reach(scene["stop_depth"], scene["interval"]))
-    allowed = max_stop_depth(fastest, scene["interval"])
+    reach, allowed = _deep_limits(
+        float(scene["alpha"]),
+        int(scene["n_grains"]),
+        max(map(float, scene["epsilon"])),
+        float(scene["stop_depth"]),
+        float(scene["interval"]),
+    )
     if reach > deep["stop_depth"] or scene["stop_depth"] > allowed:
         raise ConfigError(
             f"{where}['stop_depth']={scene['stop_depth']}: its last peak may lie at depth {reach:.0f}, "
@@ -173,6 +190,12 @@ def check_deep(config):
                 f"{where}['epsilon_options']: epsilon={value:g} must be one of {where}['epsilon'] "
                 f"(each listed once), got {scene['epsilon_options']}"
             )
+    from granular_column.models.hertz import HertzColumn
+
+    column = HertzColumn(scene["alpha"], scene["n_grains"], max(scene["epsilon"]))  # one column for all
+    for epsilon in {max(scene["epsilon"]), *listed}:
+        key = "epsilon_options" if epsilon in listed else "options"
+        check_method_options(scene["method"], column, run_options(scene, epsilon), f"{where}[{key!r}]")
     grains = check_grains(scene["sensors"], scene["n_grains"], f"{where}['sensors']")
     if sensor_stop_depth(grains, scene["alpha"]) > scene["stop_depth"]:
         raise ConfigError(

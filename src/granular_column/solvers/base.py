@@ -10,10 +10,15 @@ from typing import ClassVar
 import numpy as np
 
 from granular_column.errors import ConfigError, UnstableIntegrationError
-from granular_column.models.column import Column
+from granular_column.models.column import NUMBER, Column
 from granular_column.solvers.kernels import at_rest, moving_extent, padded, padded_pair
 from granular_column.solvers.laws import ColumnModel, force_law
 from granular_column.solvers.window import GUARD, window_size
+
+
+def is_number(value) -> bool:
+    """A real number, not a bool: what a numeric option must be."""
+    return isinstance(value, NUMBER) and not isinstance(value, bool)
 
 
 @dataclass

@@ -7,7 +7,7 @@ from scipy.fft import dct
 from scipy.linalg import eigh_tridiagonal
 
 from granular_column.solvers import kernels, moving
-from granular_column.solvers.base import Solver, register
+from granular_column.solvers.base import Solver, is_number, register
 from granular_column.solvers.window import window_size
 
 # Errors made in v grow in w on the way to later outputs (sin(sqrt(l) t)/sqrt(l) <= t): with
@@ -19,7 +19,7 @@ _TOL_FLOOR = 1e-15
 
 
 def _check_tol(tol):
-    if not (np.isfinite(tol) and tol > 0):
+    if not (is_number(tol) and np.isfinite(tol) and tol > 0):
         raise ValueError(f"tol must be a finite number > 0, got tol={tol!r}")
     if tol < _TOL_FLOOR:
         raise ValueError(f"tol={tol!r} is below what double precision can deliver; use tol >= {_TOL_FLOOR:g}")

@@ -6,7 +6,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from granular_column.errors import IntegrationFailedError
-from granular_column.solvers.base import Solver, register
+from granular_column.solvers.base import Solver, is_number, register
 
 
 @register
@@ -18,7 +18,8 @@ class DOP853(Solver):
 
     def check_options(self):
         for key in ("rtol", "atol"):
-            if not (np.isfinite(self.options[key]) and self.options[key] > 0):
+            value = self.options[key]
+            if not (is_number(value) and np.isfinite(value) and value > 0):
                 raise ValueError(f"{key} must be a finite number > 0, got {key}={self.options[key]!r}")
         self.work.update(rhs_evaluations=0)
 

@@ -66,7 +66,7 @@ from scipy.optimize import brentq
 
 from granular_column.errors import ConfigError
 from granular_column.solvers import moving_steps
-from granular_column.solvers.base import Solver, _pad, register
+from granular_column.solvers.base import Solver, _pad, is_number, register
 from granular_column.solvers.step_control import controlled_step, forming
 
 # Largest growth of a mode's amplitude per step that still counts as stable (see above).
@@ -127,14 +127,14 @@ class Stepper(Solver):
 
     def check_options(self):
         dt = self.options["dt"]
-        if not (np.isfinite(dt) and dt > 0):
+        if not (is_number(dt) and np.isfinite(dt) and dt > 0):
             raise ValueError(f"dt must be a finite number > 0, got dt={dt!r}")
         growth = self.options["max_energy_growth"]
-        if not growth > 0:
+        if not (is_number(growth) and growth > 0):
             raise ValueError(f"max_energy_growth must be > 0, got max_energy_growth={growth!r}")
         for key in ("pulse_steps", "forming_steps"):
             steps = self.options[key]
-            if not (np.isfinite(steps) and steps >= 0):
+            if not (is_number(steps) and np.isfinite(steps) and steps >= 0):
                 raise ValueError(f"{key} must be a finite number >= 0, got {key}={steps!r}")
         self.work.update(steps=0, grain_steps=0, dt_min=float(dt))
         self._dt = dt  # the step of the next output interval (_control, follow_window)
