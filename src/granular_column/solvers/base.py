@@ -10,7 +10,7 @@ from typing import ClassVar, Protocol, runtime_checkable
 import numpy as np
 
 from granular_column.errors import ConfigError, UnstableIntegrationError
-from granular_column.models.column import Column
+from granular_column.models.column import NUMBER, Column
 from granular_column.solvers.kernels import at_rest, moving_extent, padded, padded_pair
 from granular_column.solvers.laws import ColumnModel, force_law
 from granular_column.solvers.window import WINDOW_GUARD, window_size
@@ -20,6 +20,11 @@ def energy_bound(energy, growth):
     """The most energy a run from ``energy`` may reach, with the explicit methods' allowed
     ``growth`` (option max_energy_growth): what their stable steps and windows are bounded at."""
     return energy * (1 + growth)
+
+
+def is_number(value) -> bool:
+    """A real number, not a bool: what a numeric option must be."""
+    return isinstance(value, NUMBER) and not isinstance(value, bool)
 
 
 @dataclass
