@@ -54,7 +54,9 @@ STUDIES = [
         ext=["png", "pdf"],
     ),
     f"{RESULTS}/work_precision.csv",
+    f"{RESULTS}/work_precision_timing.csv",
     f"{RESULTS}/stability.csv",
+    f"{RESULTS}/stability_timing.csv",
 ]
 # The deep scene (Fig 8): does the decay reach the long-wave theory?
 DEEP_TARGETS = [
@@ -76,6 +78,7 @@ NONLINEAR_TARGETS = [
     f"{RESULTS}/nonlinear/impact_speeds.csv",
     f"{RESULTS}/nonlinear/impact_speeds.md",
     f"{RESULTS}/nonlinear/work_precision.csv",
+    f"{RESULTS}/nonlinear/work_precision_timing.csv",
     f"{RESULTS}/nonlinear/sensors.csv",
     f"{RESULTS}/nonlinear/sensor_exponents.csv",
     f"{RESULTS}/nonlinear/losses.csv",

@@ -93,10 +93,13 @@ studies:
       single_run_above_s: 5.0  # ...or of one run, if it takes longer than this
       probe: 1.05  # a fixed-step method first runs at probe * stable_dt (expected to fail),
       start: 0.95  # then at start * stable_dt and smaller steps,
-      ratio: 0.5  # each `ratio` times the last,
+      ratio: 0.5  # each `ratio` times the last, at most max_points of them,
+      max_points: 12
       target_error: 1.0e-8  # until the field error is below this,
-      max_run_s: 2.0  # or the next run would take longer than this,
-      sweep_budget_s: 25.0  # or the sweep has taken this long in all.
+      max_run_matvecs: 3.0e+9  # or the next run would do more grain matvecs than this.
+      # The others run at each of their values until the field error is below target_error.
+      # No stop depends on a wall time: a rerun makes the same points (work_precision.csv),
+      # only their times move (work_precision_timing.csv).
     methods:
       - {method: verlet}
       - {method: rkn4}
@@ -242,9 +245,9 @@ nonlinear:
       probe: 0  # the steppers refuse a step above their bound for a HertzColumn
       start: 0.95
       ratio: 0.5
+      max_points: 12
       target_error: 1.0e-10
-      max_run_s: 3.0
-      sweep_budget_s: 12.0
+      max_run_matvecs: 2.5e+9  # (as studies.work_precision.sweep: no stop on a wall time)
     methods:
       - {method: verlet}
       - {method: rkn4}

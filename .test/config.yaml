@@ -68,9 +68,9 @@ studies:
       probe: 1.05
       start: 0.95
       ratio: 0.5
+      max_points: 6
       target_error: 1.0e-6
-      max_run_s: 0.5
-      sweep_budget_s: 3.0
+      max_run_matvecs: 2.0e+8
     methods:
       - {method: rkn4}
       - {method: chebyshev, setting: tol, values: [1.0e-4, 1.0e-8, 1.0e-12]}

@@ -40,7 +40,7 @@ nonlinear:
     epsilon: [100.0]
     stop_depth: 600
     reference_fraction: 0.1
-    sweep: {repeats: 1, single_run_above_s: 2.0, probe: 0, start: 0.95, ratio: 0.5, target_error: 1.0e-9, max_run_s: 0.5, sweep_budget_s: 2.0}
+    sweep: {repeats: 1, single_run_above_s: 2.0, probe: 0, start: 0.95, ratio: 0.5, max_points: 6, target_error: 1.0e-9, max_run_matvecs: 2.0e+8}
     methods:
       - {method: verlet}
       - {method: rkn4}

@@ -4,10 +4,14 @@ import pandas as pd
 
 from granular_column.pipeline.io import logger_to, write_csv
 from granular_column.studies.pareto import fastest, mark_pareto
-from granular_column.studies.work_precision import COLUMNS
+from granular_column.studies.work_precision import join, split
 
 log = logger_to(snakemake.log[0])
-table = mark_pareto(pd.concat([pd.read_csv(path) for path in snakemake.input], ignore_index=True))
+parts = [
+    join(pd.read_csv(accuracy), pd.read_csv(timing))
+    for accuracy, timing in zip(snakemake.input.accuracy, snakemake.input.timing, strict=True)
+]
+table = mark_pareto(pd.concat(parts, ignore_index=True))
 best = fastest(table, snakemake.params.beta_target)
 for row in best.itertuples():
     log.info(
@@ -19,4 +23,6 @@ for row in best.itertuples():
         row.setting,
         row.wall_s,
     )
-write_csv(table[COLUMNS], snakemake.output[0])
+accuracy, timing = split(table)
+write_csv(accuracy, snakemake.output.accuracy)
+write_csv(timing, snakemake.output.timing)

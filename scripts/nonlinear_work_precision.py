@@ -7,4 +7,6 @@ log = logger_to(snakemake.log[0])
 p = snakemake.params
 table = nonlinear_precision.work_precision(p.scene, p.epsilon, p.study, log=log)
 log.info("%d points, %.0f s of runs", len(table), (table["wall_s"] * table["runs"]).sum())
-write_csv(table, snakemake.output[0])
+accuracy, timing = nonlinear_precision.split(table)
+write_csv(accuracy, snakemake.output.accuracy)
+write_csv(timing, snakemake.output.timing)

@@ -1,6 +1,7 @@
 """What jobs ask a scheduler for: the work model against the solvers' own counts, and
 every rule of the workflow declaring mem_mb and runtime."""
 
+import math
 import re
 import subprocess
 import sys
@@ -11,7 +12,8 @@ import pytest
 from granular_column import Column, simulate, stable_dt
 from granular_column.cost import linear as resources
 from granular_column.cost import studies as study_cost
-from granular_column.cost.request import MIN_RUNTIME, at_attempt, light_job, request
+from granular_column.cost.request import MIN_RUNTIME, STARTUP_S, at_attempt, light_job, request
+from granular_column.errors import ConfigError
 from granular_column.scenes import linear as scenes
 from granular_column.studies.stability import stability_limit
 
@@ -88,10 +90,15 @@ def test_every_family_asks_through_the_one_policy():
     assert resources.simulation(3.0, 5000, times, "rk4", {"dt": 0.001}) == request(seconds, arrays)
     assert resources.fields_mb(100, 1000) == pytest.approx(1.6)  # 2 fields x 100 x 1000 doubles
     assert light_job() == {"mem_mb": 200, "runtime": 2}
-    sweep = {"repeats": 3, "max_run_s": 2.0, "single_run_above_s": 5.0, "sweep_budget_s": 25.0}
-    # 15 s for the reference point, then 8 methods x (25 s + 2 x 15 s): 455 s + 12 s start-up
-    assert study_cost.sweep_seconds(8, sweep) == 455.0
-    assert study_cost.work_precision_job(124, 10_000, 8, sweep) == {"mem_mb": 1500, "runtime": 8}
+    sweep = {"repeats": 3, "max_run_matvecs": 1e9, "ratio": 0.5}
+    # a run of 1e9 grain matvecs at gear5's rate for the reference, then 8 methods x (3 repeats
+    # x (2 runs' work below the bound + the probe) + the warm-up): 8 x 10 + 1 = 81 runs
+    run = study_cost.linear.SECONDS_PER_UPDATE["gear5"] * 1e9
+    assert study_cost.sweep_seconds(8, sweep) == pytest.approx(81 * run)
+    minutes = math.ceil((81 * run + STARTUP_S) / 60)
+    assert study_cost.work_precision_job(124, 10_000, 8, sweep) == {"mem_mb": 1500, "runtime": minutes}
+    with pytest.raises(ConfigError, match="'max_run_s'"):
+        study_cost.sweep_seconds(8, {"max_run_s": 2.0})
 
 
 def test_unknown_method_is_named():

@@ -81,9 +81,8 @@ TINY_DECAY = {"n_grains": 200, "interval": 5, "stop_depth": 150, "fit": {"lags":
 
 def test_sweep_keeps_unstable_runs_and_verlet_converges_at_second_order():
     variants = [{"method": "verlet"}, {"method": "chebyshev", "values": [1e-3, 1e-6, 1e-9]}]
-    table = work_precision.work_precision(
-        TINY_DECAY, 2.0, variants, repeats=1, probe=1.5, target_error=1e-8, max_points=5, max_run_s=5.0
-    )
+    settings = {"repeats": 1, "probe": 1.5, "target_error": 1e-8, "max_points": 5}
+    table = work_precision.work_precision(TINY_DECAY, 2.0, variants, settings)
     verlet = table[table["method"] == "verlet"]
     assert verlet["status"].iloc[0] == "unstable"  # 1.5 x the bound: kept, as a failure
     assert verlet["wall_s"].iloc[0] > 0 and np.isnan(verlet["field_err"].iloc[0])
@@ -140,7 +139,7 @@ study = {"stop_depth": 60, "reference_fraction": 0.05, "reference_rtol": 1e-10}
 study.update(sweep=sweep, methods=methods)
 nonlinear_precision.work_precision({"alpha": 1.5, "n_grains": 200, "interval": 5}, 1.0, study)
 task = {"n_grains": 200, "interval": 5, "stop_depth": 100, "fit": {"lags": [5], "z_min": [20]}}
-work_precision.work_precision(task, 2.0, methods, **sweep)
+work_precision.work_precision(task, 2.0, methods, sweep)
 print(json.dumps(report))
 """
 

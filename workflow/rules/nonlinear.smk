@@ -227,7 +227,8 @@ rule plot_fig11:
 rule nonlinear_work_precision:
     """Every method swept over its step on the nonlinear task at one epsilon, timed."""
     output:
-        f"{RESULTS}/nonlinear/work_precision/eps_{{epsilon}}.csv",
+        accuracy=f"{RESULTS}/nonlinear/work_precision/eps_{{epsilon}}.csv",
+        timing=f"{RESULTS}/nonlinear/work_precision/timing/eps_{{epsilon}}.csv",
     log:
         f"{RESULTS}/logs/nonlinear_work_precision/eps_{{epsilon}}.log",
     benchmark:
@@ -252,12 +253,17 @@ rule nonlinear_work_precision:
 rule plot_work_precision_nonlinear:
     """Error against wall time on the nonlinear task, with the Pareto front."""
     input:
-        expand(
+        accuracy=expand(
             f"{RESULTS}/nonlinear/work_precision/eps_{{e}}.csv",
+            e=[nonlinear.epsilon_label(e) for e in NL_WP["epsilon"]],
+        ),
+        timing=expand(
+            f"{RESULTS}/nonlinear/work_precision/timing/eps_{{e}}.csv",
             e=[nonlinear.epsilon_label(e) for e in NL_WP["epsilon"]],
         ),
     output:
         table=f"{RESULTS}/nonlinear/work_precision.csv",
+        timing=f"{RESULTS}/nonlinear/work_precision_timing.csv",
         png=report(
             f"{RESULTS}/figures/work_precision_nonlinear.png",
             caption="../report/work_precision_nonlinear.rst",

@@ -10,7 +10,8 @@ DECAY_TASK = {key: DECAY[key] for key in ("n_grains", "interval", "stop_depth", 
 rule work_precision:
     """Every method swept over its accuracy setting on the decay task at one alpha, timed."""
     output:
-        f"{RESULTS}/work_precision/alpha_{{alpha}}.csv",
+        accuracy=f"{RESULTS}/work_precision/alpha_{{alpha}}.csv",
+        timing=f"{RESULTS}/work_precision/timing/alpha_{{alpha}}.csv",
     log:
         f"{RESULTS}/logs/work_precision/alpha_{{alpha}}.log",
     benchmark:
@@ -30,14 +31,20 @@ rule work_precision:
 
 
 rule collect_work_precision:
-    """The work-precision table of every alpha, with the Pareto fronts marked."""
+    """The work-precision table of every alpha: its accuracy, and its wall times with the
+    Pareto fronts marked."""
     input:
-        expand(
+        accuracy=expand(
             f"{RESULTS}/work_precision/alpha_{{alpha}}.csv",
             alpha=[scenes.alpha_label(a) for a in WORK_PRECISION["alpha"]],
         ),
+        timing=expand(
+            f"{RESULTS}/work_precision/timing/alpha_{{alpha}}.csv",
+            alpha=[scenes.alpha_label(a) for a in WORK_PRECISION["alpha"]],
+        ),
     output:
-        f"{RESULTS}/work_precision.csv",
+        accuracy=f"{RESULTS}/work_precision.csv",
+        timing=f"{RESULTS}/work_precision_timing.csv",
     log:
         f"{RESULTS}/logs/collect_work_precision.log",
     benchmark:
@@ -54,7 +61,8 @@ rule collect_work_precision:
 rule plot_work_precision:
     """Error against wall time, field and exponents, with the Pareto front."""
     input:
-        f"{RESULTS}/work_precision.csv",
+        accuracy=f"{RESULTS}/work_precision.csv",
+        timing=f"{RESULTS}/work_precision_timing.csv",
     output:
         png=report(
             f"{RESULTS}/figures/work_precision.png",
@@ -78,7 +86,8 @@ rule plot_work_precision:
 rule stability_map:
     """The largest stable dt of every explicit method, for every column size, at one alpha."""
     output:
-        f"{RESULTS}/stability/alpha_{{alpha}}.csv",
+        accuracy=f"{RESULTS}/stability/alpha_{{alpha}}.csv",
+        timing=f"{RESULTS}/stability/timing/alpha_{{alpha}}.csv",
     log:
         f"{RESULTS}/logs/stability_map/alpha_{{alpha}}.log",
     benchmark:
@@ -99,7 +108,8 @@ rule stability_map:
 rule stability_run_length:
     """The largest stable dt against the length of the test run, on one column."""
     output:
-        f"{RESULTS}/stability/run_length.csv",
+        accuracy=f"{RESULTS}/stability/run_length.csv",
+        timing=f"{RESULTS}/stability/timing/run_length.csv",
     log:
         f"{RESULTS}/logs/stability_run_length.log",
     benchmark:
@@ -122,15 +132,22 @@ rule stability_run_length:
 
 
 rule collect_stability:
-    """The stability map and the run-length scan in one table (column `test`)."""
+    """The stability map and the run-length scan in one table (column `test`), their runs'
+    wall times in another."""
     input:
         maps=expand(
             f"{RESULTS}/stability/alpha_{{alpha}}.csv",
             alpha=[scenes.alpha_label(a) for a in STABILITY["alpha"]],
         ),
+        map_timing=expand(
+            f"{RESULTS}/stability/timing/alpha_{{alpha}}.csv",
+            alpha=[scenes.alpha_label(a) for a in STABILITY["alpha"]],
+        ),
         run_length=f"{RESULTS}/stability/run_length.csv",
+        run_length_timing=f"{RESULTS}/stability/timing/run_length.csv",
     output:
-        f"{RESULTS}/stability.csv",
+        accuracy=f"{RESULTS}/stability.csv",
+        timing=f"{RESULTS}/stability_timing.csv",
     log:
         f"{RESULTS}/logs/collect_stability.log",
     benchmark:

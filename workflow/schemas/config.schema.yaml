@@ -48,8 +48,8 @@ definitions:
       start: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
       ratio: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
       target_error: {type: number, exclusiveMinimum: 0}
-      max_run_s: {type: number, exclusiveMinimum: 0}
-      sweep_budget_s: {type: number, exclusiveMinimum: 0}
+      max_points: {type: integer, minimum: 1, description: "a fixed-step method's points below its bound"}
+      max_run_matvecs: {type: number, exclusiveMinimum: 0, description: "a fixed-step run's most grain matvecs"}
   positive_numbers:
     type: array
     minItems: 1
@@ -338,8 +338,8 @@ properties:
               start: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
               ratio: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
               target_error: {type: number, exclusiveMinimum: 0}
-              max_run_s: {type: number, exclusiveMinimum: 0}
-              sweep_budget_s: {type: number, exclusiveMinimum: 0}
+              max_points: {type: integer, minimum: 1, description: "a fixed-step method's points below its bound"}
+              max_run_matvecs: {type: number, exclusiveMinimum: 0, description: "a fixed-step run's most grain matvecs"}
           methods:
             type: array
             minItems: 1

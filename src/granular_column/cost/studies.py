@@ -3,14 +3,13 @@ column), for :func:`~granular_column.cost.request.request`.
 
 A stability job's work is that of its bisection (:func:`bisection_runs` runs of every method
 on every column); a work-precision job's time is bounded by its own config (every method's
-sweep stops once it has used ``sweep_budget_s``), so it asks for that bound without the time
-safety factor. Measured (``benchmarks/fit_resources.py`` on a finished ``snakemake all``):
+sweep stops before a run of more than ``max_run_matvecs``), so it asks for that bound without
+the time safety factor. Measured (``benchmarks/fit_resources.py`` on a finished ``snakemake all``):
 ``stability_map`` held 400 B per grain above the baseline (N up to 10^5); ``work_precision`` at
 alpha = 2, N = 10^4 reached max_rss 1033 MB (``WORK_PRECISION_MB_PER_GRAIN``: the modal
 method's dense eigenvectors, far more than the fields).
 """
 
-import inspect
 import math
 
 import numpy as np
@@ -63,18 +62,18 @@ def stability_job(sizes, methods, test, periods=None) -> dict:
 
 
 def sweep_seconds(n_methods: int, sweep: dict) -> float:
-    """The most a study's sweeps take: every method stops once it has used ``sweep_budget_s``,
-    after at most one more point of ``repeats`` runs of at most ``max_run_s``; each method's
-    warm-up is counted as one more such point, and so is the reference. The settings not in
-    ``sweep`` are those of :func:`granular_column.studies.work_precision.sweep`."""
-    defaults = {
-        name: p.default
-        for name, p in inspect.signature(work_precision.sweep).parameters.items()
-        if p.kind is p.KEYWORD_ONLY
-    }
-    sweep = {**defaults, **sweep}
-    point = sweep["repeats"] * max(sweep["max_run_s"], sweep["single_run_above_s"])
-    return point + n_methods * (sweep["sweep_budget_s"] + 2 * point)
+    """The most a study's sweeps take, from their settings (no sweep stops on a wall time):
+    a fixed-step method's runs below its bound do at most ``max_run_matvecs`` / (1 - ratio)
+    grain matvecs in all (each run ``ratio`` times the work of the next, the last at most
+    ``max_run_matvecs``), ``repeats`` times, at the slowest stepper's rate per grain matvec
+    (gear5's, one matvec a step); its probe, its warm-up and the reference are counted as one
+    run of ``max_run_matvecs`` each. A method without a step is counted as a fixed-step one
+    (its values are the config's: their cost is the config's to keep within this). The
+    settings not in ``sweep`` are :class:`~granular_column.studies.work_precision.SweepSettings`'."""
+    settings = work_precision.SweepSettings.of(sweep)
+    run = linear.SECONDS_PER_UPDATE["gear5"] * settings.max_run_matvecs
+    per_method = settings.repeats * run * (1 / (1 - settings.ratio) + 1) + run
+    return run + n_methods * per_method
 
 
 def work_precision_job(n_outputs: int, n_grains: int, n_methods: int, sweep: dict) -> dict:

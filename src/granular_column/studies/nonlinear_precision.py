@@ -28,9 +28,10 @@ from granular_column.measure.peaks import peak_track
 from granular_column.models.hertz import HertzColumn
 from granular_column.scenes.grid import interval_times
 from granular_column.solvers import simulate, stable_dt
+from granular_column.studies import timing
 from granular_column.studies.pareto import mark_pareto, pareto_front
 from granular_column.studies.variants import Variant
-from granular_column.studies.work_precision import LOG, Reference, exponents, sweep
+from granular_column.studies.work_precision import LOG, Points, Reference, exponents, sweep
 
 LAGS, Z_MIN = [10], [300]  # the exponent fits of the sweep, on the shorter track
 REFERENCE_MARGIN = 100  # the reference's field error must be below target_error / this
@@ -108,27 +109,66 @@ def reference(column, times, interval, study, log=LOG):
 
 def work_precision(scene, epsilon, study, log=LOG):
     """The work-precision table of the nonlinear scene at ``epsilon``: every method of
-    ``study['methods']`` swept by the studies' ``sweep``, with the peak velocity error of
-    each stable run and the reference's estimated errors."""
+    ``study['methods']`` swept by the studies' ``sweep`` (settings ``study['sweep']``), with
+    the peak velocity error of each stable run and the reference's estimated errors.
+    :func:`split` it to write it."""
     column, times = task(scene, epsilon, study["stop_depth"])
     log.info("epsilon=%g N=%d, %d outputs to t=%g", epsilon, column.n_grains, len(times), times[-1])
     ref, v_max_ref, info = reference(column, times, scene["interval"], study, log=log)
+    points = Points(
+        column,
+        times,
+        ref,
+        LAGS,
+        Z_MIN,
+        measure=lambda result: {"peak_err": peak_error(result.w, result.v, times, v_max_ref)},
+    )
     rows = []
     for entry in study["methods"]:
-        rows += sweep(
-            Variant.from_config(entry),
-            column,
-            times,
-            ref,
-            LAGS,
-            Z_MIN,
-            measure=lambda result: {"peak_err": peak_error(result.w, result.v, times, v_max_ref)},
-            log=log,
-            **study["sweep"],
-        )
+        rows += sweep(Variant.from_config(entry), points, study["sweep"], log=log)
     table = pd.DataFrame(rows).assign(epsilon=float(epsilon), alpha=column.alpha, **info)
     table["peak_err"] = table.get("peak_err", np.nan)
     table["beta1_ref"], table["beta2_ref"] = ref.beta1, ref.beta2
     table = mark_pareto(table)
     table["pareto_peak"] = pareto_front(table.where(table["status"] == "ok"), "wall_s", "peak_err")
-    return table
+    return table[COLUMNS]
+
+
+# A point of the table, and the columns of its timing file (granular_column.studies.timing)
+KEYS = ["method", "epsilon", "setting"]
+TIMING_COLUMNS = ["wall_s", "runs", "pareto_field", "pareto_beta", "pareto_peak"]
+COLUMNS = [
+    "method",
+    "alpha",
+    "n_grains",
+    "epsilon",
+    "setting_name",
+    "setting",
+    "dt_over_bound",
+    "status",
+    "field_err",
+    "peak_err",
+    "beta1",
+    "beta2",
+    "beta1_err",
+    "beta2_err",
+    "beta_err",
+    "beta1_ref",
+    "beta2_ref",
+    "grain_matvecs",
+    "note",
+    "reference",
+    "reference_field_err",
+    "reference_peak_err",
+    *TIMING_COLUMNS,
+]
+
+
+def split(table: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """(accuracy, timing) of a nonlinear work-precision table (:func:`timing.split`)."""
+    return timing.split(table[COLUMNS], KEYS, TIMING_COLUMNS)
+
+
+def join(accuracy: pd.DataFrame, times: pd.DataFrame) -> pd.DataFrame:
+    """The table again from its two files (:func:`timing.join`)."""
+    return timing.join(accuracy, times, KEYS)[COLUMNS]

@@ -9,6 +9,7 @@ import pandas as pd
 
 from granular_column.models.column import Column
 from granular_column.solvers import UnstableIntegrationError, simulate, stable_dt
+from granular_column.studies import timing
 from granular_column.studies.variants import as_variants, warm_up
 
 LOG = logging.getLogger("granular_column")
@@ -200,6 +201,10 @@ def run_length_scan(variants, alpha, n_grains, periods, test=None, log=LOG) -> p
     return pd.DataFrame(rows)
 
 
+# A limit of the table (its test, method, column and run length), and the columns of its
+# timing file (granular_column.studies.timing): the rest is deterministic, the runs counted too.
+STABILITY_KEYS = ["test", "method", "alpha", "n_grains", "periods"]
+STABILITY_TIMING = ["wall_s"]
 STABILITY_COLUMNS = [
     "test",
     "method",
@@ -216,3 +221,13 @@ STABILITY_COLUMNS = [
     "runs",
     "wall_s",
 ]
+
+
+def split(table: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """(accuracy, timing) of a stability table with its ``test`` column (:func:`timing.split`)."""
+    return timing.split(table[STABILITY_COLUMNS], STABILITY_KEYS, STABILITY_TIMING)
+
+
+def join(accuracy: pd.DataFrame, times: pd.DataFrame) -> pd.DataFrame:
+    """The stability table again from its two files (:func:`timing.join`)."""
+    return timing.join(accuracy, times, STABILITY_KEYS)[STABILITY_COLUMNS]
