@@ -36,8 +36,12 @@ nonlinear:
     tau: [3.0e-3, 3.0e-2]
     columns:
       - {min_tau: 1.0e-3, n_grains: 2000, stop_depth: 1500, options: {pulse_steps: 12}}
+  # the work-precision study at eps = 1 (its accuracy file is diffed): its reference, dop853 at
+  # reference_rtol, is known to 8e-13 there (at eps = 100 to 1e-10: a contact opens), so a move of
+  # the reference by up to its own error, on a CPU whose BLAS rounds dop853's steps differently,
+  # stays below the diff's atol of 1e-12
   work_precision:
-    epsilon: [100.0]
+    epsilon: [1.0]
     stop_depth: 600
     reference_fraction: 0.1
     sweep: {repeats: 1, single_run_above_s: 2.0, probe: 0, start: 0.95, ratio: 0.5, max_points: 6, target_error: 1.0e-9, max_run_matvecs: 2.0e+8}

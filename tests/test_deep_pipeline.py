@@ -5,7 +5,8 @@ decay scene it compares with to N = 2000, alpha = 2 and 3. ``snakemake deep`` ru
 empty scratch results_dir, so it makes its inputs itself: the decay scene's exponents and
 Table I come from the paper's rules at that size, not from the committed results/ (a test
 that copied in the baselines it compares against could not catch a regression in them).
-The deep rules' outputs are compared with ``tests/baselines/deep_small/`` by
+The same run makes the timing studies' accuracy files at that size (``STUDY_OUTPUTS``).
+The deep rules' outputs and those are compared with ``tests/baselines/deep_small/`` by
 granular_column.pipeline.compare; the decay scene's own outputs reach the diff through
 table1_deep.csv (its beta, ± and distance from beta_inf) and Fig 8 (its points).
 
@@ -31,11 +32,16 @@ from granular_column.plotting.style import STYLE
 ROOT = Path(__file__).resolve().parents[1]
 BASELINE = ROOT / "tests/baselines/deep_small"
 SNAKEMAKE_DEEP = [sys.executable, "-m", "snakemake", "deep", "--configfile", ".test/config.yaml"]
-DEEP_OUTPUTS = ("deep/*", "figures/fig8.png", "table1_deep.csv")  # what the baseline holds
+# The timing studies at the same size (.test/config.yaml's studies block), made by this run too:
+# their accuracy files (every setting run and its errors, no wall time) are deterministic and
+# diffed with the deep outputs; their timing files and the work-precision chart are not.
+STUDY_OUTPUTS = ("work_precision.csv", "stability.csv")
+DEEP_OUTPUTS = ("deep/*", "figures/fig8.png", "table1_deep.csv", *STUDY_OUTPUTS)  # what the baseline holds
 
 
 def run_deep(results: Path):
-    command = [*SNAKEMAKE_DEEP, "--cores", "2", "--config", f"results_dir={results}"]
+    command = [*SNAKEMAKE_DEEP, "--cores", "2", "--config", f"results_dir={results}", "--"]
+    command += [str(results / path) for path in STUDY_OUTPUTS]
     run = subprocess.run(command, cwd=ROOT, capture_output=True, text=True)
     if run.returncode != 0:
         raise AssertionError(f"snakemake deep failed:\n{run.stdout[-3000:]}\n{run.stderr[-3000:]}")

@@ -7,7 +7,7 @@ tests/baselines/nonlinear_small/. To regenerate the baseline on purpose:
 
     snakemake --cores 2 --configfile .test/nonlinear_small.yaml \\
         --config results_dir=tests/baselines/nonlinear_small -- $(python tests/test_nonlinear_pipeline.py)
-    rm -r tests/baselines/nonlinear_small/{logs,benchmarks}
+    rm -r tests/baselines/nonlinear_small/{logs,benchmarks,nonlinear/work_precision/timing}
 """
 
 import subprocess
@@ -47,7 +47,10 @@ TARGETS = [
     "nonlinear_deep/runs/eps_1.csv",
     "nonlinear_deep/runs/eps_100.csv",
     "nonlinear_deep/runs/eps_14.7964.csv",
+    # the work-precision study's accuracy file (deterministic); its timing file is not diffed
+    "nonlinear/work_precision/eps_1.csv",
 ]
+TIMING_OUTPUTS = ("nonlinear/work_precision/timing/*",)
 
 
 def test_small_nonlinear_scene_reproduces_its_baseline(tmp_path):
@@ -71,7 +74,7 @@ def test_small_nonlinear_scene_reproduces_its_baseline(tmp_path):
         text=True,
     )
     assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-3000:]
-    differences = compare_dirs(BASELINE, results, diff_dir=tmp_path / "diff")
+    differences = compare_dirs(BASELINE, results, diff_dir=tmp_path / "diff", ignore=TIMING_OUTPUTS)
     assert differences == [], "\n".join(map(str, differences))
     # the speed run's epsilon: a run of the 10^4 scene's column too (its opening contacts)
     peaks = sorted(p.name for p in (results / "nonlinear/peaks").iterdir())

@@ -21,9 +21,18 @@ from granular_column.pipeline.compare import compare_dirs
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake", "--cores", "2"]
-# Timing studies measure wall times, which differ from run to run: they are not diffed.
-# Their per-alpha parts (results/work_precision/, results/stability/) are kept but not committed.
-TIMING_OUTPUTS = ("work_precision.csv", "figures/work_precision.png", "work_precision/*", "stability/*")
+# The timing studies are not in `paper`: their accuracy files (work_precision.csv, stability.csv)
+# are diffed at CI size by tests/test_deep_pipeline.py, their timing files and the
+# work-precision chart (wall times, which differ from run to run) nowhere. Their per-alpha parts
+# (results/work_precision/, results/stability/) are kept but not committed.
+TIMING_OUTPUTS = (
+    "work_precision.csv",
+    "work_precision_timing.csv",
+    "stability_timing.csv",
+    "figures/work_precision.png",
+    "work_precision/*",
+    "stability/*",
+)
 # The deep scene (snakemake all, N = 10^6) is too slow for CI: tests/test_deep_pipeline.py
 # diffs the same rules at N = 10^5 against tests/baselines/deep_small.
 DEEP_OUTPUTS = ("deep/*", "figures/fig8.png", "table1_deep.csv")
