@@ -28,6 +28,5 @@ Three studies, each a set of plain functions (usable from a notebook; no Snakema
 Modules: ``variants`` (methods with fixed options, from the config; the warm-up),
 ``work_precision`` (the sweep, its timing, the decay task), ``nonlinear_precision`` (the
 nonlinear task and its reference), ``pareto`` (fronts), ``stability`` (bisection on runs),
-``step_matrix`` (predictions from the one-step matrices), ``timing`` (each table split into
-its accuracy file, deterministic, and its timing file: the wall times and what comes of them).
+``step_matrix`` (predictions from the one-step matrices).
 """
