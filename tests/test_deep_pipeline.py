@@ -40,8 +40,9 @@ DEEP_OUTPUTS = ("deep/*", "figures/fig8.png", "table1_deep.csv", *STUDY_OUTPUTS)
 
 
 def run_deep(results: Path):
-    command = [*SNAKEMAKE_DEEP, "--cores", "2", "--config", f"results_dir={results}", "--"]
-    command += [str(results / path) for path in STUDY_OUTPUTS]
+    studies = [str(results / path) for path in STUDY_OUTPUTS]  # targets beside `deep`
+    command = [*SNAKEMAKE_DEEP[:4], *studies, *SNAKEMAKE_DEEP[4:], "--cores", "2"]
+    command += ["--config", f"results_dir={results}"]
     run = subprocess.run(command, cwd=ROOT, capture_output=True, text=True)
     if run.returncode != 0:
         raise AssertionError(f"snakemake deep failed:\n{run.stdout[-3000:]}\n{run.stderr[-3000:]}")
