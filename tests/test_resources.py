@@ -1,7 +1,6 @@
 """What jobs ask a scheduler for: the work model against the solvers' own counts, and
 every rule of the workflow declaring mem_mb and runtime."""
 
-import inspect
 import re
 import subprocess
 import sys
@@ -24,6 +23,7 @@ from granular_column.cost.request import (
     light_job,
     request,
 )
+from granular_column.errors import ConfigError
 from granular_column.scenes import linear as scenes
 from granular_column.studies import work_precision
 from granular_column.studies.stability import stability_limit
@@ -127,31 +127,39 @@ def test_the_fields_model_is_the_size_of_the_fields_a_run_returns(alpha, n):
 CONFIG = load_config()
 WORK_PRECISION = CONFIG["studies"]["work_precision"]
 WORK_PRECISION_CSV = ROOT / "results" / "work_precision.csv"
-SWEEP_SETTINGS = ("repeats", "max_run_s", "single_run_above_s", "sweep_budget_s")
+WORK_PRECISION_TIMING_CSV = ROOT / "results" / "work_precision_timing.csv"
+SWEEP_SETTINGS = ("repeats", "max_run_matvecs", "ratio")
 
 
-def test_the_sweep_bound_lets_every_method_use_its_budget_and_grows_with_every_setting():
+def test_the_sweep_bound_grows_with_every_setting_and_names_a_setting_it_does_not_know():
     sweep = WORK_PRECISION["sweep"]
     n = len(WORK_PRECISION["methods"])
     bound = study_cost.sweep_seconds(n, sweep)
-    assert bound >= n * sweep["sweep_budget_s"]
+    # at least every method's runs below its cap, repeated, at the slowest stepper's rate
+    run = study_cost.linear.SECONDS_PER_UPDATE["gear5"] * sweep["max_run_matvecs"]
+    assert bound >= n * sweep["repeats"] * run
     assert study_cost.sweep_seconds(n + 1, sweep) > bound > study_cost.sweep_seconds(n - 1, sweep)
     for key in SWEEP_SETTINGS:
-        assert study_cost.sweep_seconds(n, {**sweep, key: 2 * sweep[key]}) >= bound, key
+        larger = min(2 * sweep[key], 0.9) if key == "ratio" else 2 * sweep[key]
+        assert study_cost.sweep_seconds(n, {**sweep, key: larger}) > bound, key
     # a setting the config leaves out is the sweep's own default
-    defaults = inspect.signature(work_precision.sweep).parameters
+    defaults = work_precision.SweepSettings()
     for key in SWEEP_SETTINGS:
         rest = {k: v for k, v in sweep.items() if k != key}
         assert study_cost.sweep_seconds(n, rest) == study_cost.sweep_seconds(
-            n, {**rest, key: defaults[key].default}
+            n, {**rest, key: getattr(defaults, key)}
         ), key
+    with pytest.raises(ConfigError, match="'max_run_s'"):
+        study_cost.sweep_seconds(n, {"max_run_s": 2.0})
 
 
-@pytest.mark.skipif(not WORK_PRECISION_CSV.exists(), reason="results/work_precision.csv not made yet")
+@pytest.mark.skipif(
+    not WORK_PRECISION_TIMING_CSV.exists(), reason="results/work_precision_timing.csv not made yet"
+)
 def test_the_sweep_bound_bounds_the_committed_sweeps():
-    """Every run of the committed work-precision table (wall_s x runs, per alpha), summed,
+    """Every run of the committed work-precision study (wall_s x runs, per alpha), summed,
     within the bound the job asked for; the table's methods are the config's."""
-    table = pd.read_csv(WORK_PRECISION_CSV)
+    table = pd.read_csv(WORK_PRECISION_TIMING_CSV)
     bound = study_cost.sweep_seconds(len(WORK_PRECISION["methods"]), WORK_PRECISION["sweep"])
     assert sorted(table["alpha"].unique()) == sorted(WORK_PRECISION["alpha"])
     for alpha, runs in table.groupby("alpha"):
