@@ -5,13 +5,14 @@ own window energy, no rebuilt column) with no edit anywhere else."""
 from typing import ClassVar
 
 import numpy as np
+import pytest
 from numba import njit
 
 from granular_column import HertzColumn, stable_dt
 from granular_column.measure.observers import PeakTrack
 from granular_column.models import theory
 from granular_column.solvers.base import observe
-from granular_column.solvers.laws import register_law
+from granular_column.solvers.laws import LAWS, register_law
 from granular_column.solvers.laws.stepping import ForceLaw, make_kernels
 
 
@@ -43,7 +44,6 @@ def contact_energy(w, v, s, sp, eps):
     return total
 
 
-@register_law
 class PluginLaw(ForceLaw):
     name = "plugin_hertz"
     linear = False
@@ -73,7 +73,15 @@ class PluginColumn(HertzColumn):
     force_law = "plugin_hertz"
 
 
-def test_a_law_from_outside_runs_in_the_moving_window_on_its_fast_path():
+@pytest.fixture
+def plugin_law():
+    """The law registered for this test alone (the registry is the package's, shared)."""
+    register_law(PluginLaw)
+    yield PluginLaw
+    del LAWS[PluginLaw.name]
+
+
+def test_a_law_from_outside_runs_in_the_moving_window_on_its_fast_path(plugin_law):
     n, epsilon = 3000, 1.0
     column, reference = PluginColumn(1.5, n, epsilon), HertzColumn(1.5, n, epsilon)
     times = np.arange(10.0, float(theory.front_arrival_time(1500, 1.5)), 10.0)
