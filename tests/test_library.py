@@ -69,9 +69,9 @@ def test_each_script_reaches_the_code_it_runs_and_no_more():
         "models/column.py",
         "pipeline/io.py",
     } <= simulate
-    # of the measurements, only the peaks: the moving window keeps the grains they are taken from
-    assert not {p for p in simulate if p.startswith("plotting")}
-    assert {p for p in simulate if p.startswith("measure")} == {"measure/__init__.py", "measure/peaks.py"}
+    # no measurement: the peak the moving window follows sits below the solvers (models/peak.py)
+    assert not {p for p in simulate if p.startswith(("plotting", "measure"))}
+    assert "models/peak.py" in simulate
     peaks = closure("extract_peaks.py")
     assert "measure/peaks.py" in peaks and not {p for p in peaks if p.startswith(("solvers", "plotting"))}
     figure = closure("plot_local_exponents.py")

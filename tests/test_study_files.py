@@ -12,6 +12,7 @@ import pytest
 from granular_column import Column, stable_dt
 from granular_column.errors import ConfigError
 from granular_column.pipeline.io import write_csv
+from granular_column.solvers import timing as solver_timing
 from granular_column.studies import nonlinear_precision, stability, timing, work_precision
 from granular_column.studies.variants import Variant
 from granular_column.studies.work_precision import Points, StopPolicy, SweepSettings
@@ -97,7 +98,7 @@ def test_row_of_an_unstable_and_of_a_stable_run():
 def sweep_with_clock(monkeypatch, tick):
     """The tiny decay task swept while every perf_counter call advances the clock by ``tick``."""
     clock = itertools.count(step=tick)
-    monkeypatch.setattr(work_precision.time, "perf_counter", lambda: next(clock))
+    monkeypatch.setattr(solver_timing.time, "perf_counter", lambda: next(clock))  # the one timer
     settings = {"repeats": 2, "single_run_above_s": 1.0, "probe": 1.5, "target_error": 1e-6, "max_points": 6}
     variants = [{"method": "verlet"}, {"method": "chebyshev", "values": [1e-3, 1e-6, 1e-9]}]
     return work_precision.split(work_precision.work_precision(TINY_DECAY, 2.0, variants, settings))
