@@ -7,19 +7,28 @@ from granular_column.pipeline.io import logger_to, progress_logger, write_csv, w
 from granular_column.report import bead
 from granular_column.report.bead_maps import read_table
 
-log = logger_to(snakemake.log[0])
-p = snakemake.params
-answer = bead.bead_answer(
-    **p.bead,
-    loss_map=read_table(snakemake.input.loss_map),
-    validity=read_table(snakemake.input.validity),
-    shallow_validity=read_table(snakemake.input.shallow_validity),
-    tolerance=p.tolerance,
-    law=p.law,
-    verify=p.verify,
-    scene=p.scene if p.verify else None,
-    progress=progress_logger(log, every_s=2.0),
-)
-log.info("epsilon=%.6g tau=%.6g\n%s", answer.epsilon, answer.tau, answer.summary())
-write_text(answer.markdown(), snakemake.output.md)
-write_csv(pd.DataFrame([answer.record()]), snakemake.output.csv)
+
+def main(inputs, params, outputs, log_path):
+    log = logger_to(log_path)
+    answer = bead.bead_answer(
+        **params.bead,
+        loss_map=read_table(inputs.loss_map),
+        validity=read_table(inputs.validity),
+        shallow_validity=read_table(inputs.shallow_validity),
+        tolerance=params.tolerance,
+        law=params.law,
+        verify=params.verify,
+        scene=params.scene if params.verify else None,
+        progress=progress_logger(log, every_s=2.0),
+    )
+    log.info("epsilon=%.6g tau=%.6g\n%s", answer.epsilon, answer.tau, answer.summary())
+    write_text(answer.markdown(), outputs.md)
+    write_csv(pd.DataFrame([answer.record()]), outputs.csv)
+
+
+if __name__ == "__main__":
+    if "snakemake" not in globals():  # run alone: the job the workflow would run
+        from granular_column.pipeline.mock import mock_snakemake
+
+        snakemake = mock_snakemake("bead")
+    main(snakemake.input, snakemake.params, snakemake.output, snakemake.log[0])

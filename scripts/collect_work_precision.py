@@ -6,17 +6,27 @@ from granular_column.pipeline.io import logger_to, write_csv
 from granular_column.studies.pareto import fastest, mark_pareto
 from granular_column.studies.work_precision import COLUMNS
 
-log = logger_to(snakemake.log[0])
-table = mark_pareto(pd.concat([pd.read_csv(path) for path in snakemake.input], ignore_index=True))
-best = fastest(table, snakemake.params.beta_target)
-for row in best.itertuples():
-    log.info(
-        "alpha=%g %s: fastest with |dbeta| <= %g at %s=%.3g in %.3f s",
-        row.alpha,
-        row.method,
-        snakemake.params.beta_target,
-        row.setting_name,
-        row.setting,
-        row.wall_s,
-    )
-write_csv(table[COLUMNS], snakemake.output[0])
+
+def main(input_paths, params, output_path, log_path):
+    log = logger_to(log_path)
+    table = mark_pareto(pd.concat([pd.read_csv(path) for path in input_paths], ignore_index=True))
+    best = fastest(table, params.beta_target)
+    for row in best.itertuples():
+        log.info(
+            "alpha=%g %s: fastest with |dbeta| <= %g at %s=%.3g in %.3f s",
+            row.alpha,
+            row.method,
+            params.beta_target,
+            row.setting_name,
+            row.setting,
+            row.wall_s,
+        )
+    write_csv(table[COLUMNS], output_path)
+
+
+if __name__ == "__main__":
+    if "snakemake" not in globals():  # run alone: the job the workflow would run
+        from granular_column.pipeline.mock import mock_snakemake
+
+        snakemake = mock_snakemake("collect_work_precision")
+    main(list(snakemake.input), snakemake.params, snakemake.output[0], snakemake.log[0])

@@ -20,4 +20,8 @@ def main(cells, outputs, log_path):
 
 
 if __name__ == "__main__":
+    if "snakemake" not in globals():  # run alone: the job the workflow would run
+        from granular_column.pipeline.mock import mock_snakemake
+
+        snakemake = mock_snakemake("loss_map")
     main(list(snakemake.input), snakemake.output, snakemake.log[0])

@@ -24,4 +24,8 @@ def main(epsilon, scene, output, log_path):
 
 
 if __name__ == "__main__":
+    if "snakemake" not in globals():  # run alone: the job the workflow would run
+        from granular_column.pipeline.mock import mock_snakemake
+
+        snakemake = mock_snakemake("loss_map_cells", map_epsilon="1")
     main(snakemake.params.epsilon, snakemake.params.scene, snakemake.output[0], snakemake.log[0])

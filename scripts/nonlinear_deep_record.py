@@ -10,33 +10,42 @@ from granular_column.models.hertz import HertzColumn
 from granular_column.pipeline.io import logger_to, progress_logger, write_csv
 from granular_column.scenes.nonlinear_deep import measure_passages
 
-log = logger_to(snakemake.log[0])
-p = snakemake.params
-scene = p.scene
-column = HertzColumn(scene["alpha"], scene["n_grains"], p.epsilon)
-log.info(
-    "alpha=%g n_grains=%d epsilon=%g method=%s %s dt=%.5g, sensors at %s every %g",
-    scene["alpha"],
-    scene["n_grains"],
-    p.epsilon,
-    scene["method"],
-    scene["options"],
-    p.dt,
-    scene["sensors"],
-    scene["sensor_interval"],
-)
-start = time.perf_counter()
-maxima, trace = measure_passages(
-    column,
-    scene["sensors"],
-    pd.read_csv(snakemake.input.peaks),
-    scene["interval"],
-    scene["sensor_interval"],
-    scene["method"],
-    progress=progress_logger(log, every_s=10.0),
-    dt=p.dt,
-    **scene["options"],
-)
-log.info("done in %.1f s:\n%s", time.perf_counter() - start, maxima.to_string(index=False))
-write_csv(maxima.assign(epsilon=p.epsilon)[["epsilon", *maxima.columns]], snakemake.output.sensors)
-write_csv(trace, snakemake.output.trace)
+
+def main(inputs, params, outputs, log_path):
+    log = logger_to(log_path)
+    scene = params.scene
+    column = HertzColumn(scene["alpha"], scene["n_grains"], params.epsilon)
+    log.info(
+        "alpha=%g n_grains=%d epsilon=%g method=%s %s dt=%.5g, sensors at %s every %g",
+        scene["alpha"],
+        scene["n_grains"],
+        params.epsilon,
+        scene["method"],
+        scene["options"],
+        params.dt,
+        scene["sensors"],
+        scene["sensor_interval"],
+    )
+    start = time.perf_counter()
+    maxima, trace = measure_passages(
+        column,
+        scene["sensors"],
+        pd.read_csv(inputs.peaks),
+        scene["interval"],
+        scene["sensor_interval"],
+        scene["method"],
+        progress=progress_logger(log, every_s=10.0),
+        dt=params.dt,
+        **scene["options"],
+    )
+    log.info("done in %.1f s:\n%s", time.perf_counter() - start, maxima.to_string(index=False))
+    write_csv(maxima.assign(epsilon=params.epsilon)[["epsilon", *maxima.columns]], outputs.sensors)
+    write_csv(trace, outputs.trace)
+
+
+if __name__ == "__main__":
+    if "snakemake" not in globals():  # run alone: the job the workflow would run
+        from granular_column.pipeline.mock import mock_snakemake
+
+        snakemake = mock_snakemake("nonlinear_deep_record", epsilon="1")
+    main(snakemake.input, snakemake.params, snakemake.output, snakemake.log[0])

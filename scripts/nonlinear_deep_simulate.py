@@ -10,50 +10,64 @@ from granular_column.pipeline.io import logger_to, progress_logger, write_csv
 from granular_column.scenes import nonlinear
 from granular_column.scenes.grid import interval_times
 
-log = logger_to(snakemake.log[0])
-p = snakemake.params
-scene = p.scene
-column = HertzColumn(scene["alpha"], scene["n_grains"], p.epsilon)
-times = interval_times(scene["interval"], scene["stop_depth"], scene["alpha"])
-log.info(
-    "alpha=%g n_grains=%d epsilon=%g method=%s %s dt=%.5g (%.2f x stable_dt), up to %d outputs to t=%g",
-    scene["alpha"],
-    scene["n_grains"],
-    p.epsilon,
-    scene["method"],
-    scene["options"],
-    p.dt,
-    scene["dt_fraction"],
-    len(times),
-    times[-1],
-)
-start = time.perf_counter()
-track, _ = nonlinear.measure_peaks(
-    column,
-    times,
-    scene["method"],
-    stop_depth=scene["stop_depth"],
-    progress=progress_logger(log, every_s=10.0),
-    peak_tol=scene.get("peak_tol"),
-    dt=p.dt,
-    **scene["options"],
-)
-attrs = track.attrs
-log.info(
-    "done in %.1f s with its step check: %d peaks to t=%g, deepest z_v=%.1f; %d steps (the shortest "
-    "%.4g), window up to %d grains, self-check %.3g, step check %.3g (peak_tol %s)",
-    time.perf_counter() - start,
-    len(track),
-    track["t"].iloc[-1],
-    track["z_v"].max(),
-    attrs["steps"],
-    attrs["dt_min"],
-    attrs["window_max"],
-    attrs["self_check"],
-    attrs["step_check"],
-    scene.get("peak_tol"),
-)
-write_csv(track, snakemake.output.peaks)
-summary = {"epsilon": p.epsilon, "method": scene["method"], "dt": p.dt, "t_end": track["t"].iloc[-1]}
-summary.update({key: attrs[key] for key in ("steps", "dt_min", "window_max", "self_check", "step_check")})
-write_csv(pd.DataFrame([summary]), snakemake.output.summary)
+
+def main(params, outputs, log_path):
+    log = logger_to(log_path)
+    scene = params.scene
+    column = HertzColumn(scene["alpha"], scene["n_grains"], params.epsilon)
+    times = interval_times(scene["interval"], scene["stop_depth"], scene["alpha"])
+    log.info(
+        "alpha=%g n_grains=%d epsilon=%g method=%s %s dt=%.5g (%.2f x stable_dt), up to %d outputs to t=%g",
+        scene["alpha"],
+        scene["n_grains"],
+        params.epsilon,
+        scene["method"],
+        scene["options"],
+        params.dt,
+        scene["dt_fraction"],
+        len(times),
+        times[-1],
+    )
+    start = time.perf_counter()
+    track, _ = nonlinear.measure_peaks(
+        column,
+        times,
+        scene["method"],
+        stop_depth=scene["stop_depth"],
+        progress=progress_logger(log, every_s=10.0),
+        peak_tol=scene.get("peak_tol"),
+        dt=params.dt,
+        **scene["options"],
+    )
+    attrs = track.attrs
+    log.info(
+        "done in %.1f s with its step check: %d peaks to t=%g, deepest z_v=%.1f; %d steps (the shortest "
+        "%.4g), window up to %d grains, self-check %.3g, step check %.3g (peak_tol %s)",
+        time.perf_counter() - start,
+        len(track),
+        track["t"].iloc[-1],
+        track["z_v"].max(),
+        attrs["steps"],
+        attrs["dt_min"],
+        attrs["window_max"],
+        attrs["self_check"],
+        attrs["step_check"],
+        scene.get("peak_tol"),
+    )
+    write_csv(track, outputs.peaks)
+    summary = {
+        "epsilon": params.epsilon,
+        "method": scene["method"],
+        "dt": params.dt,
+        "t_end": track["t"].iloc[-1],
+    }
+    summary.update({key: attrs[key] for key in ("steps", "dt_min", "window_max", "self_check", "step_check")})
+    write_csv(pd.DataFrame([summary]), outputs.summary)
+
+
+if __name__ == "__main__":
+    if "snakemake" not in globals():  # run alone: the job the workflow would run
+        from granular_column.pipeline.mock import mock_snakemake
+
+        snakemake = mock_snakemake("nonlinear_deep_simulate", epsilon="1")
+    main(snakemake.params, snakemake.output, snakemake.log[0])

@@ -4,8 +4,6 @@ finely, what sensors in a few grains record (their maxima, and the pulse's passa
 
 import time
 
-import pandas as pd
-
 from granular_column.measure import validity
 from granular_column.measure.sensors import passage
 from granular_column.models.hertz import HertzColumn
@@ -13,89 +11,83 @@ from granular_column.pipeline.io import logger_to, progress_logger, write_csv
 from granular_column.scenes import nonlinear
 from granular_column.scenes.grid import interval_times
 
-log = logger_to(snakemake.log[0])
-p = snakemake.params
-column = HertzColumn(p.alpha, p.n_grains, p.epsilon)
-dt = p.dt  # scenes.nonlinear.scene_step at this epsilon, computed once for the run and its request
-times = interval_times(p.interval, p.stop_depth, p.alpha)
-log.info(
-    "alpha=%g n_grains=%d epsilon=%g method=%s dt=%.5g (%.2f x stable_dt), up to %d outputs to t=%g",
-    p.alpha,
-    p.n_grains,
-    p.epsilon,
-    p.method,
-    dt,
-    p.dt_fraction,
-    len(times),
-    times[-1],
-)
 
-start = time.perf_counter()
-track, min_overlap = nonlinear.measure_peaks(
-    column,
-    times,
-    p.method,
-    stop_depth=p.stop_depth,
-    samples=p.samples,
-    progress=progress_logger(log, every_s=2.0),
-    peak_tol=p.peak_tol,
-    dt=dt,
-    **p.options,
-)
-wall = time.perf_counter() - start
-opening = validity.opening_depth(min_overlap)
-log.info(
-    "done in %.2f s (%s steps, the shortest %.4g; step check: %s against peak_tol=%s): %d peaks "
-    "to t=%g, deepest z_v=%.1f; deepest opening contact %d, min overlap of the top contact %.4g",
-    wall,
-    track.attrs["steps"],
-    track.attrs["dt_min"],
-    track.attrs["step_check"],
-    p.peak_tol,
-    len(track),
-    track["t"].iloc[-1],
-    track["z_v"].max(),
-    opening,
-    min_overlap[0],
-)
-write_csv(track, snakemake.output.peaks)
-summary = pd.DataFrame(
-    [
-        {
-            "epsilon": p.epsilon,
-            "method": p.method,
-            "dt": dt,
-            "steps": track.attrs["steps"],
-            "dt_min": track.attrs["dt_min"],
-            "peak_tol": p.peak_tol,
-            "step_check": track.attrs["step_check"],
-            "t_end": track["t"].iloc[-1],
-            "opening_depth": opening,
-            "opened_contacts": int((min_overlap <= 0).sum()),
-            "min_overlap_top": min_overlap[0],
-        }
-    ]
-)
-write_csv(summary, snakemake.output.summary)
+def main(scene, epsilon, dt, outputs, log_path):
+    """``scene``: what the run reads of the nonlinear block (scenes.nonlinear.RUN); ``dt``:
+    scenes.nonlinear.scene_step at ``epsilon``, computed once for the run and its request."""
+    log = logger_to(log_path)
+    column = HertzColumn(scene["alpha"], scene["n_grains"], epsilon)
+    times = interval_times(scene["interval"], scene["stop_depth"], scene["alpha"])
+    log.info(
+        "alpha=%g n_grains=%d epsilon=%g method=%s dt=%.5g (%.2f x stable_dt), up to %d outputs to t=%g",
+        scene["alpha"],
+        scene["n_grains"],
+        epsilon,
+        scene["method"],
+        dt,
+        scene["dt_fraction"],
+        len(times),
+        times[-1],
+    )
 
-start = time.perf_counter()
-maxima, trace = nonlinear.measure_sensors(
-    column,
-    p.sensors,
-    p.interval,
-    p.sensor_interval,
-    p.method,
-    progress=progress_logger(log, every_s=2.0),
-    dt=dt,
-    **p.options,
-)
-log.info(
-    "sensors at grains %s, sampled every %g: done in %.2f s, to t=%g\n%s",
-    p.sensors,
-    p.sensor_interval,
-    time.perf_counter() - start,
-    trace["t"].iloc[-1],
-    maxima.to_string(index=False),
-)
-write_csv(maxima.assign(epsilon=p.epsilon)[["epsilon", *maxima.columns]], snakemake.output.sensors)
-write_csv(passage(trace, maxima), snakemake.output.trace)
+    start = time.perf_counter()
+    track, min_overlap = nonlinear.measure_peaks(
+        column,
+        times,
+        scene["method"],
+        stop_depth=scene["stop_depth"],
+        samples=scene["samples"],
+        progress=progress_logger(log, every_s=2.0),
+        peak_tol=scene["peak_tol"],
+        dt=dt,
+        **scene["options"],
+    )
+    wall = time.perf_counter() - start
+    log.info(
+        "done in %.2f s (%s steps, the shortest %.4g; step check: %s against peak_tol=%s): %d peaks "
+        "to t=%g, deepest z_v=%.1f; deepest opening contact %d, min overlap of the top contact %.4g",
+        wall,
+        track.attrs["steps"],
+        track.attrs["dt_min"],
+        track.attrs["step_check"],
+        scene["peak_tol"],
+        len(track),
+        track["t"].iloc[-1],
+        track["z_v"].max(),
+        validity.opening_depth(min_overlap),
+        min_overlap[0],
+    )
+    write_csv(track, outputs.peaks)
+    summary = nonlinear.run_summary(track, min_overlap, epsilon, scene["method"], dt, scene["peak_tol"])
+    write_csv(summary, outputs.summary)
+
+    start = time.perf_counter()
+    maxima, trace = nonlinear.measure_sensors(
+        column,
+        scene["sensors"],
+        scene["interval"],
+        scene["sensor_interval"],
+        scene["method"],
+        progress=progress_logger(log, every_s=2.0),
+        dt=dt,
+        **scene["options"],
+    )
+    log.info(
+        "sensors at grains %s, sampled every %g: done in %.2f s, to t=%g\n%s",
+        scene["sensors"],
+        scene["sensor_interval"],
+        time.perf_counter() - start,
+        trace["t"].iloc[-1],
+        maxima.to_string(index=False),
+    )
+    write_csv(maxima.assign(epsilon=epsilon)[["epsilon", *maxima.columns]], outputs.sensors)
+    write_csv(passage(trace, maxima), outputs.trace)
+
+
+if __name__ == "__main__":
+    if "snakemake" not in globals():  # run alone: the job the workflow would run
+        from granular_column.pipeline.mock import mock_snakemake
+
+        snakemake = mock_snakemake("nonlinear_simulate", epsilon="1")
+    p = snakemake.params
+    main(p.scene, p.epsilon, p.dt, snakemake.output, snakemake.log[0])

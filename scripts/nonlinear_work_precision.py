@@ -3,8 +3,17 @@
 from granular_column.pipeline.io import logger_to, write_csv
 from granular_column.studies import nonlinear_precision
 
-log = logger_to(snakemake.log[0])
-p = snakemake.params
-table = nonlinear_precision.work_precision(p.scene, p.epsilon, p.study, log=log)
-log.info("%d points, %.0f s of runs", len(table), (table["wall_s"] * table["runs"]).sum())
-write_csv(table, snakemake.output[0])
+
+def main(params, output_path, log_path):
+    log = logger_to(log_path)
+    table = nonlinear_precision.work_precision(params.scene, params.epsilon, params.study, log=log)
+    log.info("%d points, %.0f s of runs", len(table), (table["wall_s"] * table["runs"]).sum())
+    write_csv(table, output_path)
+
+
+if __name__ == "__main__":
+    if "snakemake" not in globals():  # run alone: the job the workflow would run
+        from granular_column.pipeline.mock import mock_snakemake
+
+        snakemake = mock_snakemake("nonlinear_work_precision", epsilon="1")
+    main(snakemake.params, snakemake.output[0], snakemake.log[0])

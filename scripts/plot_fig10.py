@@ -9,15 +9,26 @@ from granular_column.pipeline.io import logger_to
 from granular_column.plotting import validity as validity_plots
 from granular_column.plotting.style import save
 
-log = logger_to(snakemake.log[0])
-p = snakemake.params
-units = bead_units(**p.beads)
-log.info("velocity unit %.4g m/s (Delta_1 = %.3g m, T = %.3g s)", units.velocity, units.overlap, units.time)
-fig = validity_plots.validity_map(
-    pd.read_csv(snakemake.input.compared),
-    pd.read_csv(snakemake.input.validity),
-    p.tolerances,
-    units.velocity,
-    beads=f"{1000 * p.beads['diameter']:g} mm {p.axis_material} beads",
-)
-save(fig, snakemake.output.png)
+
+def main(inputs, params, outputs, log_path):
+    log = logger_to(log_path)
+    units = bead_units(**params.beads)
+    log.info(
+        "velocity unit %.4g m/s (Delta_1 = %.3g m, T = %.3g s)", units.velocity, units.overlap, units.time
+    )
+    fig = validity_plots.validity_map(
+        pd.read_csv(inputs.compared),
+        pd.read_csv(inputs.validity),
+        params.tolerances,
+        units.velocity,
+        beads=f"{1000 * params.beads['diameter']:g} mm {params.axis_material} beads",
+    )
+    save(fig, outputs.png)
+
+
+if __name__ == "__main__":
+    if "snakemake" not in globals():  # run alone: the job the workflow would run
+        from granular_column.pipeline.mock import mock_snakemake
+
+        snakemake = mock_snakemake("plot_fig10")
+    main(snakemake.input, snakemake.params, snakemake.output, snakemake.log[0])

@@ -33,5 +33,9 @@ def main(table_path, validity_path, params, png, log_path):
 
 
 if __name__ == "__main__":
+    if "snakemake" not in globals():  # run alone: the job the workflow would run
+        from granular_column.pipeline.mock import mock_snakemake
+
+        snakemake = mock_snakemake("plot_loss_map")
     i = snakemake.input
     main(i.table, i.validity, snakemake.params, snakemake.output.png, snakemake.log[0])

@@ -11,11 +11,21 @@ from granular_column.studies.step_matrix import stability_theory
 from granular_column.studies.work_precision import decay_periods
 
 matplotlib.use("Agg")  # the script writes files: no display
-log = logger_to(snakemake.log[0])
-p = snakemake.params
-test = StabilityTest.of(p.test)
-table = pd.read_csv(snakemake.input[0])
-theory = stability_theory(p.methods, test.energy_growth)
-task = decay_periods(p.task, p.task_alpha)
-log.info("decay task lengths in periods of omega_max: %s", task)
-style.save(study_figures.stability(table, theory, test.periods, task), snakemake.output.png)
+
+
+def main(input_path, params, outputs, log_path):
+    log = logger_to(log_path)
+    test = StabilityTest.of(params.test)
+    table = pd.read_csv(input_path)
+    theory = stability_theory(params.methods, test.energy_growth)
+    task = decay_periods(params.task, params.task_alpha)
+    log.info("decay task lengths in periods of omega_max: %s", task)
+    style.save(study_figures.stability(table, theory, test.periods, task), outputs.png)
+
+
+if __name__ == "__main__":
+    if "snakemake" not in globals():  # run alone: the job the workflow would run
+        from granular_column.pipeline.mock import mock_snakemake
+
+        snakemake = mock_snakemake("plot_stability")
+    main(snakemake.input[0], snakemake.params, snakemake.output, snakemake.log[0])

@@ -33,5 +33,9 @@ def main(speed, epsilon, material, sweep, scene, output, log_path):
 
 
 if __name__ == "__main__":
+    if "snakemake" not in globals():  # run alone: the job the workflow would run
+        from granular_column.pipeline.mock import mock_snakemake
+
+        snakemake = mock_snakemake("restitution_sweep", speed="0.001")
     p = snakemake.params
     main(p.speed, p.epsilon, p.material, p.sweep, p.scene, snakemake.output[0], snakemake.log[0])

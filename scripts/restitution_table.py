@@ -33,5 +33,9 @@ def main(sweep_paths, speeds_path, validity_path, params, outputs, log_path):
 
 
 if __name__ == "__main__":
+    if "snakemake" not in globals():  # run alone: the job the workflow would run
+        from granular_column.pipeline.mock import mock_snakemake
+
+        snakemake = mock_snakemake("restitution_table")
     i = snakemake.input
     main(i.sweep, i.speeds, i.validity, snakemake.params, snakemake.output, snakemake.log[0])

@@ -7,6 +7,9 @@
 # BEAD, BEAD_VALIDITY, BEAD_VERIFY_S and bead_block are in common.smk.
 
 
+JOB = job("bead", script="bead_answer")
+
+
 rule bead:
     """One bead's answer from the maps (with verify, also from direct runs): the decay law's
     depths, the loss depth and its uncertainty, in words."""
@@ -18,9 +21,9 @@ rule bead:
         md=f"{RESULTS}/beads/answer.md",
         csv=f"{RESULTS}/beads/answer.csv",
     log:
-        f"{RESULTS}/logs/bead.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/bead.tsv"
+        JOB.benchmark
     resources:
         **(
             per_job(lambda: job_request(BEAD_VERIFY_S))
@@ -28,11 +31,11 @@ rule bead:
             else LIGHT
         ),
     params:
-        code=library_code("bead_answer"),
+        code=JOB.code,
         bead=bead_block("inputs"),
         tolerance=bead_block("tolerance"),
         law=bead_block("law"),
         verify=bead_block("verify"),
         scene=NONLINEAR,
     script:
-        "../../scripts/bead_answer.py"
+        JOB.script

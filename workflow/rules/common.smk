@@ -58,19 +58,9 @@ NL_DEEP_LINKED = nonlinear_deep.linked(config)
 if not NL_DEEP_LINKED:
     logger.warning(f"nonlinear_deep left out: {nonlinear_deep.unlinked_reason(config)}")
 DEEP_EPSILONS = [nonlinear.epsilon_label(e) for e in NL_DEEP["epsilon"]]
-# what a deep run depends on (its options: deep_run): another epsilon, tolerance or axis
-# material reruns none
-DEEP_RUN = {
-    k: NL_DEEP[k]
-    for k in ("alpha", "n_grains", "interval", "stop_depth", "method", "dt_fraction")
-}
-DEEP_RUN.update(options=NL_DEEP["options"], peak_tol=NL_DEEP.get("peak_tol"))
-# what a deep sensors run depends on (and the run's own peak track, its input)
-DEEP_SENSORS = {
-    **{k: v for k, v in DEEP_RUN.items() if k != "peak_tol"},
-    "sensors": NL_DEEP["sensors"],
-    "sensor_interval": NL_DEEP["sensor_interval"],
-}
+# what a deep run and a deep sensors run read of the scene (their options: deep_run)
+DEEP_RUN = nonlinear_deep.RUN.of(NL_DEEP)
+DEEP_SENSORS = nonlinear_deep.SENSORS_RUN.of(NL_DEEP)
 
 
 wildcard_constraints:
@@ -119,6 +109,42 @@ def library_code(script):
     return code_hash(
         root / "scripts" / f"{script}.py", root / "src" / "granular_column"
     )
+
+
+class Job:
+    """The plumbing of one rule, given its name once -- its ``log`` and ``benchmark``
+    (RESULTS/logs/<stem>.log, RESULTS/benchmarks/<stem>.tsv), the ``code`` param
+    (``library_code`` of its script) and its ``script`` (scripts/<script>.py, as the rule
+    files in workflow/rules/ reach it)."""
+
+    def __init__(self, name, stem, script):
+        self.name = name
+        self.log = f"{RESULTS}/logs/{stem}.log"
+        self.benchmark = f"{RESULTS}/benchmarks/{stem}.tsv"
+        self.code = library_code(script)
+        self.script = f"../../scripts/{script}.py"
+
+
+# The params of a rule: code=JOB.code; the config its script reads, as one dict (scene=, or
+# task= for the studies) from the script's declaration in the library (granular_column.reads);
+# and each value of the job (a wildcard's, its step) by its own name. Its resources:
+# **per_job(request, wildcards...) or **LIGHT (requests.smk).
+# every Job by the name of its rule (tests/test_workflow.py checks that each rule uses its own)
+JOBS = {}
+
+
+def job(name, wildcards="", *, script=None, stem=None):
+    """The Job of the rule ``name``, whose script is scripts/<name>.py unless ``script`` names
+    another, and whose stem is ``name`` (plot/<figure> for plot_<figure>) unless ``stem`` is
+    given, with ``wildcards`` (a path pattern such as "alpha_{alpha}") below it. A rule file
+    binds ``JOB = job(...)`` just before the rule that takes its log, benchmark, code and
+    script from it (JOB.log and so on)."""
+    if stem is None:
+        stem = f"plot/{name[5:]}" if name.startswith("plot_") else name
+    if wildcards:
+        stem = f"{stem}/{wildcards}"
+    JOBS[name] = Job(name, stem, script or name)
+    return JOBS[name]
 
 
 # --- what each job asks for: per_job(request) and LIGHT, and the requests of the rules ---
@@ -177,10 +203,8 @@ def nonlinear_job(epsilon):
 
 
 def bead_constants(name):
-    """The elastic constants and size of a material's beads: what its units depend on (its
-    restitution only sets the damping)."""
-    keys = ("diameter", "density", "youngs_modulus", "poisson_ratio")
-    return {key: config["materials"][name][key] for key in keys}
+    """The elastic constants and size of a material's beads (beads.CONSTANTS)."""
+    return beads.CONSTANTS.of(config["materials"][name])
 
 
 @cache
@@ -218,13 +242,8 @@ def deep_sensors_job(epsilon):
 
 # --- the damped runs of the nonlinear scene (rules in nonlinear.smk) ---
 LOSSES = NONLINEAR["losses"]
-# what a damped run depends on: a new material or speed adds runs, it reruns none
-DAMPED_SCENE = {
-    **{k: NONLINEAR[k] for k in ("alpha", "n_grains", "stop_depth")},
-    "losses": {
-        k: v for k, v in LOSSES.items() if k not in ("materials", "restitution_sweep")
-    },
-}
+# what a damped run reads of the scene (losses.DAMPED_RUN)
+DAMPED_SCENE = loss_scene.DAMPED_RUN.of(NONLINEAR)
 DAMPED_RUNS = [
     (material, nonlinear.epsilon_label(e))
     for material, e in loss_scene.loss_runs(

@@ -1,7 +1,9 @@
 # The deep scene (Fig 8): does the decay reach the long-wave theory? snakemake all only.
 # DEEP and DEEP_FIT are in common.smk.
 from granular_column.cost.moving import deep_job
-from granular_column.measure.extrapolation import P_BOUNDS
+from granular_column.scenes import deep as deep_scene
+
+JOB = job("track_deep", "alpha_{alpha}")
 
 
 rule track_deep:
@@ -9,9 +11,9 @@ rule track_deep:
     output:
         f"{RESULTS}/deep/peaks/alpha_{{alpha}}.csv",
     log:
-        f"{RESULTS}/logs/track_deep/alpha_{{alpha}}.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/track_deep/alpha_{{alpha}}.tsv"
+        JOB.benchmark
     resources:
         **per_job(
             lambda alpha: deep_job(
@@ -20,14 +22,14 @@ rule track_deep:
             "alpha",
         ),
     params:
-        code=library_code("track_deep"),
+        code=JOB.code,
+        scene=deep_scene.RUN.of(DEEP),
         alpha=lambda w: float(w.alpha),
-        n_grains=DEEP["n_grains"],
-        interval=DEEP["interval"],
-        stop_depth=DEEP["stop_depth"],
-        options=DEEP.get("options", {}),
     script:
-        "../../scripts/track_deep.py"
+        JOB.script
+
+
+JOB = job("fit_deep", "alpha_{alpha}")
 
 
 rule fit_deep:
@@ -38,22 +40,20 @@ rule fit_deep:
         summary=f"{RESULTS}/deep/exponents/alpha_{{alpha}}.csv",
         fits=f"{RESULTS}/deep/exponents/alpha_{{alpha}}_fits.csv",
     log:
-        f"{RESULTS}/logs/fit_deep/alpha_{{alpha}}.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/fit_deep/alpha_{{alpha}}.tsv"
+        JOB.benchmark
     resources:
         **LIGHT,
     params:
-        code=library_code("fit_deep"),
+        code=JOB.code,
+        scene=deep_scene.FIT.of(DEEP),
         alpha=lambda w: float(w.alpha),
-        n_grains=DEEP["n_grains"],
-        ahead=DEEP["ahead"],
-        lag=DEEP_FIT["lag"],
-        models=DEEP_FIT["models"],
-        p_bounds=DEEP_FIT.get("p_bounds", list(P_BOUNDS)),
-        z_min=DEEP_FIT["z_min"],
     script:
-        "../../scripts/fit_deep.py"
+        JOB.script
+
+
+JOB = job("collect_deep", script="collect_exponents")
 
 
 rule collect_deep:
@@ -63,15 +63,18 @@ rule collect_deep:
     output:
         f"{RESULTS}/deep/exponents.csv",
     log:
-        f"{RESULTS}/logs/collect_deep.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/collect_deep.tsv"
+        JOB.benchmark
     resources:
         **LIGHT,
     params:
-        code=library_code("collect_exponents"),
+        code=JOB.code,
     script:
-        "../../scripts/collect_exponents.py"
+        JOB.script
+
+
+JOB = job("plot_fig8")
 
 
 rule plot_fig8:
@@ -86,18 +89,21 @@ rule plot_fig8:
     output:
         **figure(8),
     log:
-        f"{RESULTS}/logs/plot/fig8.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/plot/fig8.tsv"
+        JOB.benchmark
     resources:
         **LIGHT,
     params:
-        code=library_code("plot_fig8"),
+        code=JOB.code,
         alpha=scenes.alphas(DEEP),
         lag=DEEP_FIT["lag"],
         z_range=DEEP["figure"]["z_range"],
     script:
-        "../../scripts/plot_fig8.py"
+        JOB.script
+
+
+JOB = job("make_table_deep")
 
 
 rule make_table_deep:
@@ -113,14 +119,14 @@ rule make_table_deep:
         ),
         md=f"{RESULTS}/table1_deep.md",
     log:
-        f"{RESULTS}/logs/make_table_deep.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/make_table_deep.tsv"
+        JOB.benchmark
     resources:
         **LIGHT,
     params:
-        code=library_code("make_table_deep"),
+        code=JOB.code,
         n_shallow=DECAY["n_grains"],
         n_deep=DEEP["n_grains"],
     script:
-        "../../scripts/make_table_deep.py"
+        JOB.script

@@ -1,3 +1,6 @@
+JOB = job("fit_exponents", "alpha_{alpha}")
+
+
 rule fit_exponents:
     """beta1 and beta2 at one alpha, extrapolated in z^(-1/3), with their error bars."""
     input:
@@ -6,19 +9,20 @@ rule fit_exponents:
         summary=f"{RESULTS}/exponents/alpha_{{alpha}}.csv",
         fits=f"{RESULTS}/exponents/alpha_{{alpha}}_fits.csv",
     log:
-        f"{RESULTS}/logs/fit_exponents/alpha_{{alpha}}.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/fit_exponents/alpha_{{alpha}}.tsv"
+        JOB.benchmark
     resources:
         **LIGHT,
     params:
-        code=library_code("fit_exponents"),
+        code=JOB.code,
+        scene=scenes.FIT.of(DECAY),
         alpha=lambda w: float(w.alpha),
-        n_grains=DECAY["n_grains"],
-        lags=DECAY["fit"]["lags"],
-        z_min=DECAY["fit"]["z_min"],
     script:
-        "../../scripts/fit_exponents.py"
+        JOB.script
+
+
+JOB = job("collect_exponents")
 
 
 rule collect_exponents:
@@ -28,12 +32,12 @@ rule collect_exponents:
     output:
         f"{RESULTS}/exponents.csv",
     log:
-        f"{RESULTS}/logs/collect_exponents.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/collect_exponents.tsv"
+        JOB.benchmark
     resources:
         **LIGHT,
     params:
-        code=library_code("collect_exponents"),
+        code=JOB.code,
     script:
-        "../../scripts/collect_exponents.py"
+        JOB.script

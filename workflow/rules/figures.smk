@@ -4,6 +4,9 @@ LOCAL_EXPONENT_FIELD = {"3": "w", "4": "v"}  # Figs 3-4: local exponents of w_ma
 EXPONENT_BETA = {"5": "beta1", "6": "beta2"}  # Figs 5-6: beta1, beta2 against alpha
 
 
+JOB = job("plot_profiles", stem="plot/fig{fig}")
+
+
 rule plot_profiles:
     """Figs 1-2: the displacement or velocity profiles at the profiles scene's times."""
     input:
@@ -11,9 +14,9 @@ rule plot_profiles:
     output:
         **figure("{fig}", caption="../report/profiles.rst"),
     log:
-        f"{RESULTS}/logs/plot/fig{{fig}}.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/plot/fig{{fig}}.tsv"
+        JOB.benchmark
     wildcard_constraints:
         fig="|".join(PROFILE_FIELD),
     resources:
@@ -23,11 +26,14 @@ rule plot_profiles:
             )
         ),
     params:
-        code=library_code("plot_profiles"),
+        code=JOB.code,
         field=lambda w: PROFILE_FIELD[w.fig],
         reflection_time=reflection_time(PROFILES),
     script:
-        "../../scripts/plot_profiles.py"
+        JOB.script
+
+
+JOB = job("plot_local_exponents", stem="plot/fig{fig}")
 
 
 rule plot_local_exponents:
@@ -38,18 +44,21 @@ rule plot_local_exponents:
     output:
         **figure("{fig}", caption="../report/local_exponents.rst"),
     log:
-        f"{RESULTS}/logs/plot/fig{{fig}}.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/plot/fig{{fig}}.tsv"
+        JOB.benchmark
     wildcard_constraints:
         fig="|".join(LOCAL_EXPONENT_FIELD),
     resources:
         **LIGHT,
     params:
-        code=library_code("plot_local_exponents"),
+        code=JOB.code,
         field=lambda w: LOCAL_EXPONENT_FIELD[w.fig],
     script:
-        "../../scripts/plot_local_exponents.py"
+        JOB.script
+
+
+JOB = job("plot_exponents", stem="plot/fig{fig}")
 
 
 rule plot_exponents:
@@ -60,18 +69,21 @@ rule plot_exponents:
     output:
         **figure("{fig}", caption="../report/exponents.rst"),
     log:
-        f"{RESULTS}/logs/plot/fig{{fig}}.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/plot/fig{{fig}}.tsv"
+        JOB.benchmark
     wildcard_constraints:
         fig="|".join(EXPONENT_BETA),
     resources:
         **LIGHT,
     params:
-        code=library_code("plot_exponents"),
+        code=JOB.code,
         beta=lambda w: EXPONENT_BETA[w.fig],
     script:
-        "../../scripts/plot_exponents.py"
+        JOB.script
+
+
+JOB = job("plot_fig7", script="plot_collapse")
 
 
 rule plot_fig7:
@@ -80,12 +92,12 @@ rule plot_fig7:
     output:
         **figure(7),
     log:
-        f"{RESULTS}/logs/plot/fig7.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/plot/fig7.tsv"
+        JOB.benchmark
     resources:
         **LIGHT,
     params:
-        code=library_code("plot_collapse"),
+        code=JOB.code,
     script:
-        "../../scripts/plot_collapse.py"
+        JOB.script

@@ -1,5 +1,6 @@
 # The loss map (issue 29): the loss depth on a grid of (epsilon, tau), one job per epsilon;
 # the map, its fitted law and its figure; the axis material's loss depths as a function of e.
+from granular_column.scenes import loss_map as loss_map_scene
 
 LOSS_MAP = NONLINEAR.get("loss_map")
 MAP_EPSILON = (
@@ -7,15 +8,8 @@ MAP_EPSILON = (
     if LOSS_MAP
     else {}
 )
-# what a cell depends on: the scene's alpha and loss settings (not its materials or the
-# material table's tolerance), the map's taus, tolerances, step check and columns
-MAP_SCENE = {
-    "alpha": NONLINEAR["alpha"],
-    "losses": {k: v for k, v in DAMPED_SCENE["losses"].items() if k != "tolerance"},
-    "loss_map": {
-        k: LOSS_MAP[k] for k in ("tau", "tolerances", "step_tol", "columns") if LOSS_MAP
-    },
-}
+# what a cell reads of the scene (scenes.loss_map.CELLS)
+MAP_SCENE = loss_map_scene.CELLS.of(NONLINEAR)
 SWEEP = LOSSES.get("restitution_sweep")
 AXIS = NONLINEAR["axis_material"]
 # the axis material's beads at each e of the sweep: their tau, from the tabulated inverse (the
@@ -40,24 +34,30 @@ wildcard_constraints:
     speed=r"[0-9]+(\.[0-9]+)?(e[-+]?[0-9]+)?",
 
 
+JOB = job("loss_map_cells", "eps_{map_epsilon}")
+
+
 rule loss_map_cells:
     """The loss depth of every tau of the map at one epsilon, each checked at half the step."""
     output:
         f"{RESULTS}/nonlinear/loss_map/eps_{{map_epsilon}}.csv",
     log:
-        f"{RESULTS}/logs/loss_map_cells/eps_{{map_epsilon}}.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/loss_map_cells/eps_{{map_epsilon}}.tsv"
+        JOB.benchmark
     resources:
         **per_job(
             lambda e: hertz_cost.loss_map_job(MAP_SCENE, MAP_EPSILON[e]), "map_epsilon"
         ),
     params:
-        code=library_code("loss_map_cells"),
+        code=JOB.code,
         epsilon=lambda w: MAP_EPSILON[w.map_epsilon],
         scene=MAP_SCENE,
     script:
-        "../../scripts/loss_map_cells.py"
+        JOB.script
+
+
+JOB = job("loss_map")
 
 
 rule loss_map:
@@ -69,15 +69,18 @@ rule loss_map:
         fit=f"{RESULTS}/nonlinear/loss_map_fit.csv",
         markdown=f"{RESULTS}/nonlinear/loss_map.md",
     log:
-        f"{RESULTS}/logs/loss_map.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/loss_map.tsv"
+        JOB.benchmark
     resources:
         **LIGHT,
     params:
-        code=library_code("loss_map"),
+        code=JOB.code,
     script:
-        "../../scripts/loss_map.py"
+        JOB.script
+
+
+JOB = job("plot_loss_map")
 
 
 rule plot_loss_map:
@@ -94,20 +97,23 @@ rule plot_loss_map:
         ),
         pdf=f"{RESULTS}/figures/loss_map.pdf",
     log:
-        f"{RESULTS}/logs/plot/loss_map.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/plot/loss_map.tsv"
+        JOB.benchmark
     resources:
         **LIGHT,
     params:
-        code=library_code("plot_loss_map"),
+        code=JOB.code,
         beads={m: bead_of(m) for m in LOSSES["materials"]},
         restitution={m: config["restitution"][m] for m in LOSSES["materials"]},
         speeds=NONLINEAR["speeds"],
         tolerance=LOSSES["tolerance"],
         decay_tolerances=NONLINEAR["tolerances"],
     script:
-        "../../scripts/plot_loss_map.py"
+        JOB.script
+
+
+JOB = job("restitution_sweep", "speed_{speed}")
 
 
 rule restitution_sweep:
@@ -116,9 +122,9 @@ rule restitution_sweep:
     output:
         f"{RESULTS}/nonlinear/restitution_sweep/speed_{{speed}}.csv",
     log:
-        f"{RESULTS}/logs/restitution_sweep/speed_{{speed}}.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/restitution_sweep/speed_{{speed}}.tsv"
+        JOB.benchmark
     resources:
         **per_job(
             lambda s: hertz_cost.loss_map_job(
@@ -134,14 +140,17 @@ rule restitution_sweep:
             "speed",
         ),
     params:
-        code=library_code("restitution_sweep"),
+        code=JOB.code,
         speed=lambda w: float(w.speed),
         epsilon=lambda w: SWEEP_SPEED[w.speed],
         material=config["materials"][AXIS],
         sweep=SWEEP,
         scene=MAP_SCENE,
     script:
-        "../../scripts/restitution_sweep.py"
+        JOB.script
+
+
+JOB = job("restitution_table")
 
 
 rule restitution_table:
@@ -156,17 +165,17 @@ rule restitution_table:
         table=f"{RESULTS}/nonlinear/restitution_sweep.csv",
         markdown=f"{RESULTS}/nonlinear/restitution_sweep.md",
     log:
-        f"{RESULTS}/logs/restitution_table.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/restitution_table.tsv"
+        JOB.benchmark
     resources:
         **LIGHT,
     params:
-        code=library_code("restitution_table"),
+        code=JOB.code,
         material=AXIS,
         constants=config["materials"][AXIS],
         speed=SWEEP["speed"] if SWEEP else None,
         tolerance=LOSSES["tolerance"],
         decay_tolerances=NONLINEAR["tolerances"],
     script:
-        "../../scripts/restitution_table.py"
+        JOB.script

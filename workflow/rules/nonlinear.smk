@@ -4,6 +4,9 @@ wildcard_constraints:
     material="|".join(LOSSES["materials"]),
 
 
+JOB = job("nonlinear_simulate", "eps_{epsilon}")
+
+
 rule nonlinear_simulate:
     """The peak track of the Hertz column at one epsilon, the deepest opening contact, and
     what sensors in a few grains record (a second, short run)."""
@@ -13,28 +16,21 @@ rule nonlinear_simulate:
         sensors=f"{RESULTS}/nonlinear/sensors/eps_{{epsilon}}.csv",
         trace=f"{RESULTS}/nonlinear/sensors/trace_eps_{{epsilon}}.csv",
     log:
-        f"{RESULTS}/logs/nonlinear_simulate/eps_{{epsilon}}.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/nonlinear_simulate/eps_{{epsilon}}.tsv"
+        JOB.benchmark
     resources:
         **per_job(nonlinear_job, "epsilon"),
     params:
-        code=library_code("nonlinear_simulate"),
+        code=JOB.code,
+        scene=nonlinear.RUN.of(NONLINEAR),
         epsilon=lambda w: float(NL_EPSILON[w.epsilon]),
-        alpha=NONLINEAR["alpha"],
-        n_grains=NONLINEAR["n_grains"],
-        interval=NONLINEAR["interval"],
-        stop_depth=NONLINEAR["stop_depth"],
-        samples=NONLINEAR["samples"],
-        method=NONLINEAR["method"],
-        options=NONLINEAR.get("options", {}),
-        dt_fraction=NONLINEAR["dt_fraction"],
-        peak_tol=NONLINEAR.get("peak_tol"),
-        sensors=NONLINEAR["sensors"],
-        sensor_interval=NONLINEAR["sensor_interval"],
         dt=lambda w: nonlinear_step(w.epsilon),
     script:
-        "../../scripts/nonlinear_simulate.py"
+        JOB.script
+
+
+JOB = job("nonlinear_damped", "{material}/eps_{epsilon}")
 
 
 rule nonlinear_damped:
@@ -43,20 +39,23 @@ rule nonlinear_damped:
     output:
         f"{RESULTS}/nonlinear/damped/{{material}}/eps_{{epsilon}}.csv",
     log:
-        f"{RESULTS}/logs/nonlinear_damped/{{material}}/eps_{{epsilon}}.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/nonlinear_damped/{{material}}/eps_{{epsilon}}.tsv"
+        JOB.benchmark
     resources:
         **per_job(damped_job, "material", "epsilon"),
     params:
-        code=library_code("nonlinear_damped"),
+        code=JOB.code,
         name=lambda w: w.material,
         material=lambda w: bead_of(w.material),
         epsilon=lambda w: float(NL_EPSILON[w.epsilon]),
         scene=DAMPED_SCENE,
         dt=lambda w: damped_step(w.material, w.epsilon),
     script:
-        "../../scripts/nonlinear_damped.py"
+        JOB.script
+
+
+JOB = job("nonlinear_linear")
 
 
 rule nonlinear_linear:
@@ -64,9 +63,9 @@ rule nonlinear_linear:
     output:
         f"{RESULTS}/nonlinear/linear_peaks.csv",
     log:
-        f"{RESULTS}/logs/nonlinear_linear.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/nonlinear_linear.tsv"
+        JOB.benchmark
     resources:
         **per_job(
             lambda: linear_cost.simulation(
@@ -78,12 +77,13 @@ rule nonlinear_linear:
             )
         ),
     params:
-        code=library_code("nonlinear_linear"),
-        scene={k: NONLINEAR[k] for k in ("alpha", "n_grains", "interval", "stop_depth")},
-        method=NONLINEAR["linear"]["method"],
-        options=NONLINEAR["linear"].get("options", {}),
+        code=JOB.code,
+        scene=nonlinear.LINEAR_RUN.of(NONLINEAR),
     script:
-        "../../scripts/nonlinear_linear.py"
+        JOB.script
+
+
+JOB = job("nonlinear_validity")
 
 
 rule nonlinear_validity:
@@ -102,13 +102,13 @@ rule nonlinear_validity:
         speeds=f"{RESULTS}/nonlinear/impact_speeds.csv",
         speeds_md=f"{RESULTS}/nonlinear/impact_speeds.md",
     log:
-        f"{RESULTS}/logs/nonlinear_validity.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/nonlinear_validity.tsv"
+        JOB.benchmark
     resources:
         **LIGHT,
     params:
-        code=library_code("nonlinear_validity"),
+        code=JOB.code,
         epsilon=[float(e) for e in NONLINEAR["epsilon"]],
         alpha=NONLINEAR["alpha"],
         tolerances=NONLINEAR["tolerances"],
@@ -118,7 +118,10 @@ rule nonlinear_validity:
         restitution={m: config["restitution"][m] for m in LOSSES["materials"]},
         loss_tolerance=LOSSES["tolerance"],
     script:
-        "../../scripts/nonlinear_validity.py"
+        JOB.script
+
+
+JOB = job("plot_fig9")
 
 
 rule plot_fig9:
@@ -131,13 +134,13 @@ rule plot_fig9:
     output:
         **figure(9),
     log:
-        f"{RESULTS}/logs/plot/fig9.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/plot/fig9.tsv"
+        JOB.benchmark
     resources:
         **LIGHT,
     params:
-        code=library_code("plot_fig9"),
+        code=JOB.code,
         alpha=NONLINEAR["alpha"],
         # Table I's (the paper's) beta2 at this alpha, for the guide line (None: not in Table I)
         paper_beta2=next(
@@ -149,7 +152,10 @@ rule plot_fig9:
             None,
         ),
     script:
-        "../../scripts/plot_fig9.py"
+        JOB.script
+
+
+JOB = job("plot_fig10")
 
 
 rule plot_fig10:
@@ -161,18 +167,21 @@ rule plot_fig10:
     output:
         **figure(10),
     log:
-        f"{RESULTS}/logs/plot/fig10.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/plot/fig10.tsv"
+        JOB.benchmark
     resources:
         **LIGHT,
     params:
-        code=library_code("plot_fig10"),
+        code=JOB.code,
         tolerances=NONLINEAR["tolerances"],
         axis_material=NONLINEAR["axis_material"],
         beads=bead_constants(NONLINEAR["axis_material"]),
     script:
-        "../../scripts/plot_fig10.py"
+        JOB.script
+
+
+JOB = job("nonlinear_sensors")
 
 
 rule nonlinear_sensors:
@@ -185,16 +194,18 @@ rule nonlinear_sensors:
         sensors=f"{RESULTS}/nonlinear/sensors.csv",
         exponents=f"{RESULTS}/nonlinear/sensor_exponents.csv",
     log:
-        f"{RESULTS}/logs/nonlinear_sensors.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/nonlinear_sensors.tsv"
+        JOB.benchmark
     resources:
-        mem_mb=LIGHT["mem_mb"],
-        runtime=LIGHT["runtime"],
+        **LIGHT,
     params:
-        code=library_code("nonlinear_sensors"),
+        code=JOB.code,
     script:
-        "../../scripts/nonlinear_sensors.py"
+        JOB.script
+
+
+JOB = job("plot_fig11")
 
 
 rule plot_fig11:
@@ -208,20 +219,22 @@ rule plot_fig11:
     output:
         **figure(11),
     log:
-        f"{RESULTS}/logs/plot/fig11.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/plot/fig11.tsv"
+        JOB.benchmark
     resources:
-        mem_mb=LIGHT["mem_mb"],
-        runtime=LIGHT["runtime"],
+        **LIGHT,
     params:
-        code=library_code("plot_fig11"),
+        code=JOB.code,
         alpha=NONLINEAR["alpha"],
         epsilon=[float(e) for e in NONLINEAR["figure_sensors"]],
         # why a trace can end before its passage does (plotting.nonlinear.sensor_traces)
         record_end="the sensors' run stops (the pulse is past the deepest sensor)",
     script:
-        "../../scripts/plot_fig11.py"
+        JOB.script
+
+
+JOB = job("nonlinear_work_precision", "eps_{epsilon}")
 
 
 rule nonlinear_work_precision:
@@ -229,9 +242,9 @@ rule nonlinear_work_precision:
     output:
         f"{RESULTS}/nonlinear/work_precision/eps_{{epsilon}}.csv",
     log:
-        f"{RESULTS}/logs/nonlinear_work_precision/eps_{{epsilon}}.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/nonlinear_work_precision/eps_{{epsilon}}.tsv"
+        JOB.benchmark
     resources:
         **per_job(
             lambda epsilon: study_cost.nonlinear_work_precision_job(
@@ -241,12 +254,15 @@ rule nonlinear_work_precision:
         ),
         machine_share=1000,
     params:
-        code=library_code("nonlinear_work_precision"),
+        code=JOB.code,
         epsilon=lambda w: float(NL_EPSILON[w.epsilon]),
-        scene={k: NONLINEAR[k] for k in ("alpha", "n_grains", "interval")},
+        scene=nonlinear.WORK_PRECISION_TASK.of(NONLINEAR),
         study=NL_WP,
     script:
-        "../../scripts/nonlinear_work_precision.py"
+        JOB.script
+
+
+JOB = job("plot_work_precision_nonlinear")
 
 
 rule plot_work_precision_nonlinear:
@@ -265,12 +281,12 @@ rule plot_work_precision_nonlinear:
         ),
         pdf=f"{RESULTS}/figures/work_precision_nonlinear.pdf",
     log:
-        f"{RESULTS}/logs/plot/work_precision_nonlinear.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/plot/work_precision_nonlinear.tsv"
+        JOB.benchmark
     resources:
         **LIGHT,
     params:
-        code=library_code("plot_work_precision_nonlinear"),
+        code=JOB.code,
     script:
-        "../../scripts/plot_work_precision_nonlinear.py"
+        JOB.script

@@ -2,6 +2,9 @@
 # requests are in common.smk; the linear prediction is the deep scene's run (deep.smk).
 
 
+JOB = job("nonlinear_deep_simulate", "eps_{epsilon}")
+
+
 rule nonlinear_deep_simulate:
     """The peak track of the Hertz column of 10^6 grains at one epsilon, under the moving
     window, with its step check."""
@@ -9,18 +12,21 @@ rule nonlinear_deep_simulate:
         peaks=f"{RESULTS}/nonlinear_deep/peaks/eps_{{epsilon}}.csv",
         summary=f"{RESULTS}/nonlinear_deep/runs/eps_{{epsilon}}.csv",
     log:
-        f"{RESULTS}/logs/nonlinear_deep_simulate/eps_{{epsilon}}.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/nonlinear_deep_simulate/eps_{{epsilon}}.tsv"
+        JOB.benchmark
     resources:
         **per_job(deep_nonlinear_job, "epsilon"),
     params:
-        code=library_code("nonlinear_deep_simulate"),
+        code=JOB.code,
         scene=lambda w: deep_run(w.epsilon),
         epsilon=lambda w: float(NL_EPSILON[w.epsilon]),
         dt=lambda w: deep_step(w.epsilon),
     script:
-        "../../scripts/nonlinear_deep_simulate.py"
+        JOB.script
+
+
+JOB = job("nonlinear_deep_record", "eps_{epsilon}")
 
 
 rule nonlinear_deep_record:
@@ -32,18 +38,21 @@ rule nonlinear_deep_record:
         sensors=f"{RESULTS}/nonlinear_deep/sensors/eps_{{epsilon}}.csv",
         trace=f"{RESULTS}/nonlinear_deep/sensors/trace_eps_{{epsilon}}.csv",
     log:
-        f"{RESULTS}/logs/nonlinear_deep_record/eps_{{epsilon}}.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/nonlinear_deep_record/eps_{{epsilon}}.tsv"
+        JOB.benchmark
     resources:
         **per_job(deep_sensors_job, "epsilon"),
     params:
-        code=library_code("nonlinear_deep_record"),
+        code=JOB.code,
         scene=lambda w: deep_sensors(w.epsilon),
         epsilon=lambda w: float(NL_EPSILON[w.epsilon]),
         dt=lambda w: deep_step(w.epsilon),
     script:
-        "../../scripts/nonlinear_deep_record.py"
+        JOB.script
+
+
+JOB = job("nonlinear_deep_sensors", script="nonlinear_sensors")
 
 
 rule nonlinear_deep_sensors:
@@ -58,15 +67,18 @@ rule nonlinear_deep_sensors:
         sensors=f"{RESULTS}/nonlinear_deep/sensors.csv",
         exponents=f"{RESULTS}/nonlinear_deep/sensor_exponents.csv",
     log:
-        f"{RESULTS}/logs/nonlinear_deep_sensors.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/nonlinear_deep_sensors.tsv"
+        JOB.benchmark
     resources:
         **LIGHT,
     params:
-        code=library_code("nonlinear_sensors"),
+        code=JOB.code,
     script:
-        "../../scripts/nonlinear_sensors.py"
+        JOB.script
+
+
+JOB = job("nonlinear_deep_validity")
 
 
 rule nonlinear_deep_validity:
@@ -85,13 +97,13 @@ rule nonlinear_deep_validity:
         speeds=f"{RESULTS}/nonlinear_deep/impact_speeds.csv",
         speeds_md=f"{RESULTS}/nonlinear_deep/impact_speeds.md",
     log:
-        f"{RESULTS}/logs/nonlinear_deep_validity.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/nonlinear_deep_validity.tsv"
+        JOB.benchmark
     resources:
         **LIGHT,
     params:
-        code=library_code("nonlinear_deep_validity"),
+        code=JOB.code,
         epsilon=[float(NL_EPSILON[e]) for e in DEEP_EPSILONS],
         alpha=NL_DEEP["alpha"],
         tolerances=NL_DEEP["tolerances"],
@@ -100,7 +112,10 @@ rule nonlinear_deep_validity:
         axis_material=NL_DEEP["axis_material"],
         beads=bead_constants(NL_DEEP["axis_material"]),
     script:
-        "../../scripts/nonlinear_deep_validity.py"
+        JOB.script
+
+
+JOB = job("plot_fig9_deep", script="plot_fig9")
 
 
 rule plot_fig9_deep:
@@ -112,13 +127,13 @@ rule plot_fig9_deep:
     output:
         **figure("9_deep"),
     log:
-        f"{RESULTS}/logs/plot/fig9_deep.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/plot/fig9_deep.tsv"
+        JOB.benchmark
     resources:
         **LIGHT,
     params:
-        code=library_code("plot_fig9"),
+        code=JOB.code,
         alpha=NL_DEEP["alpha"],
         # Table I's (the paper's) beta2 at this alpha, for the guide line (None: not in Table I)
         paper_beta2=next(
@@ -130,7 +145,10 @@ rule plot_fig9_deep:
             None,
         ),
     script:
-        "../../scripts/plot_fig9.py"
+        JOB.script
+
+
+JOB = job("plot_fig10_deep", script="plot_fig10")
 
 
 rule plot_fig10_deep:
@@ -142,18 +160,21 @@ rule plot_fig10_deep:
     output:
         **figure("10_deep"),
     log:
-        f"{RESULTS}/logs/plot/fig10_deep.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/plot/fig10_deep.tsv"
+        JOB.benchmark
     resources:
         **LIGHT,
     params:
-        code=library_code("plot_fig10"),
+        code=JOB.code,
         tolerances=NL_DEEP["tolerances"],
         axis_material=NL_DEEP["axis_material"],
         beads=bead_constants(NL_DEEP["axis_material"]),
     script:
-        "../../scripts/plot_fig10.py"
+        JOB.script
+
+
+JOB = job("plot_fig11_deep", script="plot_fig11")
 
 
 rule plot_fig11_deep:
@@ -167,16 +188,16 @@ rule plot_fig11_deep:
     output:
         **figure("11_deep"),
     log:
-        f"{RESULTS}/logs/plot/fig11_deep.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/plot/fig11_deep.tsv"
+        JOB.benchmark
     resources:
         **LIGHT,
     params:
-        code=library_code("plot_fig11"),
+        code=JOB.code,
         alpha=NL_DEEP["alpha"],
         epsilon=[float(e) for e in NL_DEEP["figure_sensors"]],
         # why a trace can end before its passage does (plotting.nonlinear.sensor_traces)
         record_end="the record stops (sampled only around the passage its peak track predicts)",
     script:
-        "../../scripts/plot_fig11.py"
+        JOB.script

@@ -1,3 +1,6 @@
+JOB = job("extract_peaks", "alpha_{alpha}")
+
+
 rule extract_peaks:
     """The peak track of the decay scene: t, z_w, w_max, z_v, v_max."""
     input:
@@ -5,15 +8,18 @@ rule extract_peaks:
     output:
         f"{RESULTS}/peaks/alpha_{{alpha}}.csv",
     log:
-        f"{RESULTS}/logs/extract_peaks/alpha_{{alpha}}.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/extract_peaks/alpha_{{alpha}}.tsv"
+        JOB.benchmark
     resources:
         **per_job(fields_job("decay"), "alpha"),
     params:
-        code=library_code("extract_peaks"),
+        code=JOB.code,
     script:
-        "../../scripts/extract_peaks.py"
+        JOB.script
+
+
+JOB = job("extract_pulses", "alpha_{alpha}")
 
 
 rule extract_pulses:
@@ -23,15 +29,14 @@ rule extract_pulses:
     output:
         f"{RESULTS}/pulses/alpha_{{alpha}}.csv",
     log:
-        f"{RESULTS}/logs/extract_pulses/alpha_{{alpha}}.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/extract_pulses/alpha_{{alpha}}.tsv"
+        JOB.benchmark
     resources:
         **per_job(fields_job("collapse"), "alpha"),
     params:
-        code=library_code("extract_pulses"),
+        code=JOB.code,
+        scene=scenes.PULSES.of(COLLAPSE),
         alpha=lambda w: float(w.alpha),
-        depths=COLLAPSE["depths"],
-        x_range=COLLAPSE["x_range"],
     script:
-        "../../scripts/extract_pulses.py"
+        JOB.script

@@ -1,10 +1,13 @@
 # WORK_PRECISION, STABILITY and their jobs' requests are in common.smk.
-# The decay scene's task as the studies read it: its column, output times and fit, not its
-# alphas, method or figure settings (a change to those reruns no study).
-DECAY_TASK = {key: DECAY[key] for key in ("n_grains", "interval", "stop_depth", "fit")}
+# The decay scene's task as the studies read it (scenes.linear.TASK): a change to its alphas,
+# method or figure settings reruns no study.
+DECAY_TASK = scenes.TASK.of(DECAY)
 # Timing studies ask for the whole machine: locally all 1000 units of machine_share, of which
 # every other job holds 1 (profiles/default), so they run alone; on SLURM a node of their own
 # (profiles/slurm).
+
+
+JOB = job("work_precision", "alpha_{alpha}")
 
 
 rule work_precision:
@@ -12,21 +15,24 @@ rule work_precision:
     output:
         f"{RESULTS}/work_precision/alpha_{{alpha}}.csv",
     log:
-        f"{RESULTS}/logs/work_precision/alpha_{{alpha}}.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/work_precision/alpha_{{alpha}}.tsv"
+        JOB.benchmark
     resources:
         **per_job(work_precision_job, "alpha"),
         machine_share=1000,
     params:
-        code=library_code("work_precision"),
+        code=JOB.code,
         alpha=lambda w: float(w.alpha),
         task=DECAY_TASK,
         methods=WORK_PRECISION["methods"],
         reference=WORK_PRECISION["reference"],
         sweep=WORK_PRECISION["sweep"],
     script:
-        "../../scripts/work_precision.py"
+        JOB.script
+
+
+JOB = job("collect_work_precision")
 
 
 rule collect_work_precision:
@@ -39,16 +45,19 @@ rule collect_work_precision:
     output:
         f"{RESULTS}/work_precision.csv",
     log:
-        f"{RESULTS}/logs/collect_work_precision.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/collect_work_precision.tsv"
+        JOB.benchmark
     resources:
         **LIGHT,
     params:
-        code=library_code("collect_work_precision"),
+        code=JOB.code,
         beta_target=WORK_PRECISION["beta_target"],
     script:
-        "../../scripts/collect_work_precision.py"
+        JOB.script
+
+
+JOB = job("plot_work_precision")
 
 
 rule plot_work_precision:
@@ -63,16 +72,19 @@ rule plot_work_precision:
         ),
         pdf=f"{RESULTS}/figures/work_precision.pdf",
     log:
-        f"{RESULTS}/logs/plot/work_precision.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/plot/work_precision.tsv"
+        JOB.benchmark
     resources:
         **LIGHT,
     params:
-        code=library_code("plot_work_precision"),
+        code=JOB.code,
         beta_target=WORK_PRECISION["beta_target"],
     script:
-        "../../scripts/plot_work_precision.py"
+        JOB.script
+
+
+JOB = job("stability_map", "alpha_{alpha}")
 
 
 rule stability_map:
@@ -80,20 +92,23 @@ rule stability_map:
     output:
         f"{RESULTS}/stability/alpha_{{alpha}}.csv",
     log:
-        f"{RESULTS}/logs/stability_map/alpha_{{alpha}}.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/stability_map/alpha_{{alpha}}.tsv"
+        JOB.benchmark
     resources:
         **per_job(lambda: stability_job(STABILITY["n_grains"])),
         machine_share=1000,
     params:
-        code=library_code("stability_map"),
+        code=JOB.code,
         alpha=lambda w: float(w.alpha),
         n_grains=STABILITY["n_grains"],
         methods=STABILITY["methods"],
         test=STABILITY["test"],
     script:
-        "../../scripts/stability_map.py"
+        JOB.script
+
+
+JOB = job("stability_run_length")
 
 
 rule stability_run_length:
@@ -101,9 +116,9 @@ rule stability_run_length:
     output:
         f"{RESULTS}/stability/run_length.csv",
     log:
-        f"{RESULTS}/logs/stability_run_length.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/stability_run_length.tsv"
+        JOB.benchmark
     resources:
         **per_job(
             lambda: stability_job(
@@ -113,12 +128,15 @@ rule stability_run_length:
         ),
         machine_share=1000,
     params:
-        code=library_code("stability_run_length"),
+        code=JOB.code,
         scan=STABILITY["run_length"],
         methods=STABILITY["methods"],
         test=STABILITY["test"],
     script:
-        "../../scripts/stability_run_length.py"
+        JOB.script
+
+
+JOB = job("collect_stability")
 
 
 rule collect_stability:
@@ -132,15 +150,18 @@ rule collect_stability:
     output:
         f"{RESULTS}/stability.csv",
     log:
-        f"{RESULTS}/logs/collect_stability.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/collect_stability.tsv"
+        JOB.benchmark
     resources:
         **LIGHT,
     params:
-        code=library_code("collect_stability"),
+        code=JOB.code,
     script:
-        "../../scripts/collect_stability.py"
+        JOB.script
+
+
+JOB = job("plot_stability")
 
 
 rule plot_stability:
@@ -155,16 +176,16 @@ rule plot_stability:
         ),
         pdf=f"{RESULTS}/figures/stability.pdf",
     log:
-        f"{RESULTS}/logs/plot/stability.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/plot/stability.tsv"
+        JOB.benchmark
     resources:
         **LIGHT,
     params:
-        code=library_code("plot_stability"),
+        code=JOB.code,
         methods=STABILITY["methods"],
         test=STABILITY["test"],
         task=DECAY_TASK,
         task_alpha=WORK_PRECISION["alpha"],
     script:
-        "../../scripts/plot_stability.py"
+        JOB.script

@@ -1,3 +1,6 @@
+JOB = job("make_table")
+
+
 rule make_table:
     """Table I: the paper's alphas, with the paper's values and the theory beside ours."""
     input:
@@ -15,13 +18,13 @@ rule make_table:
             category="Table I",
         ),
     log:
-        f"{RESULTS}/logs/make_table.log",
+        JOB.log,
     benchmark:
-        f"{RESULTS}/benchmarks/make_table.tsv"
+        JOB.benchmark
     resources:
         **LIGHT,
     params:
-        code=library_code("make_table"),
+        code=JOB.code,
         paper=config["table"]["paper"],
     script:
-        "../../scripts/make_table.py"
+        JOB.script

@@ -32,6 +32,11 @@ import numpy as np
 
 from granular_column.errors import ConfigError
 from granular_column.models.restitution import check_number, damping_for_restitution, lowest_restitution
+from granular_column.reads import Keys
+
+# The elastic constants and size of a material's beads: what its units depend on (its
+# restitution only sets the damping; granular_column.reads)
+CONSTANTS = Keys(("diameter", "density", "youngs_modulus", "poisson_ratio"))
 
 
 @dataclass(frozen=True)

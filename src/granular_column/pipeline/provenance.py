@@ -7,6 +7,8 @@ the import statements, without importing anything). Editing a kernel changes the
 every rule whose script reaches that kernel, and Snakemake's params trigger reruns exactly
 those rules (and, through their outputs, everything downstream). Because it hashes content,
 not modification times, a fresh clone or a branch switch reruns nothing that did not change.
+The stand-in that runs a script outside the workflow (``pipeline.mock``, imported only where
+Snakemake has not given the script its object) never runs in a job, and is left out.
 """
 
 import ast
@@ -16,6 +18,7 @@ from pathlib import Path
 
 PACKAGE = "granular_column"
 PACKAGE_DIR = Path(__file__).resolve().parent.parent
+OUTSIDE_JOBS = frozenset({f"{PACKAGE}.pipeline.mock"})  # modules no job runs
 
 
 def module_file(name: str, package_dir: Path = PACKAGE_DIR) -> Path | None:
@@ -67,7 +70,11 @@ def imported_modules(path: Path, name: str | None = None, package_dir: Path = PA
     package = None
     if name is not None:
         package = name if path.name == "__init__.py" else name.rpartition(".")[0]
-    found = _imported_names(Path(path).read_text(), package)
+    found = {
+        name
+        for name in _imported_names(Path(path).read_text(), package)
+        if not any(name == out or name.startswith(f"{out}.") for out in OUTSIDE_JOBS)
+    }
     modules = set()
     for module in found:
         parts = module.split(".")

@@ -130,3 +130,30 @@ def material_markdown(speeds, tolerances, deepest, loss_tolerance, headings, not
         table = speed_markdown(block, tolerances, deepest, loss_tolerance, notes.get(name))
         blocks.append(f"{text}\n\n" + table)
     return "\n".join(blocks)
+
+
+def materials_markdown(speeds, tolerances, deepest, loss_tolerance, beads, units, restitution):
+    """The impact-speed tables of every material (nonlinear_validity's markdown): one
+    :func:`material_markdown` block per material under its :func:`material_heading`, from
+    ``beads``, ``units`` and ``restitution`` ({material: its bead entry, its
+    ``models.beads`` units, its restitution entry})."""
+    headings = {
+        name: material_heading(name, beads[name], unit, restitution[name]) for name, unit in units.items()
+    }
+    notes = {name: restitution_note(entry) for name, entry in restitution.items()}
+    return material_markdown(speeds, tolerances, deepest, loss_tolerance, headings, notes)
+
+
+def deep_markdown(speeds, tolerances, deepest, material, bead, units, speed_runs):
+    """The impact-speed table of the axis ``material``'s beads in the 10^6-grain conservative
+    column (nonlinear_deep_validity's markdown), under the line that says how deep the column
+    went, which speeds ran at their own epsilon (``speed_runs``, m/s) and where the losses are."""
+    own = f"runs at their own ε: {', '.join(f'{s:g}' for s in speed_runs)} m/s; " if speed_runs else ""
+    heading = (
+        f"**{material}** ({1000 * bead['diameter']:g} mm beads; Δ₁/T = {1000 * units.velocity:.3g} "
+        f"mm/s): the conservative column followed to depth {deepest:.0f} ({own}the other "
+        "speeds interpolated between the runs at the ε around them; where the decay law does not hold "
+        "within the column, by how much it misses over the deepest decade. The contact losses, near the "
+        "top: results/nonlinear/impact_speeds.md)\n\n"
+    )
+    return heading + speed_markdown(speeds, tolerances, deepest)

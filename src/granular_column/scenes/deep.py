@@ -16,10 +16,19 @@ import numpy as np
 import pandas as pd
 
 from granular_column.errors import ConfigError
+from granular_column.measure.extrapolation import P_BOUNDS
 from granular_column.measure.observers import PeakTrack, Snapshots
 from granular_column.measure.peaks import TRACK_COLUMNS
 from granular_column.models.column import Column
+from granular_column.reads import Keys
 from granular_column.solvers import base
+
+# What the deep scene's scripts read of its block (granular_column.reads): a run (track_deep)
+# and the fit of its track (fit_deep)
+RUN = Keys(("interval", "n_grains", "stop_depth"), {"options": {}})
+FIT = Keys(
+    ("ahead", "n_grains"), parts={"fit": Keys(("lag", "models", "z_min"), {"p_bounds": list(P_BOUNDS)})}
+)
 
 
 @dataclass

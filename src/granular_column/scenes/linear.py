@@ -18,8 +18,18 @@ from granular_column.measure.extrapolation import P_BOUNDS
 from granular_column.measure.peaks import PULSE_MARGIN
 from granular_column.models import theory
 from granular_column.models.column import Column
+from granular_column.reads import Keys
 from granular_column.scenes.grid import interval_times
 from granular_column.solvers import METHODS, stable_dt
+
+# What each rule's script reads of a linear scene's block (granular_column.reads): a run
+# (simulate; its times a param of their own), the fit of the decay scene (fit_exponents), the
+# collapse scene's pulses (extract_pulses), and the decay task as the studies read it: its
+# column, output times and fit, not its alphas, method or figure settings
+RUN = Keys(("method", "n_grains"), {"options": {}})
+FIT = Keys(("n_grains",), parts={"fit": Keys(("lags", "z_min"))})
+PULSES = Keys(("depths", "x_range"))
+TASK = Keys(("n_grains", "interval", "stop_depth", "fit"))
 
 
 def scene_names(config: dict) -> list[str]:

@@ -32,8 +32,20 @@ from granular_column.measure.losses import loss_depth
 from granular_column.measure.validity import fit_power_law
 from granular_column.models.dashpot import DashpotColumn
 from granular_column.models.hertz import HertzColumn
+from granular_column.reads import Keys
 from granular_column.scenes.losses import Twin, loss_times, measure_losses
 from granular_column.solvers import stable_dt
+
+# What a cell of the map reads of the nonlinear block (granular_column.reads; loss_map_cells,
+# restitution_sweep): the scene's alpha and loss settings (not its materials or the material
+# table's tolerance), the map's taus, tolerances, step check and columns
+CELLS = Keys(
+    ("alpha",),
+    parts={
+        "losses": Keys(without=("materials", "restitution_sweep", "tolerance")),
+        "loss_map": Keys(("tau", "tolerances", "step_tol", "columns")),
+    },
+)
 
 # The contact losses a cell may have: Kuwabara-Kono's (damping tau) or a dashpot's (gamma)
 LOSS_LAWS = {"kuwabara_kono": HertzColumn, "dashpot": DashpotColumn}

@@ -39,8 +39,15 @@ from granular_column.models.beads import bead, elastic_units, material_units
 from granular_column.models.dashpot import dashpot_restitution, eta_for_restitution, material_gamma
 from granular_column.models.hertz import HertzColumn
 from granular_column.models.restitution import damping_for_restitution, restitution
+from granular_column.reads import Keys
 from granular_column.scenes.grid import interval_times
 from granular_column.solvers import get_method, observe, stable_dt
+
+# What a damped run reads of the nonlinear block (granular_column.reads; nonlinear_damped): a
+# new material or speed adds runs, it reruns none
+DAMPED_RUN = Keys(
+    ("alpha", "n_grains", "stop_depth"), parts={"losses": Keys(without=("materials", "restitution_sweep"))}
+)
 
 
 def loss_epsilons(epsilons, units, speeds):

@@ -23,15 +23,40 @@ impact speed, directly comparable with the linear model's (the same for every ep
 """
 
 import numpy as np
+import pandas as pd
 
 from granular_column.errors import ConfigError, RunError, StepTooCoarseError
 from granular_column.measure.observers import BottomAtRest, MinOverlap, PeakTrack, Snapshots
 from granular_column.measure.peaks import LOBE_JUMP, PULSE_MARGIN, check_advancing
 from granular_column.measure.sensors import Sensors, check_grains
+from granular_column.measure.validity import opening_depth
 from granular_column.models import theory
+from granular_column.reads import Keys
 from granular_column.scenes.grid import interval_times
 from granular_column.solvers.base import observe
 from granular_column.solvers.window import GUARD
+
+# What each rule's script reads of the nonlinear block (granular_column.reads): the run of one
+# epsilon and its sensors (nonlinear_simulate), the exact linear run beside it (nonlinear_linear)
+RUN = Keys(
+    (
+        "alpha",
+        "dt_fraction",
+        "interval",
+        "method",
+        "n_grains",
+        "samples",
+        "sensor_interval",
+        "sensors",
+        "stop_depth",
+    ),
+    {"options": {}, "peak_tol": None},
+)
+LINEAR_RUN = Keys(
+    ("alpha", "n_grains", "interval", "stop_depth"), parts={"linear": Keys(("method",), {"options": {}})}
+)
+# the task of the nonlinear work-precision study (nonlinear_work_precision)
+WORK_PRECISION_TASK = Keys(("alpha", "n_grains", "interval"))
 
 
 def max_stop_depth(column, span, guard=GUARD):
@@ -155,6 +180,29 @@ def measure_peaks(
         snapshot = run.results[3][0] if late is not None and run.results[3] else None
         track.attrs["step_check"] = check_step(column, track, snapshot, method, peak_tol, **options)
     return track, min_overlap
+
+
+def run_summary(track, min_overlap, epsilon, method, dt, peak_tol):
+    """The one-row summary of a run of :func:`measure_peaks` at ``epsilon``: its method and
+    step, the steps it took and the shortest, its step check, its end, the deepest contact that
+    opened (``validity.opening_depth``), how many opened, and the top contact's least overlap."""
+    return pd.DataFrame(
+        [
+            {
+                "epsilon": epsilon,
+                "method": method,
+                "dt": dt,
+                "steps": track.attrs["steps"],
+                "dt_min": track.attrs["dt_min"],
+                "peak_tol": peak_tol,
+                "step_check": track.attrs["step_check"],
+                "t_end": track["t"].iloc[-1],
+                "opening_depth": opening_depth(min_overlap),
+                "opened_contacts": int((np.asarray(min_overlap) <= 0).sum()),
+                "min_overlap_top": min_overlap[0],
+            }
+        ]
+    )
 
 
 # The stretches that check_step reruns at half the step: this fraction of the outputs (1: the

@@ -35,6 +35,7 @@ from granular_column.errors import ConfigError, RunError
 from granular_column.measure.sensors import Sensors, check_grains, passage
 from granular_column.models import theory
 from granular_column.models.beads import elastic_units
+from granular_column.reads import Keys
 from granular_column.scenes.nonlinear import (
     max_stop_depth,
     sample_times,
@@ -42,6 +43,14 @@ from granular_column.scenes.nonlinear import (
     sensor_stop_depth,
 )
 from granular_column.solvers.base import observe
+
+# What the deep scene's scripts read of it (granular_column.reads), its options those of the
+# epsilon (run_options): the run (nonlinear_deep_simulate; another epsilon, tolerance or axis
+# material reruns none) and the sensors' run (nonlinear_deep_record, the run's track its input)
+RUN = Keys(
+    ("alpha", "n_grains", "interval", "stop_depth", "method", "dt_fraction", "options"), {"peak_tol": None}
+)
+SENSORS_RUN = RUN.minus("peak_tol").plus("sensors", "sensor_interval")
 
 # What the deep scene takes from the ``nonlinear`` block
 SHARED = (
