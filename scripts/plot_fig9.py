@@ -7,9 +7,9 @@ from granular_column.plotting import nonlinear as nonlinear_plots
 from granular_column.plotting.style import save
 
 
-def main(input_paths, params, outputs, log_path):
+def main(inputs, params, outputs, log_path):
     log = logger_to(log_path)
-    i = input_paths
+    i = inputs
     crossover = pd.read_csv(i.crossover)
     log.info("crossover fits:\n%s", crossover.to_string())
     log.info("Table I's (the paper's) beta2 at alpha=%g: %s", params.alpha, params.paper_beta2)
@@ -24,4 +24,4 @@ if __name__ == "__main__":
         from granular_column.pipeline.mock import mock_snakemake
 
         snakemake = mock_snakemake("plot_fig9")
-    main(list(snakemake.input), snakemake.params, snakemake.output, snakemake.log[0])
+    main(snakemake.input, snakemake.params, snakemake.output, snakemake.log[0])

@@ -3,6 +3,7 @@
 (granular_column.reads), and a script run alone, outside Snakemake (pipeline.mock)."""
 
 import filecmp
+import re
 import shutil
 import subprocess
 import sys
@@ -47,6 +48,16 @@ def test_every_rule_takes_its_plumbing_from_its_own_job(workflow):
         assert rule.params.code == job.code, rule.name
         assert job.log.startswith(f"{workflow.config['results_dir']}/logs/")
     assert set(jobs) == {rule.name for rule in scripted}  # and no Job without its rule
+
+
+def test_every_script_directive_is_a_literal_path():
+    # Snakemake evaluates a rule's script: directive again in the job's run function, where a
+    # global such as JOB is whatever the last rule file bound it to: a run would start the
+    # last rule's script (rule.script, read with the rule, would still look right)
+    for path in sorted((ROOT / "workflow" / "rules").glob("*.smk")):
+        text = path.read_text()
+        scripts = re.findall(r"^    script:\n        (.+)$", text, flags=re.M)
+        assert all(re.fullmatch(r'"\.\./\.\./scripts/\w+\.py"', s) for s in scripts), (path.name, scripts)
 
 
 def test_the_job_stems_are_the_rule_names(workflow):

@@ -38,4 +38,4 @@ rule bead:
         verify=bead_block("verify"),
         scene=NONLINEAR,
     script:
-        JOB.script
+        "../../scripts/bead_answer.py"

@@ -115,7 +115,9 @@ class Job:
     """The plumbing of one rule, given its name once -- its ``log`` and ``benchmark``
     (RESULTS/logs/<stem>.log, RESULTS/benchmarks/<stem>.tsv), the ``code`` param
     (``library_code`` of its script) and its ``script`` (scripts/<script>.py, as the rule
-    files in workflow/rules/ reach it)."""
+    files in workflow/rules/ reach it). The script: directive writes that path as a literal:
+    Snakemake evaluates the directive again when the job runs, by when JOB is the last rule's
+    (tests/test_workflow.py checks that each rule's script is its Job's)."""
 
     def __init__(self, name, stem, script):
         self.name = name
@@ -125,9 +127,10 @@ class Job:
         self.script = f"../../scripts/{script}.py"
 
 
-# The params of a rule: code=JOB.code; the config its script reads, as one dict (scene=, or
-# task= for the studies) from the script's declaration in the library (granular_column.reads);
-# and each value of the job (a wildcard's, its step) by its own name. Its resources:
+# The params of a rule: code=JOB.code; what a run reads of its scene's config block, as one
+# dict (scene=, task= for the studies) from the script's declaration in the library
+# (granular_column.reads); each value of the job (a wildcard's, its step) and each of the few
+# values a table or a figure takes from several blocks, by its own name. Its resources:
 # **per_job(request, wildcards...) or **LIGHT (requests.smk).
 # every Job by the name of its rule (tests/test_workflow.py checks that each rule uses its own)
 JOBS = {}
@@ -137,8 +140,8 @@ def job(name, wildcards="", *, script=None, stem=None):
     """The Job of the rule ``name``, whose script is scripts/<name>.py unless ``script`` names
     another, and whose stem is ``name`` (plot/<figure> for plot_<figure>) unless ``stem`` is
     given, with ``wildcards`` (a path pattern such as "alpha_{alpha}") below it. A rule file
-    binds ``JOB = job(...)`` just before the rule that takes its log, benchmark, code and
-    script from it (JOB.log and so on)."""
+    binds ``JOB = job(...)`` just before the rule that takes its log, benchmark and code from
+    it (JOB.log, JOB.benchmark, code=JOB.code)."""
     if stem is None:
         stem = f"plot/{name[5:]}" if name.startswith("plot_") else name
     if wildcards:

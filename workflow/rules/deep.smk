@@ -26,7 +26,7 @@ rule track_deep:
         scene=deep_scene.RUN.of(DEEP),
         alpha=lambda w: float(w.alpha),
     script:
-        JOB.script
+        "../../scripts/track_deep.py"
 
 
 JOB = job("fit_deep", "alpha_{alpha}")
@@ -50,7 +50,7 @@ rule fit_deep:
         scene=deep_scene.FIT.of(DEEP),
         alpha=lambda w: float(w.alpha),
     script:
-        JOB.script
+        "../../scripts/fit_deep.py"
 
 
 JOB = job("collect_deep", script="collect_exponents")
@@ -71,7 +71,7 @@ rule collect_deep:
     params:
         code=JOB.code,
     script:
-        JOB.script
+        "../../scripts/collect_exponents.py"
 
 
 JOB = job("plot_fig8")
@@ -100,7 +100,7 @@ rule plot_fig8:
         lag=DEEP_FIT["lag"],
         z_range=DEEP["figure"]["z_range"],
     script:
-        JOB.script
+        "../../scripts/plot_fig8.py"
 
 
 JOB = job("make_table_deep")
@@ -129,4 +129,4 @@ rule make_table_deep:
         n_shallow=DECAY["n_grains"],
         n_deep=DEEP["n_grains"],
     script:
-        JOB.script
+        "../../scripts/make_table_deep.py"

@@ -19,7 +19,7 @@ rule fit_exponents:
         scene=scenes.FIT.of(DECAY),
         alpha=lambda w: float(w.alpha),
     script:
-        JOB.script
+        "../../scripts/fit_exponents.py"
 
 
 JOB = job("collect_exponents")
@@ -40,4 +40,4 @@ rule collect_exponents:
     params:
         code=JOB.code,
     script:
-        JOB.script
+        "../../scripts/collect_exponents.py"

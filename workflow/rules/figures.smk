@@ -30,7 +30,7 @@ rule plot_profiles:
         field=lambda w: PROFILE_FIELD[w.fig],
         reflection_time=reflection_time(PROFILES),
     script:
-        JOB.script
+        "../../scripts/plot_profiles.py"
 
 
 JOB = job("plot_local_exponents", stem="plot/fig{fig}")
@@ -55,7 +55,7 @@ rule plot_local_exponents:
         code=JOB.code,
         field=lambda w: LOCAL_EXPONENT_FIELD[w.fig],
     script:
-        JOB.script
+        "../../scripts/plot_local_exponents.py"
 
 
 JOB = job("plot_exponents", stem="plot/fig{fig}")
@@ -80,7 +80,7 @@ rule plot_exponents:
         code=JOB.code,
         beta=lambda w: EXPONENT_BETA[w.fig],
     script:
-        JOB.script
+        "../../scripts/plot_exponents.py"
 
 
 JOB = job("plot_fig7", script="plot_collapse")
@@ -100,4 +100,4 @@ rule plot_fig7:
     params:
         code=JOB.code,
     script:
-        JOB.script
+        "../../scripts/plot_collapse.py"

@@ -54,7 +54,7 @@ rule loss_map_cells:
         epsilon=lambda w: MAP_EPSILON[w.map_epsilon],
         scene=MAP_SCENE,
     script:
-        JOB.script
+        "../../scripts/loss_map_cells.py"
 
 
 JOB = job("loss_map")
@@ -77,7 +77,7 @@ rule loss_map:
     params:
         code=JOB.code,
     script:
-        JOB.script
+        "../../scripts/loss_map.py"
 
 
 JOB = job("plot_loss_map")
@@ -110,7 +110,7 @@ rule plot_loss_map:
         tolerance=LOSSES["tolerance"],
         decay_tolerances=NONLINEAR["tolerances"],
     script:
-        JOB.script
+        "../../scripts/plot_loss_map.py"
 
 
 JOB = job("restitution_sweep", "speed_{speed}")
@@ -147,7 +147,7 @@ rule restitution_sweep:
         sweep=SWEEP,
         scene=MAP_SCENE,
     script:
-        JOB.script
+        "../../scripts/restitution_sweep.py"
 
 
 JOB = job("restitution_table")
@@ -178,4 +178,4 @@ rule restitution_table:
         tolerance=LOSSES["tolerance"],
         decay_tolerances=NONLINEAR["tolerances"],
     script:
-        JOB.script
+        "../../scripts/restitution_table.py"

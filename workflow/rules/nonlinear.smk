@@ -27,7 +27,7 @@ rule nonlinear_simulate:
         epsilon=lambda w: float(NL_EPSILON[w.epsilon]),
         dt=lambda w: nonlinear_step(w.epsilon),
     script:
-        JOB.script
+        "../../scripts/nonlinear_simulate.py"
 
 
 JOB = job("nonlinear_damped", "{material}/eps_{epsilon}")
@@ -52,7 +52,7 @@ rule nonlinear_damped:
         scene=DAMPED_SCENE,
         dt=lambda w: damped_step(w.material, w.epsilon),
     script:
-        JOB.script
+        "../../scripts/nonlinear_damped.py"
 
 
 JOB = job("nonlinear_linear")
@@ -80,7 +80,7 @@ rule nonlinear_linear:
         code=JOB.code,
         scene=nonlinear.LINEAR_RUN.of(NONLINEAR),
     script:
-        JOB.script
+        "../../scripts/nonlinear_linear.py"
 
 
 JOB = job("nonlinear_validity")
@@ -118,7 +118,7 @@ rule nonlinear_validity:
         restitution={m: config["restitution"][m] for m in LOSSES["materials"]},
         loss_tolerance=LOSSES["tolerance"],
     script:
-        JOB.script
+        "../../scripts/nonlinear_validity.py"
 
 
 JOB = job("plot_fig9")
@@ -152,7 +152,7 @@ rule plot_fig9:
             None,
         ),
     script:
-        JOB.script
+        "../../scripts/plot_fig9.py"
 
 
 JOB = job("plot_fig10")
@@ -178,7 +178,7 @@ rule plot_fig10:
         axis_material=NONLINEAR["axis_material"],
         beads=bead_constants(NONLINEAR["axis_material"]),
     script:
-        JOB.script
+        "../../scripts/plot_fig10.py"
 
 
 JOB = job("nonlinear_sensors")
@@ -202,7 +202,7 @@ rule nonlinear_sensors:
     params:
         code=JOB.code,
     script:
-        JOB.script
+        "../../scripts/nonlinear_sensors.py"
 
 
 JOB = job("plot_fig11")
@@ -231,7 +231,7 @@ rule plot_fig11:
         # why a trace can end before its passage does (plotting.nonlinear.sensor_traces)
         record_end="the sensors' run stops (the pulse is past the deepest sensor)",
     script:
-        JOB.script
+        "../../scripts/plot_fig11.py"
 
 
 JOB = job("nonlinear_work_precision", "eps_{epsilon}")
@@ -259,7 +259,7 @@ rule nonlinear_work_precision:
         scene=nonlinear.WORK_PRECISION_TASK.of(NONLINEAR),
         study=NL_WP,
     script:
-        JOB.script
+        "../../scripts/nonlinear_work_precision.py"
 
 
 JOB = job("plot_work_precision_nonlinear")
@@ -289,4 +289,4 @@ rule plot_work_precision_nonlinear:
     params:
         code=JOB.code,
     script:
-        JOB.script
+        "../../scripts/plot_work_precision_nonlinear.py"

@@ -23,7 +23,7 @@ rule nonlinear_deep_simulate:
         epsilon=lambda w: float(NL_EPSILON[w.epsilon]),
         dt=lambda w: deep_step(w.epsilon),
     script:
-        JOB.script
+        "../../scripts/nonlinear_deep_simulate.py"
 
 
 JOB = job("nonlinear_deep_record", "eps_{epsilon}")
@@ -49,7 +49,7 @@ rule nonlinear_deep_record:
         epsilon=lambda w: float(NL_EPSILON[w.epsilon]),
         dt=lambda w: deep_step(w.epsilon),
     script:
-        JOB.script
+        "../../scripts/nonlinear_deep_record.py"
 
 
 JOB = job("nonlinear_deep_sensors", script="nonlinear_sensors")
@@ -75,7 +75,7 @@ rule nonlinear_deep_sensors:
     params:
         code=JOB.code,
     script:
-        JOB.script
+        "../../scripts/nonlinear_sensors.py"
 
 
 JOB = job("nonlinear_deep_validity")
@@ -112,7 +112,7 @@ rule nonlinear_deep_validity:
         axis_material=NL_DEEP["axis_material"],
         beads=bead_constants(NL_DEEP["axis_material"]),
     script:
-        JOB.script
+        "../../scripts/nonlinear_deep_validity.py"
 
 
 JOB = job("plot_fig9_deep", script="plot_fig9")
@@ -145,7 +145,7 @@ rule plot_fig9_deep:
             None,
         ),
     script:
-        JOB.script
+        "../../scripts/plot_fig9.py"
 
 
 JOB = job("plot_fig10_deep", script="plot_fig10")
@@ -171,7 +171,7 @@ rule plot_fig10_deep:
         axis_material=NL_DEEP["axis_material"],
         beads=bead_constants(NL_DEEP["axis_material"]),
     script:
-        JOB.script
+        "../../scripts/plot_fig10.py"
 
 
 JOB = job("plot_fig11_deep", script="plot_fig11")
@@ -200,4 +200,4 @@ rule plot_fig11_deep:
         # why a trace can end before its passage does (plotting.nonlinear.sensor_traces)
         record_end="the record stops (sampled only around the passage its peak track predicts)",
     script:
-        JOB.script
+        "../../scripts/plot_fig11.py"

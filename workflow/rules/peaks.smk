@@ -16,7 +16,7 @@ rule extract_peaks:
     params:
         code=JOB.code,
     script:
-        JOB.script
+        "../../scripts/extract_peaks.py"
 
 
 JOB = job("extract_pulses", "alpha_{alpha}")
@@ -39,4 +39,4 @@ rule extract_pulses:
         scene=scenes.PULSES.of(COLLAPSE),
         alpha=lambda w: float(w.alpha),
     script:
-        JOB.script
+        "../../scripts/extract_pulses.py"

@@ -17,4 +17,4 @@ rule simulate:
         alpha=lambda w: float(w.alpha),
         times=times_of,
     script:
-        JOB.script
+        "../../scripts/simulate.py"

@@ -29,7 +29,7 @@ rule work_precision:
         reference=WORK_PRECISION["reference"],
         sweep=WORK_PRECISION["sweep"],
     script:
-        JOB.script
+        "../../scripts/work_precision.py"
 
 
 JOB = job("collect_work_precision")
@@ -54,7 +54,7 @@ rule collect_work_precision:
         code=JOB.code,
         beta_target=WORK_PRECISION["beta_target"],
     script:
-        JOB.script
+        "../../scripts/collect_work_precision.py"
 
 
 JOB = job("plot_work_precision")
@@ -81,7 +81,7 @@ rule plot_work_precision:
         code=JOB.code,
         beta_target=WORK_PRECISION["beta_target"],
     script:
-        JOB.script
+        "../../scripts/plot_work_precision.py"
 
 
 JOB = job("stability_map", "alpha_{alpha}")
@@ -105,7 +105,7 @@ rule stability_map:
         methods=STABILITY["methods"],
         test=STABILITY["test"],
     script:
-        JOB.script
+        "../../scripts/stability_map.py"
 
 
 JOB = job("stability_run_length")
@@ -133,7 +133,7 @@ rule stability_run_length:
         methods=STABILITY["methods"],
         test=STABILITY["test"],
     script:
-        JOB.script
+        "../../scripts/stability_run_length.py"
 
 
 JOB = job("collect_stability")
@@ -158,7 +158,7 @@ rule collect_stability:
     params:
         code=JOB.code,
     script:
-        JOB.script
+        "../../scripts/collect_stability.py"
 
 
 JOB = job("plot_stability")
@@ -188,4 +188,4 @@ rule plot_stability:
         task=DECAY_TASK,
         task_alpha=WORK_PRECISION["alpha"],
     script:
-        JOB.script
+        "../../scripts/plot_stability.py"

@@ -27,4 +27,4 @@ rule make_table:
         code=JOB.code,
         paper=config["table"]["paper"],
     script:
-        JOB.script
+        "../../scripts/make_table.py"
