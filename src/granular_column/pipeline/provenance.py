@@ -14,7 +14,9 @@ uncommitted intermediates (the simulated fields, the studies' per-alpha parts) a
 modification times of its checkout, so it cannot tell the committed ``results/`` from stale
 ones: the README's first command regenerates everything on purpose (``--forceall``), and from
 then on a change reruns exactly the rules it affects (tests/test_reruns.py). A branch switch
-also reruns the rules whose script git rewrote.
+also reruns the rules whose script git rewrote. The stand-in that runs a script outside the
+workflow (``pipeline.mock``, imported only where Snakemake has not given the script its
+object) never runs in a job, and is left out.
 """
 
 import ast
@@ -24,6 +26,7 @@ from pathlib import Path
 
 PACKAGE = "granular_column"
 PACKAGE_DIR = Path(__file__).resolve().parent.parent
+OUTSIDE_JOBS = frozenset({f"{PACKAGE}.pipeline.mock"})  # modules no job runs
 
 
 def module_file(name: str, package_dir: Path = PACKAGE_DIR) -> Path | None:
@@ -75,7 +78,11 @@ def imported_modules(path: Path, name: str | None = None, package_dir: Path = PA
     package = None
     if name is not None:
         package = name if path.name == "__init__.py" else name.rpartition(".")[0]
-    found = _imported_names(Path(path).read_text(), package)
+    found = {
+        name
+        for name in _imported_names(Path(path).read_text(), package)
+        if not any(name == out or name.startswith(f"{out}.") for out in OUTSIDE_JOBS)
+    }
     modules = set()
     for module in found:
         parts = module.split(".")
