@@ -7,7 +7,7 @@ import sys
 from snakemake.utils import min_version
 
 from granular_column.errors import ConfigError
-from granular_column.scenes.config import validate_config
+from granular_column.pipeline.config import validate_config
 
 min_version("9.0")
 

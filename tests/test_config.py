@@ -12,8 +12,8 @@ from granular_column import Column, simulate
 from granular_column.errors import ConfigError
 from granular_column.models import theory
 from granular_column.pipeline import io
+from granular_column.pipeline.config import check_config
 from granular_column.scenes import linear as scenes
-from granular_column.scenes.config import check_config
 from granular_column.scenes.grid import interval_times
 
 SCHEMA = str(ROOT / "workflow/schemas/config.schema.yaml")

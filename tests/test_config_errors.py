@@ -12,8 +12,8 @@ import yaml
 
 from granular_column.cli import main
 from granular_column.errors import ConfigError
+from granular_column.pipeline.config import validate_config
 from granular_column.report.bead import check_inputs
-from granular_column.scenes.config import validate_config
 from granular_column.scenes.schema import check_schema, load_schema
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -1,7 +1,7 @@
 """Bad input, fuzzed (issue 31): configs made by mutating config.yaml, and bead commands.
 
 Each generated config goes through what the workflow runs on a config before any job: the
-schema and check_config (``scenes.config.validate_config``, the Snakefile's first step), then
+schema and check_config (``pipeline.config.validate_config``, the Snakefile's first step), then
 what common.smk and loss_map.smk derive from it at the start and what a dry run asks of every
 job's inputs and requests that is cheap (:func:`workflow_start`). It must be accepted, or
 refused with a one-line ConfigError that names a key; never another exception, and never slowly.
@@ -27,7 +27,7 @@ from hypothesis import HealthCheck, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
 from granular_column.errors import ConfigError  # noqa: E402
-from granular_column.scenes.config import validate_config  # noqa: E402
+from granular_column.pipeline.config import validate_config  # noqa: E402
 from granular_column.scenes.schema import load_schema  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -95,3 +95,49 @@ def test_the_hash_follows_content_not_files(tmp_path):
     assert provenance.code_hash(ROOT / "scripts" / "extract_peaks.py", copy) == provenance.code_hash(
         ROOT / "scripts" / "extract_peaks.py", PACKAGE
     )
+
+
+# The layers, lowest first: a module imports its own layer or lower ones only, so that the rerun
+# tracking, which follows imports, reruns a simulation for the code it runs and no more.
+LAYERS = {
+    "errors": 0,
+    "reads": 0,
+    "pipeline.io": 0,
+    "pipeline.provenance": 0,
+    "models": 1,
+    "solvers": 2,
+    "measure": 3,
+    "scenes": 4,
+    "studies": 5,
+    "report": 5,
+    "plotting": 5,
+    "cost": 5,
+    "pipeline": 6,
+    "cli": 7,
+}
+
+
+def layer(module):
+    parts = module.split(".")[1:]
+    for depth in (2, 1):
+        key = ".".join(parts[:depth])
+        if key in LAYERS:
+            return LAYERS[key]
+    return None
+
+
+def test_imports_point_down():
+    from granular_column.pipeline.provenance import PACKAGE_DIR, imported_modules
+
+    upward = []
+    for path in sorted(PACKAGE_DIR.rglob("*.py")):
+        rel = path.relative_to(PACKAGE_DIR).with_suffix("")
+        name = ".".join(["granular_column", *rel.parts]).removesuffix(".__init__")
+        if name == "granular_column":
+            continue  # the package's lazy exports
+        own = layer(name)
+        # a subpackage itself: its __init__ (e.g. ``from granular_column.pipeline import io``)
+        # is checked as a module of its own
+        found = [m for m in imported_modules(path, name) if not (PACKAGE_DIR / m.split(".", 1)[-1]).is_dir()]
+        upward += [(name, m) for m in found if (layer(m) or 0) > own]
+    assert upward == []

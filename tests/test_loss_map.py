@@ -13,9 +13,9 @@ from granular_column.errors import ConfigError, StepTooCoarseError
 from granular_column.measure.losses import loss_depth
 from granular_column.models.beads import bead, material_units
 from granular_column.models.hertz import HertzColumn
+from granular_column.pipeline.config import check_config
 from granular_column.report.loss_map import depth_cell, map_markdown
 from granular_column.scenes import loss_map, losses
-from granular_column.scenes.config import check_config
 
 CONFIG = yaml.safe_load((ROOT / "config.yaml").read_text())
 SCENE = CONFIG["nonlinear"]

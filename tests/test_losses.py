@@ -19,8 +19,8 @@ from granular_column.models.beads import BeadUnits, bead, material_units
 from granular_column.models.hertz import HertzColumn
 from granular_column.models.peak import peaks
 from granular_column.models.theory import front_arrival_time
+from granular_column.pipeline import config as scene_config
 from granular_column.report import impact_speeds
-from granular_column.scenes import config as scene_config
 from granular_column.scenes import losses as loss_scene
 
 

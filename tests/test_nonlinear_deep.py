@@ -14,9 +14,9 @@ from granular_column.cost.hertz import moving_grain_steps
 from granular_column.errors import ConfigError, RunError
 from granular_column.measure.observers import PeakTrack
 from granular_column.models.beads import bead_units
+from granular_column.pipeline.config import check_config
 from granular_column.report.impact_speeds import ON_GRID, speed_table
 from granular_column.scenes import nonlinear
-from granular_column.scenes.config import check_config
 from granular_column.scenes.deep import track_peaks
 from granular_column.scenes.grid import interval_times
 from granular_column.scenes.nonlinear_deep import (

@@ -16,7 +16,7 @@ from conftest import ROOT, STEPPERS
 from granular_column import Column, UnstableIntegrationError, simulate, stable_dt
 from granular_column.errors import ConfigError
 from granular_column.models.hertz import HertzColumn
-from granular_column.scenes.config import check_config
+from granular_column.pipeline.config import check_config
 from granular_column.solvers import timing
 from granular_column.studies import (
     nonlinear_precision,

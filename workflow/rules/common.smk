@@ -13,9 +13,6 @@ from granular_column.models.column import Column
 from granular_column.pipeline.provenance import code_hash
 from granular_column.scenes import linear as scenes
 from granular_column.scenes import nonlinear, nonlinear_deep
-from granular_column.scenes.config import check_config
-
-check_config(config)
 
 
 def key_sorted(value):

@@ -14,7 +14,7 @@ definitions:
     items: {$ref: "#/definitions/alpha"}
   method:
     type: string
-    description: a key of granular_column.METHODS (checked by granular_column.scenes.config.check_config)
+    description: a key of granular_column.METHODS (checked by granular_column.pipeline.config.check_config)
   n_grains:
     type: integer
     minimum: 3

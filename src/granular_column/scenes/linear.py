@@ -7,7 +7,7 @@ A scene (``profiles``, ``decay``, ``collapse``) is a dict with ``alpha``, ``n_gr
 
 The ``deep`` scene (Fig 8) has no fields: its peaks are tracked while simulating, always
 with chebyshev; it is checked by :func:`check_deep`. :func:`check_scenes` checks every
-linear scene; :func:`granular_column.scenes.config.check_config` checks the whole config.
+linear scene; :func:`granular_column.pipeline.config.check_config` checks the whole config.
 """
 
 import numpy as np
