@@ -180,6 +180,8 @@ def test_a_bead_argument_that_is_not_a_number_is_one_line(capsys):
     assert "\n" not in err and "--density" in err and "'abc'" in err
 
 
+@pytest.mark.pipeline
+@pytest.mark.slow
 def test_snakemake_dry_run_on_a_bad_config_prints_one_line(tmp_path):
     """snakemake -n with one bad value: one ConfigError line naming the key, no schema dump,
     and jsonschema's full report in .snakemake/log/config_error.log."""

@@ -30,6 +30,8 @@ from granular_column.errors import ConfigError  # noqa: E402
 from granular_column.pipeline.config import validate_config  # noqa: E402
 from granular_column.scenes.schema import load_schema  # noqa: E402
 
+pytestmark = [pytest.mark.slow]  # some 800 generated inputs
+
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = yaml.safe_load((ROOT / "config.yaml").read_text())
 SCHEMA = load_schema(ROOT / "workflow/schemas/config.schema.yaml")

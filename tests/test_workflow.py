@@ -20,6 +20,8 @@ from granular_column.reads import Keys
 from granular_column.report import impact_speeds
 from granular_column.scenes import nonlinear
 
+pytestmark = [pytest.mark.pipeline, pytest.mark.slow]  # the workflow built, a script run alone
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
