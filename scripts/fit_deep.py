@@ -3,7 +3,7 @@ depth with every correction model and lower fit depth."""
 
 import pandas as pd
 
-from granular_column.measure.extrapolation import deep_exponents
+from granular_column.measure.extrapolation import P_BOUNDS, deep_exponents
 from granular_column.measure.peaks import check_inside
 from granular_column.models import theory
 from granular_column.pipeline.io import logger_to, write_csv
@@ -14,9 +14,8 @@ def main(input_path, params, outputs, log_path):
     scene, fit = params.scene, params.scene["fit"]  # scenes.deep.FIT
     track = pd.read_csv(input_path)
     check_inside(track, scene["n_grains"], params.alpha, scene["ahead"])
-    summary, fits = deep_exponents(
-        track, fit["lag"], fit["models"], fit["z_min"], bounds=tuple(fit["p_bounds"])
-    )
+    bounds = P_BOUNDS if fit["p_bounds"] is None else tuple(fit["p_bounds"])  # None: the fit's own
+    summary, fits = deep_exponents(track, fit["lag"], fit["models"], fit["z_min"], bounds=bounds)
     summary = {"alpha": params.alpha, **summary}
     summary["beta1_theory"] = float(theory.beta1(params.alpha))
     summary["beta2_theory"] = float(theory.beta2(params.alpha))

@@ -16,7 +16,6 @@ import numpy as np
 import pandas as pd
 
 from granular_column.errors import ConfigError
-from granular_column.measure.extrapolation import P_BOUNDS
 from granular_column.measure.observers import PeakTrack, Snapshots
 from granular_column.models.column import Column
 from granular_column.models.peak import TRACK_COLUMNS
@@ -26,9 +25,7 @@ from granular_column.solvers import base
 # What the deep scene's scripts read of its block (granular_column.reads): a run (track_deep)
 # and the fit of its track (fit_deep)
 RUN = Keys(("interval", "n_grains", "stop_depth"), {"options": {}})
-FIT = Keys(
-    ("ahead", "n_grains"), parts={"fit": Keys(("lag", "models", "z_min"), {"p_bounds": list(P_BOUNDS)})}
-)
+FIT = Keys(("ahead", "n_grains"), parts={"fit": Keys(("lag", "models", "z_min"), {"p_bounds": None})})
 
 
 @dataclass
