@@ -141,3 +141,12 @@ def test_imports_point_down():
         found = [m for m in imported_modules(path, name) if not (PACKAGE_DIR / m.split(".", 1)[-1]).is_dir()]
         upward += [(name, m) for m in found if (layer(m) or 0) > own]
     assert upward == []
+
+
+SIMULATIONS = ("simulate", "track_deep", "nonlinear_simulate", "nonlinear_deep_simulate", "nonlinear_damped")
+
+
+@pytest.mark.parametrize("script", SIMULATIONS)
+def test_no_simulation_reaches_the_exponent_fit(script):
+    # an edit to the fit reruns the fits, never a run (tests/test_reruns.py checks it on the DAG)
+    assert not {"measure/exponents.py", "measure/extrapolation.py"} & closure(f"{script}.py")
