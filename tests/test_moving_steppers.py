@@ -191,17 +191,17 @@ def test_a_measured_wake_is_the_wake_of_the_columns_ratios():
 
 def test_the_outputs_the_rule_protects():
     from granular_column.solvers.cone_tables import later_outputs
-    from granular_column.solvers.moving import _OFFSETS
+    from granular_column.solvers.moving import LATER_OFFSETS
 
     def numpy_form(i, n_out, span_ends):
-        idx = i + _OFFSETS[: np.searchsorted(_OFFSETS, n_out - i)]
+        idx = i + LATER_OFFSETS[: np.searchsorted(LATER_OFFSETS, n_out - i)]
         ends = span_ends[span_ends >= i]
         return np.concatenate([idx, [n_out - 1], ends]) if ends.size or idx[-1] != n_out - 1 else idx
 
     cases = ((40, np.empty(0, np.int64)), (5000, np.array([3, 900, 4000])), (33, np.array([32])))
     for n_out, ends in cases:
         for i in range(0, n_out, 7):
-            assert np.array_equal(later_outputs(i, n_out, _OFFSETS, ends), numpy_form(i, n_out, ends))
+            assert np.array_equal(later_outputs(i, n_out, LATER_OFFSETS, ends), numpy_form(i, n_out, ends))
 
 
 def test_a_margin_too_small_trips_the_self_check():

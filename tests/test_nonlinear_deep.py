@@ -28,7 +28,7 @@ from granular_column.scenes.nonlinear_deep import (
     unlinked_reason,
 )
 from granular_column.solvers.base import observe
-from granular_column.solvers.moving import _OFFSETS
+from granular_column.solvers.moving import LATER_OFFSETS
 from granular_column.solvers.step_cone import StepCone
 
 
@@ -234,7 +234,7 @@ def test_the_cut_rule_honours_the_end_of_every_protected_span():
     column = HertzColumn(1.5, 20_000, 1.0)
     times = 10.0 * np.arange(1, 400)
     end, i = 100, 67
-    assert end - i not in set(_OFFSETS)
+    assert end - i not in set(LATER_OFFSETS)
     free = StepCone(column, times, 0.525, 8.0, 1.5, np.full(len(times), np.inf))
     record = 0.5 * free.z0[end]  # shallower than the peaks: it binds
     protect = np.where(np.arange(len(times)) <= end, record, np.inf)

@@ -384,14 +384,14 @@ def test_a_window_of_one_query_is_sized_as_many_are(airy):
 
 
 def test_a_padded_copy_is_numpys():
-    from granular_column.solvers.base import _pad
+    from granular_column.solvers.base import pad_fields
 
     x = np.random.default_rng(2).normal(size=7)
     for m in (3, 7, 10):
-        copy = _pad(x, m)
+        copy = pad_fields(x, m)
         assert np.array_equal(copy, np.concatenate([x, np.zeros(3)])[:m]) and copy.base is not x
     stacked = np.arange(12.0).reshape(2, 6)
-    assert np.array_equal(_pad(stacked, 8), np.pad(stacked, ((0, 0), (0, 2))))
+    assert np.array_equal(pad_fields(stacked, 8), np.pad(stacked, ((0, 0), (0, 2))))
 
 
 # --- results, determinism, work -------------------------------------------------------------

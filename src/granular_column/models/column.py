@@ -28,9 +28,9 @@ class Column:
     force_law: ClassVar[str] = "linear"  # its force law for the solvers: a key of solvers.laws.LAWS
 
     def __post_init__(self):
-        if not (_is_real(self.alpha) and not np.isnan(self.alpha) and self.alpha >= 1):
+        if not (is_real(self.alpha) and not np.isnan(self.alpha) and self.alpha >= 1):
             raise ValueError(f"alpha must be a number >= 1 (or float('inf')), got alpha={self.alpha!r}")
-        if not (_is_real(self.n_grains) and float(self.n_grains).is_integer() and self.n_grains >= 2):
+        if not (is_real(self.n_grains) and float(self.n_grains).is_integer() and self.n_grains >= 2):
             raise ValueError(f"n_grains must be an integer >= 2, got n_grains={self.n_grains!r}")
         object.__setattr__(self, "alpha", float(self.alpha))
         object.__setattr__(self, "n_grains", int(self.n_grains))
@@ -109,5 +109,5 @@ class Column:
 NUMBER = (int, float, np.integer, np.floating)
 
 
-def _is_real(x) -> bool:
+def is_real(x) -> bool:
     return isinstance(x, NUMBER) and not isinstance(x, bool)

@@ -59,7 +59,7 @@ from scipy.optimize import brentq
 
 from granular_column.errors import ConfigError, IntegrationFailedError
 from granular_column.models.beads import BeadUnits, bead_units
-from granular_column.models.column import _is_real
+from granular_column.models.column import is_real
 from granular_column.models.hertz import HertzColumn
 from granular_column.models.restitution import check_number, peak_compression
 
@@ -79,7 +79,7 @@ class DashpotColumn(HertzColumn):
     force_laws: ClassVar[dict] = {False: "hertz", True: "hertz_dashpot"}  # keys of solvers.laws.LAWS
 
     def __post_init__(self):
-        if not (_is_real(self.damping) and np.isfinite(self.damping) and self.damping >= 0):
+        if not (is_real(self.damping) and np.isfinite(self.damping) and self.damping >= 0):
             raise ConfigError(
                 "damping must be a finite number >= 0 (gamma = alpha eta T / m), "
                 f"got damping={self.damping!r}"

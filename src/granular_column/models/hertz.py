@@ -82,7 +82,7 @@ from numba.extending import register_jitable
 from scipy.special import binom
 
 from granular_column.errors import ConfigError
-from granular_column.models.column import NUMBER, _is_real
+from granular_column.models.column import NUMBER, is_real
 from granular_column.models.travel import reach, travel_reach
 
 # |x/s| below this: the Bregman term from its Taylor series (no cancellation)
@@ -110,15 +110,15 @@ class HertzColumn:
         return self.force_laws[self.damping > 0]
 
     def __post_init__(self):
-        if not (_is_real(self.alpha) and np.isfinite(self.alpha) and self.alpha > 1):
+        if not (is_real(self.alpha) and np.isfinite(self.alpha) and self.alpha > 1):
             raise ValueError(f"alpha must be a finite number > 1, got alpha={self.alpha!r}")
-        if not (_is_real(self.n_grains) and float(self.n_grains).is_integer() and self.n_grains >= 2):
+        if not (is_real(self.n_grains) and float(self.n_grains).is_integer() and self.n_grains >= 2):
             raise ValueError(f"n_grains must be an integer >= 2, got n_grains={self.n_grains!r}")
-        if not (_is_real(self.epsilon) and np.isfinite(self.epsilon) and self.epsilon > 0):
+        if not (is_real(self.epsilon) and np.isfinite(self.epsilon) and self.epsilon > 0):
             raise ValueError(f"epsilon must be a finite number > 0, got epsilon={self.epsilon!r}")
         if not isinstance(self.gravity, (bool, np.bool_)):
             raise ValueError(f"gravity must be True or False, got gravity={self.gravity!r}")
-        if not (_is_real(self.damping) and np.isfinite(self.damping) and self.damping >= 0):
+        if not (is_real(self.damping) and np.isfinite(self.damping) and self.damping >= 0):
             raise ConfigError(
                 f"damping must be a finite number >= 0 (tau = A / T), got damping={self.damping!r}"
             )
@@ -328,7 +328,7 @@ def _speed_suffix(w, s, eps, exponent, three_halves, count):
 
 
 def _checked_energy(energy) -> float:
-    if not (_is_real(energy) and np.isfinite(energy) and energy >= 0):
+    if not (is_real(energy) and np.isfinite(energy) and energy >= 0):
         raise ValueError(f"energy must be a finite number >= 0, got energy={energy!r}")
     return float(energy)
 

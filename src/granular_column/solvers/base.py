@@ -241,7 +241,7 @@ class Solver:
             )
 
 
-def _pad(x, m):
+def pad_fields(x, m):
     """``x`` cut or padded with zeros (grains at rest) along its last axis to length ``m``."""
     if x.ndim == 1 and x.dtype == np.float64:
         return padded(x, m)

@@ -63,7 +63,7 @@ import numpy as np
 from granular_column.errors import MovingWindowError
 from granular_column.models import theory
 from granular_column.models.peak import TRACK_COLUMNS, field_peaks
-from granular_column.solvers.base import _pad
+from granular_column.solvers.base import pad_fields
 from granular_column.solvers.window import WINDOW_GUARD, window_size
 
 BACK_BCS = ("frozen", "coast", "free")
@@ -77,7 +77,7 @@ AHEAD_AIRY = 8.0
 
 # The later outputs at which the rule is evaluated, counted from the next one: all of the next
 # 32, then geometrically spaced (the bound is smooth in t), plus the last and every snapshot.
-_OFFSETS = np.unique(np.concatenate([np.arange(32), np.geomspace(32, 1e8, 160).astype(np.int64)]))
+LATER_OFFSETS = np.unique(np.concatenate([np.arange(32), np.geomspace(32, 1e8, 160).astype(np.int64)]))
 
 
 def check_moving_options(options, n_grains):
@@ -198,7 +198,7 @@ class Cone:
         """Deepest z_b (1-based depth of the first computed grain) allowed from time t_c, when
         the next output is i. The worst error of a cut is the one made first, at t_c."""
         n_out = len(self.times)
-        idx = i + _OFFSETS
+        idx = i + LATER_OFFSETS
         idx = np.concatenate([idx[idx < n_out], [n_out - 1], self.snapshots[self.snapshots >= i]])
         tau = self.times[idx] - t_c
         target = self.protected(idx)
@@ -281,7 +281,7 @@ class MovingRun:
             end = int(window_size(self.column, edge, span, airy=AHEAD_AIRY, widen=widen))
             m = max(end - win.lo, len(win.w))
             diag, off = self._blocks(win.lo, m)
-            w, v = solver.propagate(_pad(win.w, m), _pad(win.v, m), diag, off, span, ghost)
+            w, v = solver.propagate(pad_fields(win.w, m), pad_fields(win.v, m), diag, off, span, ghost)
             if win.lo + m >= n or solver.quiet(w, v):
                 break
             widen *= 2

@@ -51,7 +51,7 @@ from granular_column.models import theory
 from granular_column.models.column import NUMBER
 from granular_column.models.peak import LOBE_JUMP
 from granular_column.solvers.cone_tables import EDGE_TRIES, Tables, later_outputs, suffix_max, wake_ratio
-from granular_column.solvers.moving import _OFFSETS, PEAK_SPAN
+from granular_column.solvers.moving import LATER_OFFSETS, PEAK_SPAN
 
 # The wake's measured excess over the static sound speed, times this, in the rule (the check
 # takes the measured speeds as they come)
@@ -163,8 +163,8 @@ class StepCone:
             args = (self.z0, self.length, self.protect, self.times, seen, *peak)
             args += (self.stretch, self.lag_safety, self.lag_ratio)
             edge = (self.margin, self.wake, self.speed_safety, self.fastest)
-            return self.tables.back_edge(i, t_c, _OFFSETS, self.span_ends, args, edge)
-        idx = later_outputs(i, len(self.times), _OFFSETS, self.span_ends)
+            return self.tables.back_edge(i, t_c, LATER_OFFSETS, self.span_ends, args, edge)
+        idx = later_outputs(i, len(self.times), LATER_OFFSETS, self.span_ends)
         tau = self.times[idx] - t_c
         target = self.protected(idx)
         if self.wake is None:

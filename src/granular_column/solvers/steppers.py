@@ -65,7 +65,7 @@ from scipy.optimize import brentq
 
 from granular_column.errors import ConfigError
 from granular_column.solvers import moving_steps
-from granular_column.solvers.base import Solver, _pad, is_number, register
+from granular_column.solvers.base import Solver, is_number, pad_fields, register
 from granular_column.solvers.step_control import StepController
 
 # Largest growth of a mode's amplitude per step that still counts as stable (see above).
@@ -403,7 +403,7 @@ class Gear5(Stepper):
         return r[0], r[1] / dt
 
     def resize(self, state, m):
-        return _pad(state[0], m), state[1]
+        return pad_fields(state[0], m), state[1]
 
     def copy(self, state):
         return state[0].copy(), state[1]

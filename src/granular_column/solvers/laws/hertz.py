@@ -146,12 +146,12 @@ class HertzLaw(ForceLaw):
         self.acceleration(w, a)
         x1, x2 = col.overlap_change(v), col.overlap_change(a)
         f1 = p1 * x1
-        a1 = _difference(f1) / (alpha * eps)
+        a1 = contact_difference(f1) / (alpha * eps)
         f2 = p2 * x1**2 + p1 * x2
-        a2 = _difference(f2) / (alpha * eps)
+        a2 = contact_difference(f2) / (alpha * eps)
         x3 = col.overlap_change(a1)
         f3 = p3 * x1**3 + 3 * p2 * x1 * x2 + p1 * x3
-        a3 = _difference(f3) / (alpha * eps)
+        a3 = contact_difference(f3) / (alpha * eps)
         return [w, v, a, a1, a2, a3], 1
 
 
@@ -166,7 +166,7 @@ def power_derivatives(d, alpha, orders):
     ]
 
 
-def _difference(f):
+def contact_difference(f):
     """f_{n-1} - f_n with f_0 = 0 (nothing above the top grain)."""
     out = -f
     out[1:] += f[:-1]

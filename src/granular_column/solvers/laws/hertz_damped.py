@@ -20,7 +20,7 @@ import numpy as np
 from numba import njit
 
 from granular_column.solvers.laws import register_law
-from granular_column.solvers.laws.hertz import HertzLaw, _difference, power_derivatives, scale
+from granular_column.solvers.laws.hertz import HertzLaw, contact_difference, power_derivatives, scale
 from granular_column.solvers.laws.stepping import make_kernels
 
 
@@ -90,11 +90,11 @@ class HertzDampedLaw(HertzLaw):
         # F^(1), F^(2) and the acceleration's derivatives, each from the one before
         f1 = p1 * x1
         f2 = p2 * x1**2 + p1 * x2
-        a1 = _difference(f1 + tau * f2) * c
+        a1 = contact_difference(f1 + tau * f2) * c
         x3 = col.overlap_change(a1)
         f3 = p3 * x1**3 + 3 * p2 * x1 * x2 + p1 * x3
-        a2 = _difference(f2 + tau * f3) * c
+        a2 = contact_difference(f2 + tau * f3) * c
         x4 = col.overlap_change(a2)
         f4 = p4 * x1**4 + 6 * p3 * x1**2 * x2 + p2 * (3 * x2**2 + 4 * x1 * x3) + p1 * x4
-        a3 = _difference(f3 + tau * f4) * c
+        a3 = contact_difference(f3 + tau * f4) * c
         return [w, v, a, a1, a2, a3], 1

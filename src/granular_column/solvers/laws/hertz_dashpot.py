@@ -45,7 +45,7 @@ The conservative law stays its own (``hertz``): a column with gamma = 0 never re
 import numpy as np
 
 from granular_column.solvers.laws import register_law
-from granular_column.solvers.laws.hertz import HertzLaw, _difference, power_derivatives, scale
+from granular_column.solvers.laws.hertz import HertzLaw, contact_difference, power_derivatives, scale
 from granular_column.solvers.laws.stepping import make_kernels
 
 
@@ -106,13 +106,13 @@ class HertzDashpotLaw(HertzLaw):
         self.acceleration(w, a, v)
         x2 = col.overlap_change(a)
         f1 = p1 * x1  # divided as the elastic law divides: at gamma = 0 the same start, bit for bit
-        a1 = _difference(f1 + rate * x2) / (alpha * eps)
+        a1 = contact_difference(f1 + rate * x2) / (alpha * eps)
         x3 = col.overlap_change(a1)
         f2 = p2 * x1**2 + p1 * x2
-        a2 = _difference(f2 + rate * x3) / (alpha * eps)
+        a2 = contact_difference(f2 + rate * x3) / (alpha * eps)
         x4 = col.overlap_change(a2)
         f3 = p3 * x1**3 + 3 * p2 * x1 * x2 + p1 * x3
-        a3 = _difference(f3 + rate * x4) / (alpha * eps)
+        a3 = contact_difference(f3 + rate * x4) / (alpha * eps)
         return [w, v, a, a1, a2, a3], 1
 
 
