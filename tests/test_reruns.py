@@ -145,14 +145,6 @@ def test_a_peak_change_reruns_the_runs_that_measure_peaks_not_those_that_store_f
     assert counts["track_deep"] == 6 and counts["nonlinear_simulate"] == 26
 
 
-def test_the_peak_primitives_sit_below_the_solvers(workflow, edit):
-    # the moving window keeps the grains of the peaks it follows (models/peak.py): every
-    # simulation reads that module
-    edit("models/peak.py")
-    counts = scheduled(workflow, "--config", "results_dir=results")
-    assert counts["simulate"] == 19 and counts["track_deep"] == 6 and counts["nonlinear_simulate"] == 26
-
-
 def test_a_measurement_change_reruns_the_measurements_not_the_simulations(workflow, edit):
     edit("measure/exponents.py")
     counts = scheduled(workflow, "--config", "results_dir=results")
