@@ -145,6 +145,22 @@ say "cluster up: $(sinfo -h -o '%P %D %c %m %T')"
 # --- the small config, on the cluster and locally -------------------------------------------
 rm -rf "$OUT"
 mkdir -p "$OUT"
+# The retry test runs beside the SLURM and local runs (its job sleeps; the timing study, which
+# takes the node for itself, waits for it). It ends by saving what slurmctld knows of its jobs
+# (finished ones stay MinJobAge = 300 s).
+say "retry test on SLURM, in the background: a job of ${RETRY_JOB_S} s whose first limit is 1 min"
+retry_test() {
+    local rc=0
+    timeout -s KILL "$RUN_TIMEOUT" snakemake --snakefile .test/retry/Snakefile --directory "$OUT/retry" \
+        --workflow-profile "$PWD/profiles/slurm" --config job_seconds="$RETRY_JOB_S" >"$OUT/retry.log" 2>&1 ||
+        rc=$?
+    scontrol show job -o | grep "Comment=rule_outlast_first_limit" >"$OUT/retry_jobs.txt" || true
+    return "$rc"
+}
+retry_start=$SECONDS
+retry_test &
+retry_pid=$!
+
 say "snakemake paper on SLURM (limit $RUN_TIMEOUT s)"
 start=$SECONDS
 set +e
@@ -176,26 +192,11 @@ study_job=$(scontrol show job -o | grep "Comment=rule_stability_run_length" || t
 grep -q "OverSubscribe=NO" <<<"$study_job" ||
     fail "the timing study did not get an exclusive node: $(grep -o 'OverSubscribe=[A-Z]*' <<<"$study_job")"
 # ... and the check tells the two apart: a job of the paper run shares its node
-shared_job=$(scontrol show job -o | grep -v "Comment=rule_stability_run_length" | tail -n 1 || true)
+shared_job=$(scontrol show job -o | grep -v -e "Comment=rule_stability_run_length" -e "Comment=rule_outlast_first_limit" | tail -n 1 || true)
 [ -n "$shared_job" ] || fail "no job of the paper run left in slurmctld to compare with"
 grep -q "OverSubscribe=OK" <<<"$shared_job" ||
     fail "a job of the paper run is not shareable: $(grep -o 'OverSubscribe=[A-Z]*' <<<"$shared_job")"
 say "timing study ran exclusive: $(grep -oE '(NumCPUs|MinMemoryNode|TimeLimit)=[^ ]*' <<<"$study_job" | tr '\n' ' ')"
-
-# The retry test runs beside the local run: its job sleeps, the local run computes. It ends by
-# saving what slurmctld knows of its jobs (finished ones stay MinJobAge = 300 s).
-say "retry test on SLURM, in the background: a job of ${RETRY_JOB_S} s whose first limit is 1 min"
-retry_test() {
-    local rc=0
-    timeout -s KILL "$RUN_TIMEOUT" snakemake --snakefile .test/retry/Snakefile --directory "$OUT/retry" \
-        --workflow-profile "$PWD/profiles/slurm" --config job_seconds="$RETRY_JOB_S" >"$OUT/retry.log" 2>&1 ||
-        rc=$?
-    scontrol show job -o | grep "Comment=rule_outlast_first_limit" >"$OUT/retry_jobs.txt" || true
-    return "$rc"
-}
-retry_start=$SECONDS
-retry_test &
-retry_pid=$!
 
 say "snakemake paper locally"
 start=$SECONDS
