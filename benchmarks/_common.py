@@ -117,3 +117,22 @@ def finish(record, args: argparse.Namespace) -> None:
         return
     path = record.save()
     print(f"\nrecord: {path.relative_to(ROOT)} ({len(record.data['figures'])} figures)")
+
+
+def run_tables(name: str, doc: str, tables: dict, n_help: str) -> None:
+    """The command line of a benchmark made of named tables (``tables``: name -> (function,
+    whether it takes ``n``)): ``--tables`` picks them (default: all), ``--n-grains`` their N;
+    each table writes its figures into the one record of benchmark ``name``."""
+    parser_ = parser(doc)
+    parser_.add_argument("--tables", default=",".join(tables), help="of " + ", ".join(tables))
+    parser_.add_argument("--n-grains", type=int, default=None, help=n_help)
+    args = parser_.parse_args()
+    chosen = args.tables.split(",")
+    unknown = sorted(set(chosen) - set(tables))
+    if unknown:
+        parser_.error(f"unknown tables {unknown}; known: {', '.join(tables)}")
+    record = start(name, args)
+    for table_name in chosen:
+        table, takes_n = tables[table_name]
+        table(record, **({"n": args.n_grains} if args.n_grains and takes_n else {}))
+    finish(record, args)

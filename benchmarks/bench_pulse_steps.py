@@ -133,19 +133,7 @@ TABLES = {
 
 
 def main():
-    parser = _common.parser(__doc__)
-    parser.add_argument("--tables", default="error,order,opening,forming", help="of " + ", ".join(TABLES))
-    parser.add_argument("--n-grains", type=int, default=None, help="the N of error, order and forming")
-    args = parser.parse_args()
-    tables = args.tables.split(",")
-    unknown = sorted(set(tables) - set(TABLES))
-    if unknown:
-        parser.error(f"unknown tables {unknown}; known: {', '.join(TABLES)}")
-    record = _common.start("pulse_steps", args)
-    for name in tables:
-        table, n = TABLES[name]
-        table(record, **({"n": args.n_grains} if args.n_grains and n else {}))
-    _common.finish(record, args)
+    _common.run_tables("pulse_steps", __doc__, TABLES, "the N of error, order and forming")
 
 
 if __name__ == "__main__":

@@ -191,19 +191,7 @@ TABLES = {
 
 
 def main():
-    parser = _common.parser(__doc__)
-    parser.add_argument("--tables", default="wake,margin,parts,ahead", help="of " + ", ".join(TABLES))
-    parser.add_argument("--n-grains", type=int, default=None, help="every table's N (default: each its own)")
-    args = parser.parse_args()
-    tables = args.tables.split(",")
-    unknown = sorted(set(tables) - set(TABLES))
-    if unknown:
-        parser.error(f"unknown tables {unknown}; known: {', '.join(TABLES)}")
-    record = _common.start("window_cut", args)
-    for name in tables:
-        table, n = TABLES[name]
-        table(record, **({"n": args.n_grains} if args.n_grains and n else {}))
-    _common.finish(record, args)
+    _common.run_tables("window_cut", __doc__, TABLES, "every table's N (default: each its own)")
 
 
 if __name__ == "__main__":

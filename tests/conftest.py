@@ -93,3 +93,15 @@ def exact():
 @pytest.fixture(scope="session")
 def dense():
     return dense_matrix
+
+
+# The bead command's inputs for 10 mm steel at 1 mm/s, e = 0.85 at 1 m/s: (epsilon, tau) = (1.48, 0.020)
+STEEL_BEAD = {
+    "youngs_modulus": 2e11,
+    "poisson_ratio": 0.3,
+    "density": 7800.0,
+    "diameter": 0.01,
+    "restitution": 0.85,
+    "restitution_speed": 1.0,
+    "impact_speed": 1e-3,
+}

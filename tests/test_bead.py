@@ -14,7 +14,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from conftest import ROOT
+from conftest import ROOT, STEEL_BEAD
 from granular_column import cli
 from granular_column.errors import ConfigError
 from granular_column.models.beads import material_units
@@ -27,15 +27,7 @@ SCENE = yaml.safe_load((ROOT / "config.yaml").read_text())["nonlinear"]
 LOSS_MAP = RESULTS / "nonlinear" / "loss_map.csv"
 
 # 10 mm steel at 1 mm/s, e = 0.85 at 1 m/s: (epsilon, tau) = (1.48, 0.020)
-STEEL = {
-    "youngs_modulus": 2e11,
-    "poisson_ratio": 0.3,
-    "density": 7800.0,
-    "diameter": 0.01,
-    "restitution": 0.85,
-    "restitution_speed": 1.0,
-    "impact_speed": 1e-3,
-}
+STEEL = STEEL_BEAD
 # 10 mm soda-lime glass at 3 mm/s, e = 0.97 at 1 m/s: (4.47, 0.0037)
 GLASS = {**STEEL, "youngs_modulus": 6.9e10, "poisson_ratio": 0.2, "density": 2500.0, "restitution": 0.97}
 GLASS["impact_speed"] = 3e-3

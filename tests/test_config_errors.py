@@ -10,6 +10,7 @@ from pathlib import Path
 import pytest
 import yaml
 
+from conftest import STEEL_BEAD
 from granular_column.cli import main
 from granular_column.errors import ConfigError
 from granular_column.pipeline.config import validate_config
@@ -19,15 +20,7 @@ from granular_column.scenes.schema import check_schema, load_schema
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = load_schema(ROOT / "workflow/schemas/config.schema.yaml")
 CONFIG = yaml.safe_load((ROOT / "config.yaml").read_text())
-STEEL = {
-    "youngs_modulus": 2e11,
-    "poisson_ratio": 0.3,
-    "density": 7800.0,
-    "diameter": 0.01,
-    "restitution": 0.85,
-    "restitution_speed": 1.0,
-    "impact_speed": 1e-3,
-}
+STEEL = STEEL_BEAD
 
 
 def changed(path, value=None, delete=False):

@@ -26,6 +26,7 @@ hypothesis = pytest.importorskip("hypothesis")
 from hypothesis import HealthCheck, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
+from conftest import STEEL_BEAD  # noqa: E402
 from granular_column.errors import ConfigError  # noqa: E402
 from granular_column.pipeline.config import validate_config  # noqa: E402
 from granular_column.scenes.schema import load_schema  # noqa: E402
@@ -312,16 +313,7 @@ def test_mutated_configs_are_accepted_or_get_a_one_line_config_error():
 
 # --- the bead command (granular-column bead, granular_column.cli): its arguments fuzzed ---
 
-STEEL = {
-    "youngs_modulus": 2e11,
-    "poisson_ratio": 0.3,
-    "density": 7800.0,
-    "diameter": 0.01,
-    "restitution": 0.85,
-    "restitution_speed": 1.0,
-    "impact_speed": 1e-3,
-    "tolerance": 0.1,
-}
+STEEL = {**STEEL_BEAD, "tolerance": 0.1}
 BEAD_TEXT = ["nan", "inf", "-inf", "abc", "", "1e400", "-0", "0", "1", "0x10", "1,5", " 2 "]
 
 
