@@ -45,6 +45,7 @@ results bit for bit and the same speed.
 
 import types
 from collections.abc import Callable
+from functools import partial
 from typing import ClassVar, NamedTuple
 
 import numpy as np
@@ -92,14 +93,24 @@ def _gear_grain(r0, r1, r2, r3, r4, r5, i, mismatch, c, predict):
     r0[i], r1[i], r2[i], r3[i], r4[i], r5[i] = x0, x1, x2, x3, x4, x5
 
 
-def _by_value(fn):
-    """A copy of ``fn`` that the kernels can call and that pickles by value (see the module
-    docstring): the module attribute of its name is the original, not the copy."""
+def _by_value(name, fn):
+    """A copy of ``fn`` that the kernels of law ``name`` can call and that pickles by value (see
+    the module docstring): the module attribute of its name is the original, not the copy."""
     if not isinstance(fn, types.FunctionType):
         raise TypeError(f"a law's contact and scale must be plain Python functions (not jitted), got {fn!r}")
     copy = types.FunctionType(fn.__code__, fn.__globals__, fn.__name__, fn.__defaults__, fn.__closure__)
     copy.__qualname__ = fn.__qualname__
-    return register_jitable(copy)
+    return _law_own(name, copy)
+
+
+def _law_own(name, fn):
+    """``fn``, jitable, named after the law ``name``. numba names a compiled function by its
+    module, qualified name, argument types and a number that counts up in each process: two
+    laws' inner functions of one qualified name, compiled alike in two jobs, get one symbol,
+    and a process that loads both laws from the cache links the second to the first's
+    function (tests/test_kernel_cache.py)."""
+    fn.__qualname__ = f"{name}.{fn.__qualname__}"
+    return register_jitable(fn)
 
 
 def make_kernels(name: str, contact, scale, blocked: bool = True, velocity: bool = False) -> Kernels:
@@ -115,17 +126,18 @@ def make_kernels(name: str, contact, scale, blocked: bool = True, velocity: bool
 
     ``velocity``: ``contact`` also takes the two grains' velocities (see the module docstring).
     """
-    contact, scale = _by_value(contact), _by_value(scale)
+    contact, scale = _by_value(name, contact), _by_value(name, scale)
+    own = partial(_law_own, name)
     if velocity:
         pair = contact
     else:
 
-        @register_jitable
+        @own
         def pair(law, i, upper, lower, v_upper, v_lower):
             """A positional contact: the velocities are not read."""
             return contact(law, i, upper, lower)
 
-    @register_jitable
+    @own
     def force(x, y, law, out):
         """out = x'' for the leading len(x) grains at velocities ``y`` (read only by a
         velocity-dependent law)."""
@@ -138,7 +150,7 @@ def make_kernels(name: str, contact, scale, blocked: bool = True, velocity: bool
             g_above = g
         out[n] = c * (g_above - pair(law, n, x[n], 0.0, y[n], 0.0))
 
-    @register_jitable
+    @own
     def sweep(w, v, law, lo, hi, kick, drift, g_above, wall):
         """Kick (v += kick * x'') then drift (w += drift * v) grains lo..hi-1, top down; grain
         hi is only their lower neighbour, unless ``wall``: then hi is the last grain, resting
