@@ -13,6 +13,12 @@ from numba import njit
 # share: DEPTH sweeps of a chunk (w, v and k: 24 * CHUNK bytes) run while it sits in L1 cache.
 DEPTH = 32
 CHUNK = 1024
+# A compute-bound law's (Hertz: the square root bounds its sweep in cache) blocked loop: only
+# above COMPUTE_BLOCK_ABOVE grains, where its arrays (w, v, s, sp: 32 bytes a grain) leave the
+# last-level cache, over chunks of COMPUTE_CHUNK grains (in L2: a chunk's fixed cost per sweep
+# made 1024 grains slower; docs/benchmarks.md, "kernels and the arithmetic limit").
+COMPUTE_CHUNK = 4096
+COMPUTE_BLOCK_ABOVE = 2**19
 # Values below TINY are set to zero every DEPTH sweeps (or steps) and at the end of a call.
 # Ahead of the wave the fields decay to zero through subnormal numbers, whose arithmetic is
 # ~100x slower on x86; without the flush they made a Verlet run of the benchmark 4x slower.

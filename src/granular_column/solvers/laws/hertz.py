@@ -28,7 +28,7 @@ from numba import njit
 
 from granular_column.models.hertz import bregman_series
 from granular_column.solvers.laws import register_law
-from granular_column.solvers.laws.stepping import ForceLaw, make_kernels
+from granular_column.solvers.laws.stepping import COMPUTE_BOUND, ForceLaw, make_kernels
 
 
 def contact_three_halves(law, i, upper, lower):
@@ -49,8 +49,8 @@ def scale(law, x):
     return x / (law[3] * law[2])
 
 
-THREE_HALVES = make_kernels("hertz_three_halves", contact_three_halves, scale, blocked=False)
-POW = make_kernels("hertz_pow", contact_pow, scale, blocked=False)
+THREE_HALVES = make_kernels("hertz_three_halves", contact_three_halves, scale, **COMPUTE_BOUND)
+POW = make_kernels("hertz_pow", contact_pow, scale, **COMPUTE_BOUND)
 
 
 @njit(cache=True)

@@ -46,7 +46,7 @@ import numpy as np
 
 from granular_column.solvers.laws import register_law
 from granular_column.solvers.laws.hertz import HertzLaw, contact_difference, power_derivatives, scale
-from granular_column.solvers.laws.stepping import make_kernels
+from granular_column.solvers.laws.stepping import COMPUTE_BOUND, make_kernels
 
 
 def contact_three_halves(law, i, upper, lower, v_upper, v_lower):
@@ -66,9 +66,9 @@ def contact_pow(law, i, upper, lower, v_upper, v_lower):
 
 
 THREE_HALVES = make_kernels(
-    "hertz_dashpot_three_halves", contact_three_halves, scale, blocked=False, velocity=True
+    "hertz_dashpot_three_halves", contact_three_halves, scale, **COMPUTE_BOUND, velocity=True
 )
-POW = make_kernels("hertz_dashpot_pow", contact_pow, scale, blocked=False, velocity=True)
+POW = make_kernels("hertz_dashpot_pow", contact_pow, scale, **COMPUTE_BOUND, velocity=True)
 
 
 @register_law

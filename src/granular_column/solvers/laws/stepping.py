@@ -52,7 +52,10 @@ import numpy as np
 from numba import njit
 from numba.extending import register_jitable
 
-from granular_column.solvers.kernels import CHUNK, DEPTH, flush
+from granular_column.solvers.kernels import CHUNK, COMPUTE_BLOCK_ABOVE, COMPUTE_CHUNK, DEPTH, flush
+
+# make_kernels' options for a law whose sweep is compute-bound in cache (the Hertz laws)
+COMPUTE_BOUND = {"block_above": COMPUTE_BLOCK_ABOVE, "chunk": COMPUTE_CHUNK}
 
 
 class Kernels(NamedTuple):
@@ -113,16 +116,27 @@ def _law_own(name, fn):
     return register_jitable(fn)
 
 
-def make_kernels(name: str, contact, scale, blocked: bool = True, velocity: bool = False) -> Kernels:
+def make_kernels(
+    name: str,
+    contact,
+    scale,
+    blocked: bool = True,
+    velocity: bool = False,
+    block_above: int = 0,
+    chunk: int = CHUNK,
+) -> Kernels:
     """The kernels of the law with per-contact force ``contact`` and factor ``scale`` (see the
     module docstring; plain Python functions that numba can compile, calling nothing jitted);
     ``name`` names their cache files.
 
-    ``blocked``: kick_drift advances DEPTH sweeps together over chunks of CHUNK grains, which
-    pays where a sweep is memory-bound (the linear law: 10 % faster at 10^4 grains); False:
-    one whole sweep after another, for a law whose force is compute-bound (Hertz: the blocked
-    loop was 3-4 % slower there). Both do the same arithmetic; the flush comes every DEPTH
-    sweeps (blocked) or every DEPTH steps.
+    ``blocked``: kick_drift on more than ``block_above`` grains advances DEPTH sweeps together
+    over chunks of ``chunk`` grains, which pays where a sweep is memory-bound: the linear law
+    everywhere (CHUNK, from 0 grains), a Hertz law once its arrays leave the last-level cache
+    (COMPUTE_CHUNK, above COMPUTE_BLOCK_ABOVE grains: in cache its sweep is bound by the
+    square root, and the blocked loop is slower; docs/benchmarks.md has the numbers). False,
+    or up to ``block_above`` grains: one whole sweep after another. Both do the same
+    arithmetic; the flush comes every DEPTH sweeps (blocked) or every DEPTH steps, which
+    changes only values below TINY.
 
     ``velocity``: ``contact`` also takes the two grains' velocities (see the module docstring).
     """
@@ -170,13 +184,14 @@ def make_kernels(name: str, contact, scale, blocked: bool = True, velocity: bool
             w[hi] += drift * v[hi]
         return g_above
 
+    @own
     def kick_drift_blocked(w, v, law, dt, n_steps, kicks, drifts):
         """``n_steps`` steps of the symmetric splitting kick(kicks[0]) drift(drifts[0])
         kick(kicks[1]) ... drift(drifts[-1]) kick(kicks[-1]), each coefficient times ``dt``.
 
         The closing kick of a step is merged with the opening kick of the next, so a call costs
         ``n_steps * len(drifts) + 1`` forces. Each kick followed by its drift is one sweep.
-        DEPTH consecutive sweeps advance together over chunks of CHUNK grains, sweep j
+        DEPTH consecutive sweeps advance together over chunks of ``chunk`` grains, sweep j
         trailing one grain behind sweep j-1 (it needs w[i+1] after sweep j-1), so each chunk
         comes from memory once per DEPTH sweeps; the arithmetic is exactly that of one sweep
         after another.
@@ -199,9 +214,9 @@ def make_kernels(name: str, contact, scale, blocked: bool = True, velocity: bool
                     merged = kicks[stages] if stage == 0 and step > 0 else 0.0
                     kick[j], drift[j] = (kicks[stage] + merged) * dt, drifts[stage] * dt
                 carry[j] = 0.0
-            for c0 in range(0, m + depth - 1, CHUNK):
+            for c0 in range(0, m + depth - 1, chunk):
                 for j in range(depth):
-                    lo, hi = max(c0 - j, 0), c0 + CHUNK - j  # sweep j's grains: lo..hi-1
+                    lo, hi = max(c0 - j, 0), c0 + chunk - j  # sweep j's grains: lo..hi-1
                     if hi >= m:
                         if lo < m:
                             sweep(w, v, law, lo, m - 1, kick[j], drift[j], carry[j], True)
@@ -210,8 +225,9 @@ def make_kernels(name: str, contact, scale, blocked: bool = True, velocity: bool
             flush(w)
             flush(v)
 
+    @own
     def kick_drift_plain(w, v, law, dt, n_steps, kicks, drifts):
-        """As ``kick_drift_blocked``, one whole sweep after another."""
+        """As ``kick_drift_blocked``, one whole sweep after another (the flush every DEPTH steps)."""
         if n_steps == 0:
             return
         m = w.shape[0]
@@ -226,6 +242,15 @@ def make_kernels(name: str, contact, scale, blocked: bool = True, velocity: bool
         sweep(w, v, law, 0, m - 1, kicks[stages] * dt, 0.0, 0.0, True)
         flush(w)
         flush(v)
+
+    def kick_drift(w, v, law, dt, n_steps, kicks, drifts):
+        """``n_steps`` steps of the symmetric splitting kick(kicks[0]) drift(drifts[0])
+        kick(kicks[1]) ... drift(drifts[-1]) kick(kicks[-1]), each coefficient times ``dt``:
+        the blocked loop on more than ``block_above`` grains (if ``blocked``), else the plain one."""
+        if blocked and w.shape[0] > block_above:
+            kick_drift_blocked(w, v, law, dt, n_steps, kicks, drifts)
+        else:
+            kick_drift_plain(w, v, law, dt, n_steps, kicks, drifts)
 
     def force_kernel(x, law, out, v=None):
         """out = x'' for the leading len(x) grains, at velocities ``v`` (a velocity-dependent law
@@ -310,8 +335,7 @@ def make_kernels(name: str, contact, scale, blocked: bool = True, velocity: bool
         for j in range(6):
             flush(r[j])
 
-    kernels = {"force": force_kernel, "rk4": rk4, "gear5": gear5}
-    kernels["kick_drift"] = kick_drift_blocked if blocked else kick_drift_plain
+    kernels = {"force": force_kernel, "kick_drift": kick_drift, "rk4": rk4, "gear5": gear5}
     for kernel in kernels.values():
         kernel.__qualname__ = f"{name}.{kernel.__name__}"  # its own cache files
     return Kernels(**{key: njit(cache=True)(kernel) for key, kernel in kernels.items()})
