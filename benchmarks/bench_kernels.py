@@ -14,7 +14,10 @@ Tables (markdown), by name (``--tables``):
   contact closed), ns per grain-step and its ratio to the limit (the arithmetic's) and to
   the bound of a loop that streams the column once per sweep;
 - ``paths``: the Hertz sweep's two loops (plain; blocked over chunks of 1024 and 4096
-  grains) against N: where kernels.COMPUTE_BLOCK_ABOVE comes from.
+  grains) against N: where kernels.COMPUTE_BLOCK_ABOVE comes from;
+- ``against`` (with ``--against REV``): each law's kick_drift as ``laws/stepping.py`` of
+  git revision REV compiles it (today's contact functions) against today's, interleaved in
+  this process: the before and after of a change to the kernels.
 
 Times: the wall time (the library's timer) and the thread's CPU time of each call, both
 recorded; the tables print the CPU time's least and median of ``--repeats`` calls, every
@@ -23,18 +26,23 @@ leaves out the time the process waited). Pinned to one core; each run appends a 
 (benchmarks/results/kernels/).
 
     python -m benchmarks.bench_kernels [--tables limit,kernels,paths] [--repeats 7]
+    python -m benchmarks.bench_kernels --tables against --against ba73120
 """
 
 from benchmarks import _common  # noqa: I001  (first: it sets the thread counts)
 
+import importlib.util
+import subprocess
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 from numba import njit
 
 from benchmarks.bench_lammps import STEEL, STEEL_DAMPING
 from granular_column import Column, HertzColumn, stable_dt
-from granular_column.solvers.laws import force_law, hertz
+from granular_column.solvers.laws import force_law, hertz, hertz_damped, linear
 from granular_column.solvers.laws.stepping import make_kernels
 from granular_column.solvers.steppers import SRKN6B_DRIFTS, SRKN6B_KICKS, VERLET_DRIFTS, VERLET_KICKS
 
@@ -237,15 +245,69 @@ def paths_table(record, repeats):
     print()
 
 
+def stepping_at(rev, folder):
+    """``laws/stepping.py`` of git revision ``rev``, imported as a module of its own."""
+    path = Path(folder) / f"stepping_{rev}.py"
+    source = "src/granular_column/solvers/laws/stepping.py"
+    path.write_text(subprocess.run(["git", "show", f"{rev}:{source}"], cwd=_common.ROOT, **GIT).stdout)
+    spec = importlib.util.spec_from_file_location(f"stepping_{rev}", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+GIT = {"capture_output": True, "text": True, "check": True}
+
+
+def against_table(record, repeats, rev):
+    """Each law's kick_drift at ``rev`` against today's, interleaved (CPU time)."""
+    laws = {
+        "linear": (linear.contact, linear.scale, {}),
+        "hertz": (hertz.contact_three_halves, hertz.scale, {"blocked": False}),
+        "hertz_damped": (hertz_damped.contact_three_halves, hertz_damped.scale, {"blocked": False}),
+    }
+    print(
+        f"## kick_drift at {rev} against today's: ns per grain-step (CPU time, least / median of {repeats})\n"
+    )
+    print(f"| law | N | method | {rev} | today | today / {rev}, medians |")
+    print("|---|---:|---|---:|---:|---:|")
+    with tempfile.TemporaryDirectory(prefix="bench_kernels_") as folder:
+        old = stepping_at(rev, folder)
+        for law, (contact, scale, options) in laws.items():
+            velocity = {"velocity": True} if law == "hertz_damped" else {}
+            then = old.make_kernels(f"{law}_at_{rev}", contact, scale, **options, **velocity).kick_drift
+            today = force_law(column_of(law, 2)).kernels.kick_drift
+            for n in SIZES:
+                for method in METHODS:
+                    cases = {
+                        rev: kick_drift_case(then, law, n, method),
+                        "today": kick_drift_case(today, law, n, method),
+                    }
+                    times = interleaved(cases, repeats)
+                    cells = []
+                    for name in cases:
+                        cells.append(record_ns(record, f"against/{law}/N={n}/{method}/{name}", *times[name]))
+                    ratio = cells[1][1] / cells[0][1]
+                    print(
+                        f"| {law} | {n} | {method} | {cells[0][0]:.3f} / {cells[0][1]:.3f} | "
+                        f"{cells[1][0]:.3f} / {cells[1][1]:.3f} | {ratio:.3f} |",
+                        flush=True,
+                    )
+    print()
+
+
 def main():
     parser = _common.parser(__doc__)
     parser.add_argument("--tables", default="limit,kernels,paths", help="of limit, kernels, paths")
     parser.add_argument("--repeats", type=int, default=7)
+    parser.add_argument("--against", default=None, help="the against table's git revision")
     args = parser.parse_args()
     tables = args.tables.split(",")
-    unknown = sorted(set(tables) - {"limit", "kernels", "paths"})
+    unknown = sorted(set(tables) - {"limit", "kernels", "paths", "against"})
     if unknown:
-        parser.error(f"unknown tables {unknown}; known: limit, kernels, paths")
+        parser.error(f"unknown tables {unknown}; known: limit, kernels, paths, against")
+    if ("against" in tables) != bool(args.against):
+        parser.error("the against table takes --against REV, and --against only goes with it")
     record = _common.start("kernels", args)
     if "limit" in tables or "kernels" in tables:
         limit = limit_table(record, args.repeats)
@@ -253,6 +315,8 @@ def main():
             kernels_table(record, args.repeats, limit)
     if "paths" in tables:
         paths_table(record, args.repeats)
+    if "against" in tables:
+        against_table(record, args.repeats, args.against)
     _common.finish(record, args)
 
 
