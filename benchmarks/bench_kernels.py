@@ -5,7 +5,8 @@ Tables (markdown), by name (``--tables``):
 - ``limit``: the bare arithmetic of one contact, vectorised over 2048 contacts in L1 cache,
   repeated (elastic Hertz d sqrt(d) - sp with d = max(s + eps x, 0); the damped law's
   sqrt(d) max(d + rate dv, 0) - sp; the square root alone; the elastic force without it; the
-  linear spring k x), and a streaming pass over the arrays a Hertz sweep touches (reads s, sp,
+  linear spring k x; d^1.5 from a float32 root and two Newton steps, tried against the
+  double root), and a streaming pass over the arrays a Hertz sweep touches (reads s, sp,
   w, v; writes w, v) at 10^4 and 10^6 grains. A sweep can go no faster than the slower of
   its arithmetic and its stream: that, times the sweeps a step takes (verlet 1, rkn4 6), is
   the limit per grain-step.
@@ -14,7 +15,8 @@ Tables (markdown), by name (``--tables``):
   contact closed), ns per grain-step and its ratio to the limit (the arithmetic's) and to
   the bound of a loop that streams the column once per sweep;
 - ``paths``: the Hertz sweep's two loops (plain; blocked over chunks of 1024 and 4096
-  grains) against N: where kernels.COMPUTE_BLOCK_ABOVE comes from;
+  grains) against N: where kernels.COMPUTE_BLOCK_ABOVE comes from; and the plain loop with
+  d^2 for d^1.5 (no square root: what the rest of the sweep costs);
 - ``against`` (with ``--against REV``): each law's kick_drift as ``laws/stepping.py`` of
   git revision REV compiles it (today's contact functions) against today's, interleaved in
   this process: the before and after of a change to the kernels.
@@ -85,6 +87,19 @@ def no_root(s, sp, x, eps, g, reps):
 
 
 @njit
+def float_root(s, sp, x, eps, g, reps):
+    """d^1.5 from a float32 square root and two Newton steps (a division in float32): tried
+    against the double root (vsqrtpd); not its value bit for bit."""
+    for _ in range(reps):
+        for i in range(x.shape[0]):
+            d = max(s[i] + eps * x[i], 0.0)
+            y0 = np.float64(np.sqrt(np.float32(d)))
+            q = np.float64(np.float32(0.5) / max(np.float32(y0), np.float32(1e-30)))
+            y1 = y0 + (d - y0 * y0) * q
+            g[i] = d * (y1 + (d - y1 * y1) * q) - sp[i]
+
+
+@njit
 def spring(s, sp, x, eps, g, reps):
     for _ in range(reps):
         for i in range(x.shape[0]):
@@ -105,6 +120,7 @@ ARITHMETIC = {
     "hertz_damped (sqrt d max(d + r dv, 0) - sp)": damped,
     "sqrt alone": square_root,
     "hertz without the sqrt (d d - sp)": no_root,
+    "hertz, float32 root + 2 Newton steps": float_root,
     "linear (k x)": spring,
 }
 
@@ -225,13 +241,24 @@ def kernels_table(record, repeats, limit):
     print()
 
 
+def contact_no_root(law, i, upper, lower):
+    """The Hertz contact with d^2 for d^1.5: what the plain sweep costs without its root."""
+    s, sp, eps, _ = law
+    d = max(s[i] + eps * (upper - lower), 0.0)
+    return d * d - sp[i]
+
+
 def paths_table(record, repeats):
-    """The Hertz sweep's loops against N: plain, and blocked over two chunk sizes."""
+    """The Hertz sweep's loops against N: plain, and blocked over two chunk sizes; and the
+    plain loop without its square root."""
     variants = {"plain": make_kernels("bench_hertz_plain", hertz.contact_three_halves, hertz.scale, False)}
     for chunk in (1024, 4096):
         variants[f"blocked {chunk}"] = make_kernels(
             f"bench_hertz_blocked{chunk}", hertz.contact_three_halves, hertz.scale, chunk=chunk
         )
+    variants["plain, d d - sp (no root)"] = make_kernels(
+        "bench_hertz_no_root", contact_no_root, hertz.scale, False
+    )
     print(f"## The Hertz sweep's loops: rkn4, ns per grain-sweep (CPU time, least of {repeats})\n")
     print("| N | " + " | ".join(variants) + " |")
     print("|---:|" + "---:|" * len(variants))
