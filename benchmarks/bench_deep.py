@@ -31,7 +31,8 @@ import numpy as np
 from granular_column import Column
 from granular_column.models import theory
 from granular_column.scenes.deep import peak_deviation, track_peaks
-from granular_column.solvers.moving import BACK_BCS, MovingWindowError
+from granular_column.errors import MovingWindowError
+from granular_column.solvers.exact import BACK_BCS
 
 
 def scan(column, times):

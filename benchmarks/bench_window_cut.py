@@ -1,4 +1,4 @@
-"""The steppers' moving-window cut (solvers/step_cone.py, solvers/moving_steps.py): named
+"""The steppers' moving-window cut (solvers/window/wake_cone.py, solvers/window/driver.py): named
 tables (markdown), each on a Hertz column at alpha = 3/2, rkn4 at 0.9 stable_dt unless it says
 otherwise, the peaks every 10 time units until the linear front reaches 0.9 N:
 
@@ -11,10 +11,10 @@ otherwise, the peaks every 10 time units until the linear front reaches 0.9 N:
   eps = 100) spends its time, each part timed per call: the kernel, the rest of the advance,
   the cut rule, the cone check with its wake, the energy check, the peaks; the shadow's
   included. Three runs with the rule's flows on the column's travel tables
-  (solvers/cone_tables.py), each followed by one on step_cone's numpy path (the same cuts,
+  (solvers/window/cone_tables.py), each followed by one on wake_cone's numpy path (the same cuts,
   bit for bit), in one process on one core, so that the two compare on the same machine state;
 - ``ahead``: the lead of the window ahead of the energy bound's reach
-  (moving_steps.AHEAD_AIRY, grains per cube root of the reach), 2 against 0, N = 1e5, rkn4 and
+  (wake_cone.ENERGY_BOUND_LEAD, grains per cube root of the reach), 2 against 0, N = 1e5, rkn4 and
   verlet: grain-steps, steps (a redone interval adds its steps) and the track's largest
   relative deviation from the one with lead 2.
 
@@ -92,7 +92,8 @@ def parts_table(record, n=100_000):
     import time
     from collections import Counter, defaultdict
 
-    from granular_column.solvers import moving_steps, step_cone, steppers
+    from granular_column.solvers import steppers
+    from granular_column.solvers.window import driver, wake_cone
 
     spent, samples = Counter(), defaultdict(list)
 
@@ -106,14 +107,14 @@ def parts_table(record, n=100_000):
 
         return wrapper
 
-    run = moving_steps.SteppingRun
+    run = driver.WindowRun
     places = {
         "kernel": (steppers._KickDrift, "step"),
-        "advance": (run, "_advance"),
-        "rule": (run, "_cut"),
-        "cone": (run, "_check_cone"),
-        "energy": (run, "_check"),
-        "peaks": (moving_steps, "window_peaks"),
+        "advance": (run, "advance"),
+        "rule": (run, "cut"),
+        "cone": (run, "check_cuts"),
+        "energy": (steppers.Stepper, "check"),
+        "peaks": (driver, "window_peaks"),
     }
     originals = {part: getattr(owner, name) for part, (owner, name) in places.items()}
     for part, (owner, name) in places.items():
@@ -124,12 +125,12 @@ def parts_table(record, n=100_000):
     parts = "kernel | rest of the advance | cut rule | cone check | energy check | peaks"
     print(f"| run | rule's flows | total s | {parts} |")
     print("|---|---|---|---|---|---|---|---|---|")
-    paths = {"travel tables": step_cone.Tables, "numpy": lambda column, energy: None}
+    paths = {"travel tables": wake_cone.Tables, "numpy": lambda column, energy: None}
     try:
         observe(column, times[:2], [PeakTrack(times[:2])], "rkn4", dt=dt, window="moving")
         for k in range(6):
             path = list(paths)[k % 2]
-            step_cone.Tables = paths[path]
+            wake_cone.Tables = paths[path]
             spent.clear()
             wall = observe(column, times, [PeakTrack(times)], "rkn4", dt=dt, window="moving").wall_time
             spent["advance"] -= spent["kernel"]
@@ -139,7 +140,7 @@ def parts_table(record, n=100_000):
             for p in places:
                 samples[f"parts/{path}/{p}"].append(spent[p])
     finally:
-        step_cone.Tables = paths["travel tables"]
+        wake_cone.Tables = paths["travel tables"]
         for part, (owner, name) in places.items():
             setattr(owner, name, originals[part])
     for key, walls in samples.items():
@@ -148,37 +149,37 @@ def parts_table(record, n=100_000):
 
 
 def ahead_table(record, n=100_000):
-    from granular_column.solvers import moving_steps
+    from granular_column.solvers.window import wake_cone
 
     print("| method | epsilon | lead | grain-steps | steps | deviation from lead 2 |")
     print("|---|---|---|---|---|---|")
     times = np.arange(10.0, float(theory.front_arrival_time(0.9 * n, 1.5)), 10.0)
-    lead = moving_steps.AHEAD_AIRY
+    lead = wake_cone.ENERGY_BOUND_LEAD
     try:
         for method in ("rkn4", "verlet"):
             for epsilon in (1e-3, 1.0, 100.0, 1e4):
                 column = HertzColumn(1.5, n, epsilon)
                 dt = 0.9 * stable_dt(column, method)
                 reference = None
-                for moving_steps.AHEAD_AIRY in (2.0, 0.0):
+                for wake_cone.ENERGY_BOUND_LEAD in (2.0, 0.0):
                     try:
                         result = observe(column, times, [PeakTrack(times)], method, dt=dt, window="moving")
                     except MovingWindowError as error:  # a solitary wave outran a short column's front
-                        tried = moving_steps.AHEAD_AIRY
+                        tried = wake_cone.ENERGY_BOUND_LEAD
                         print(f"| {method} | {epsilon:g} | {tried:g} | fails: {str(error)[:40]}... | | |")
                         break
                     reference = reference or result
                     print(
-                        f"| {method} | {epsilon:g} | {moving_steps.AHEAD_AIRY:g} | "
+                        f"| {method} | {epsilon:g} | {wake_cone.ENERGY_BOUND_LEAD:g} | "
                         f"{result.work['grain_steps']:.4e} | {result.work['steps']} | "
                         f"{deviation(result, reference):.2g} |",
                         flush=True,
                     )
-                    key = f"ahead/{method}/eps={epsilon:g}/lead={moving_steps.AHEAD_AIRY:g}"
+                    key = f"ahead/{method}/eps={epsilon:g}/lead={wake_cone.ENERGY_BOUND_LEAD:g}"
                     record.value(f"{key}/grain_steps", result.work["grain_steps"])
                     record.value(f"{key}/deviation", deviation(result, reference))
     finally:
-        moving_steps.AHEAD_AIRY = lead
+        wake_cone.ENERGY_BOUND_LEAD = lead
     print()
 
 

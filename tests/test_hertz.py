@@ -459,10 +459,10 @@ def test_sound_speed_ratio_is_the_stiffness_ratio_to_rounding(alpha):
 
 @pytest.mark.parametrize("alpha", [1.5, 2.0])
 def test_sound_speed_suffix_is_the_suffix_maximum_of_the_ratios_bit_for_bit(alpha):
-    # the moving window's one pass against the ratios and step_cone's suffix_max, for a count
+    # the moving window's one pass against the ratios and wake_cone's suffix_max, for a count
     # short of the window, the whole window (the last contact rests on the grain below), and
     # none; with an open contact and a NaN, which propagates to every contact above it
-    from granular_column.solvers.cone_tables import suffix_max
+    from granular_column.solvers.window.cone_tables import suffix_max
 
     column = HertzColumn(alpha, 2000, 100.0)
     w = np.random.default_rng(6).normal(0.0, 0.05, 700) * np.linspace(1.0, 0.0, 700)

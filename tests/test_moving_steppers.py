@@ -1,4 +1,4 @@
-"""The steppers' moving window (solvers/moving_steps.py) against the growing window, which
+"""The steppers' moving window (solvers/window/, the wake cone) against the growing window, which
 keeps every grain behind the pulse: the same steps, so they differ only by the cut."""
 
 import numpy as np
@@ -75,30 +75,30 @@ def test_the_wake_bound_keeps_the_window_short_where_the_pulse_outruns_the_energ
 
 
 def test_the_cone_check_carries_a_front_through_the_measured_wake():
-    """step_cone.ConeCheck: over each interval a front moves at the static sound speed times
+    """wake_cone.WakeCheck: over each interval a front moves at the static sound speed times
     the largest ratio, at either of its outputs, from just behind it to the measured span
     (here below the energy bound, which at eps = 1e4 is 1.8 times the static speed at depth
     1000), and a cut reaching no further than the window's first grain is retired."""
-    from granular_column.solvers.step_cone import ConeCheck, StepCone, Wake
+    from granular_column.solvers.window.wake_cone import Wake, WakeCheck, WakeCone
 
     column = HertzColumn(1.5, 10_000, 1e4)
     times = np.arange(10.0, 200.0, 10.0)
-    cone = StepCone(column, times, 0.5, 1.0, 1.5, np.full(len(times), np.inf))
-    check = ConeCheck(cone)
-    check.cut(1000.0)
+    cone = WakeCone(column, times, 0.5, 1.0, 1.5, np.full(len(times), np.inf))
+    check = WakeCheck(cone)
+    check.cut(1000.0, 10.0)
     static = np.ones(3000)
     faster = static.copy()
     faster[1500] = 1.2  # a faster structure ahead of the front, behind the span at depth 2900
     front = column.front_reach(1000.0, 1.2 * 10.0, 0.0)
-    assert check.step(10.0, 900, 2900.0, Wake(0, faster, 2900.0)) > 0
+    assert check.step(0, 10.0, 900, 2900.0, Wake(0, faster, 2900.0)) > 0
     assert check.fronts[0] == pytest.approx(front) and front < column.front_reach(1000.0, 10.0, 0.5)
-    check.step(10.0, 900, 2900.0, Wake(0, static, 2900.0))  # still in the previous output's
+    check.step(0, 10.0, 900, 2900.0, Wake(0, static, 2900.0))  # still in the previous output's
     front = column.front_reach(front, 1.2 * 10.0, 0.0)
     assert check.fronts[0] == pytest.approx(front)
-    check.step(10.0, 900, 2900.0, Wake(0, static, 2900.0))  # gone: the static speed
+    check.step(0, 10.0, 900, 2900.0, Wake(0, static, 2900.0))  # gone: the static speed
     assert check.fronts[0] == pytest.approx(column.front_reach(front, 10.0, 0.0))
     assert check.rho_max == pytest.approx(1.2)
-    gap = check.step(10.0, 5000, 2900.0, Wake(4999, np.ones(10), 2900.0))
+    gap = check.step(0, 10.0, 5000, 2900.0, Wake(4999, np.ones(10), 2900.0))
     assert gap > 0 and check.fronts.size == 0  # its reach lies behind grain 5000: retired
 
 
@@ -107,8 +107,8 @@ def test_below_the_speed_floor_the_wakes_flow_alone_gives_the_same_fronts_and_ed
     """cone_tables skips the energy bound's lookup where the wake's ratio lies below the least
     ratio of the two bounds' speeds (Tables.speed_floor): the carry, the flow back and the edge
     come out as when both flows are taken, below the floor and above it."""
-    from granular_column.solvers.cone_tables import Tables, _back, _edge
-    from granular_column.solvers.step_cone import Wake
+    from granular_column.solvers.window.cone_tables import Tables, _back, _edge
+    from granular_column.solvers.window.wake_cone import Wake
 
     column = HertzColumn(1.5, 20_000, epsilon)
     tables = Tables(column, 0.525)
@@ -143,15 +143,15 @@ def test_below_the_speed_floor_the_wakes_flow_alone_gives_the_same_fronts_and_ed
 
 @pytest.mark.parametrize("epsilon", [1.0, 1e4])
 def test_the_rule_on_travel_tables_cuts_as_its_numpy_form(epsilon, monkeypatch):
-    """cone_tables (numba, query by query) against step_cone's numpy path on the same run: the
+    """cone_tables (numba, query by query) against wake_cone's numpy path on the same run: the
     same cuts, fronts and checks, bit for bit."""
-    from granular_column.solvers import step_cone
+    from granular_column.solvers.window import wake_cone
 
     column = HertzColumn(1.5, 10_000, epsilon)
     times = times_to(3000)
     dt = 0.9 * stable_dt(column, "rkn4")
     tables, run = track(column, times, "rkn4", dt=dt, window="moving")
-    monkeypatch.setattr(step_cone, "Tables", lambda column, energy: None)
+    monkeypatch.setattr(wake_cone, "Tables", lambda column, energy: None)
     numpy, numpy_run = track(column, times, "rkn4", dt=dt, window="moving")
     assert np.array_equal(tables, numpy)
     assert run.self_check == numpy_run.self_check and run.work == numpy_run.work
@@ -159,7 +159,7 @@ def test_the_rule_on_travel_tables_cuts_as_its_numpy_form(epsilon, monkeypatch):
 
 
 def test_a_wake_reads_one_depth_as_it_reads_many():
-    from granular_column.solvers.step_cone import Wake
+    from granular_column.solvers.window.wake_cone import Wake
 
     wake = Wake(40, np.random.default_rng(3).uniform(0.9, 1.2, 500), 600.0)
     depths = np.concatenate([np.linspace(-50.0, 700.0, 3001), [np.inf, -np.inf]])
@@ -167,7 +167,7 @@ def test_a_wake_reads_one_depth_as_it_reads_many():
 
 
 def test_a_wake_is_the_suffix_maximum_of_its_ratios():
-    from granular_column.solvers.step_cone import Wake
+    from granular_column.solvers.window.wake_cone import Wake
 
     ratio = np.random.default_rng(4).uniform(0.9, 1.2, 500)
     ratio[[17, 230]] = 0.0, np.nan  # an open contact, and a NaN that propagates as in numpy
@@ -178,7 +178,7 @@ def test_a_wake_is_the_suffix_maximum_of_its_ratios():
 
 
 def test_a_measured_wake_is_the_wake_of_the_columns_ratios():
-    from granular_column.solvers.step_cone import Wake
+    from granular_column.solvers.window.wake_cone import Wake
 
     column = HertzColumn(1.5, 2000, 100.0)
     w = np.random.default_rng(7).normal(0.0, 0.05, 600)
@@ -190,8 +190,8 @@ def test_a_measured_wake_is_the_wake_of_the_columns_ratios():
 
 
 def test_the_outputs_the_rule_protects():
-    from granular_column.solvers.cone_tables import later_outputs
-    from granular_column.solvers.moving import LATER_OFFSETS
+    from granular_column.solvers.window import LATER_OFFSETS
+    from granular_column.solvers.window.cone_tables import later_outputs
 
     def numpy_form(i, n_out, span_ends):
         idx = i + LATER_OFFSETS[: np.searchsorted(LATER_OFFSETS, n_out - i)]

@@ -9,13 +9,13 @@ from scipy.linalg import eigh
 
 from granular_column import Column, simulate
 from granular_column.cost.moving import deep_job, moving_run_cost, moving_run_work
+from granular_column.errors import MovingWindowError
 from granular_column.measure.peaks import peak_track
 from granular_column.models import theory
 from granular_column.scenes.deep import peak_deviation, track_peaks
 from granular_column.scenes.grid import interval_times
 from granular_column.solvers import kernels
 from granular_column.solvers.exact import Chebyshev
-from granular_column.solvers.moving import MovingWindowError
 
 N_DEEP = 100_000
 # The front's depth at the last output: 3e4 keeps the growing-window references at about 2 s

@@ -28,8 +28,8 @@ from granular_column.scenes.nonlinear_deep import (
     unlinked_reason,
 )
 from granular_column.solvers.base import observe
-from granular_column.solvers.moving import LATER_OFFSETS
-from granular_column.solvers.step_cone import StepCone
+from granular_column.solvers.window import LATER_OFFSETS
+from granular_column.solvers.window.wake_cone import WakeCone
 
 
 def test_the_shipped_scene_takes_the_nonlinear_scenes_method_and_tolerance(config):
@@ -235,10 +235,10 @@ def test_the_cut_rule_honours_the_end_of_every_protected_span():
     times = 10.0 * np.arange(1, 400)
     end, i = 100, 67
     assert end - i not in set(LATER_OFFSETS)
-    free = StepCone(column, times, 0.525, 8.0, 1.5, np.full(len(times), np.inf))
+    free = WakeCone(column, times, 0.525, 8.0, 1.5, np.full(len(times), np.inf))
     record = 0.5 * free.z0[end]  # shallower than the peaks: it binds
     protect = np.where(np.arange(len(times)) <= end, record, np.inf)
-    cone = StepCone(column, times, 0.525, 8.0, 1.5, protect)
+    cone = WakeCone(column, times, 0.525, 8.0, 1.5, protect)
     np.testing.assert_array_equal(cone.span_ends, [end])
     tau = times[end] - times[i - 1]
 

@@ -179,7 +179,7 @@ def loss_map_job(scene, epsilon) -> dict:
 
 
 # The steppers' moving window, replayed: the cut rule's back edge at this many outputs
-# (interpolated between), in a wake at rest (step_cone.Wake: the static sound speed) and from
+# (interpolated between), in a wake at rest (wake_cone.Wake: the static sound speed) and from
 # the linear front alone (no peak seen). The rule runs only when it pays and its lag ratio
 # grows, so the runs keep more grains than the replay; MOVING_LEAD covers that
 # (tests/test_nonlinear_deep.py checks the replay against the runs' grain-steps; the
@@ -189,7 +189,7 @@ MOVING_LEAD = 1.75
 # The replay's window ahead starts from the linear front z0, behind the run's (the last grain
 # of the precursor above the rest level): 2 grains of Airy tail per cube root of the reach
 # (window.window_size) cover the difference where the run itself needs no lead
-# (moving_steps.AHEAD_AIRY)
+# (wake_cone.ENERGY_BOUND_LEAD)
 REPLAY_AIRY = 2.0
 GUARD_GRAINS = 64  # the fewest grains a window computes (its guards)
 
@@ -197,12 +197,12 @@ GUARD_GRAINS = 64  # the fewest grains a window computes (its guards)
 def moving_grain_steps(
     column, times, steps_per_time, pulse_steps=0, back_margin=8.0, lag_safety=1.5, shadow=True
 ):
-    """Grain-steps of a run under the steppers' moving window (``solvers.moving_steps``) with
+    """Grain-steps of a run under the steppers' moving window (``solvers.window``, the wake cone) with
     outputs at ``times``, with its self-check's ``shadow`` (twice the margin): the cut rule
-    replayed without the dynamics (``StepCone.back_edge`` at the kick's energy bound, the
+    replayed without the dynamics (``WakeCone.back_edge`` at the kick's energy bound, the
     initial lag ratio, no protected observer) behind the growing window's front at the linear
     front; the steps as :func:`window_grain_steps`."""
-    from granular_column.solvers.step_cone import StepCone, Wake
+    from granular_column.solvers.window.wake_cone import Wake, WakeCone
 
     times = np.asarray(times, dtype=float)
     starts = np.concatenate([[0.0], times[:-1]])
@@ -218,7 +218,7 @@ def moving_grain_steps(
     steps = np.ceil(spans * steps_per_time)
     total = 0.0
     for stretch in (1.0, 2.0) if shadow else (1.0,):
-        cone = StepCone(column, times, energy, back_margin, lag_safety, np.full(len(times), np.inf), stretch)
+        cone = WakeCone(column, times, energy, back_margin, lag_safety, np.full(len(times), np.inf), stretch)
         cone.wake = Wake(0, np.ones(1), 2.0)  # a wake at rest
         back = np.interp(np.arange(len(times)), sampled, [cone.back_edge(i, starts[i]) for i in sampled])
         window = np.minimum(column.n_grains, front) - np.maximum(back, 0.0)

@@ -221,7 +221,7 @@ class HertzColumn:
         :meth:`sound_speed_ratio` of every contact from it to the last of them (a suffix
         maximum; [1.0] for count 0), ``w`` (1-D, at least ``count`` grains) the displacements
         of grains first, first + 1, ... (the grain below at rest): the bound a moving window
-        puts on a front's speed through the wake (``solvers.step_cone.Wake``). One numba pass:
+        puts on a front's speed through the wake (``solvers.window.wake_cone.Wake``). One numba pass:
         bit for bit the suffix maximum of :meth:`sound_speed_ratio`."""
         s = self.static_overlap[first : first + count]
         if w.ndim != 1 or first < 0 or not 0 <= count <= len(w) or len(s) != count:
@@ -316,7 +316,7 @@ def _speed_ratio(w, s, eps, exponent, three_halves):
 
 @njit(cache=True, error_model="numpy")
 def _speed_suffix(w, s, eps, exponent, three_halves, count):
-    """HertzColumn.sound_speed_suffix: step_cone's suffix_max of the ratios, in the same pass."""
+    """HertzColumn.sound_speed_suffix: wake_cone's suffix_max of the ratios, in the same pass."""
     if count == 0:
         return np.ones(1)
     out = np.empty(count)

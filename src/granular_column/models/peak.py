@@ -48,7 +48,7 @@ def peak(field):
 
 # How far the peak of a nonlinear pulse may fall back to a lobe behind it that has grown as
 # high, in pulse lengths (at eps = 30, N = 10^6: 87 grains, 1.3 pulse lengths, at depth 2.9e5);
-# the moving window's cut rule allows for it too (solvers.step_cone)
+# the moving window's cut rule allows for it too (solvers.window.wake_cone)
 LOBE_JUMP = 2.0
 
 

@@ -5,7 +5,7 @@ grains themselves (``grains``: 1 .. n, then one point far beyond the last grain,
 its speed); the reach of a wave from depth z after time t is the table read both ways,
 np.interp(np.interp(z, grains, travel) + t, travel, grains). ``HertzColumn.front_reach``
 reads its tables here (``HertzColumn.travel_table``), and so does the moving window's cut
-rule (:mod:`granular_column.solvers.step_cone`), in numba, one query at a time: numpy's
+rule (:mod:`granular_column.solvers.window.wake_cone`), in numba, one query at a time: numpy's
 per-call cost on a few values is most of a query's.
 """
 

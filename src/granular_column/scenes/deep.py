@@ -58,7 +58,7 @@ def track_peaks(
     ``trail``: the span behind the k=0 front z0(t) (``theory.front_position``) that each
     snapshot must hold, in grains: a number, or a function of z0 (for Fig 7's x >= -12:
     ``lambda z0: 12 * theory.pulse_length(z0, alpha)``); the moving window keeps it at the
-    snapshot times only. The peaks are always kept (see :mod:`granular_column.solvers.moving`).
+    snapshot times only. The peaks are always kept (see :mod:`granular_column.solvers.window.linear_cone`).
     ``method_options``: chebyshev's options; the default window is ``"moving"``
     (``window=True`` gives the growing window, the reference). ``progress(t, t_end)`` is
     called after every output; ``log`` (a ``logging.Logger``) gets the run's summary and

@@ -14,6 +14,7 @@ from granular_column.models.column import NUMBER, Column
 from granular_column.solvers.kernels import at_rest, moving_extent, padded, padded_pair
 from granular_column.solvers.laws import ColumnModel, force_law
 from granular_column.solvers.window import WINDOW_GUARD, window_size
+from granular_column.solvers.window.options import moving_defaults
 
 
 def energy_bound(energy, growth):
@@ -59,8 +60,17 @@ class Solver:
     explicit: ClassVar[bool] = False
     linear_only: ClassVar[bool] = False  # propagates w'' = -A w: refuses a nonlinear column
     windows: ClassVar[tuple] = (True, False)  # the allowed values of the ``window`` option
-    # options of window="moving" that only a run with it carries (the steppers')
+    # window="moving" (solvers.window): the cut rule a method's moving window uses, and the
+    # options of that window that are the method's own; ``moving_defaults``, the options only a
+    # run with it carries, are the window's and the rule's with these (window.options)
+    cut_rule: ClassVar = None
+    window_options: ClassVar[dict] = {}
     moving_defaults: ClassVar[dict] = {}
+
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        if cls.cut_rule is not None:
+            cls.moving_defaults = moving_defaults(cls.cut_rule, cls.window_options)
 
     @classmethod
     def allowed_options(cls) -> dict:

@@ -1,14 +1,42 @@
-"""Exact propagation of the linear system w'' = -A w: Chebyshev series and normal modes."""
+"""Exact propagation of the linear system w'' = -A w: Chebyshev series and normal modes.
 
+Chebyshev's moving window (``window="moving"``): the driver of :mod:`.window.driver` with the
+linear cone (:mod:`.window.linear_cone`) as its cut rule; chebyshev is its propagator, on an
+:class:`ExactState` (the fields, the time and the ghost grain above the window). The boundary
+condition at the back edge (``back_bc``): the grain above the window is a ghost that is
+
+* ``"free"`` (the default): absent, the window's top grain is a free end;
+* ``"frozen"``: held at its displacement when it was dropped, with v = 0;
+* ``"coast"``: moving on at its velocity when it was dropped (w = w_b + v_b (t - t_b)).
+
+Frozen and coast add the spring to the ghost as a force k_b G(t) on the window's top grain,
+G linear in t over each interval, which the propagator takes exactly (Duhamel: series of
+(1 - cos)/A and (t - sin/sqrt(A))/A applied to the top grain, see :func:`ghost_coefficients`).
+Which reflects least: behind the pulse the displacement is a smooth tail (0.16 .. 0.24 at
+alpha = 2) with a small, oscillating velocity, so the free end's error (the strain force
+k (w_b - w_lo)) and the frozen ghost's (k times the drift of w_b) are alike: measured, frozen
+is 5-20 % smaller at every margin but costs twice the time (the source series); the
+coasting ghost extrapolates the oscillating velocity over many intervals (until the next
+cut) and its error grows until a spurious peak trips the cone check at every margin at
+alpha = 2; at alpha = 5, whose tail is smoother, it is the best (5-70x below the others at
+K <= 2). At K = 8 all three are at the rounding level (7.5e-13 at alpha = 5). So "free" is
+the default: what decides the error is the margin, not the ghost.
+"""
+
+from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
 from scipy.fft import dct
 from scipy.linalg import eigh_tridiagonal
 
-from granular_column.solvers import kernels, moving
-from granular_column.solvers.base import Solver, is_number, register
+from granular_column.solvers import kernels
+from granular_column.solvers.base import Solver, is_number, pad_fields, register
 from granular_column.solvers.window import window_size
+from granular_column.solvers.window.driver import WindowRun
+from granular_column.solvers.window.linear_cone import LinearCone
+
+BACK_BCS = ("frozen", "coast", "free")
 
 # Errors made in v grow in w on the way to later outputs (sin(sqrt(l) t)/sqrt(l) <= t): with
 # the budget tol * S / n per interval alone, the decay task's error came out at 1.6-1.9 tol
@@ -102,6 +130,18 @@ def ghost_coefficients(span, lam_max, n):
     return tuple(out)
 
 
+@dataclass
+class ExactState:
+    """chebyshev's state: the fields on the computed grains, the time they are at, and the
+    ghost grain above a moving window (w_b, v_b, t_b: its displacement and velocity when it was
+    dropped, at t_b; see ``back_bc`` in the module docstring)."""
+
+    w: np.ndarray
+    v: np.ndarray
+    t: float = 0.0
+    ghost: tuple = (0.0, 0.0, 0.0)
+
+
 @register
 class Chebyshev(Solver):
     """Exact up to ``tol``: (w, v) are propagated over each output interval by Chebyshev
@@ -118,28 +158,24 @@ class Chebyshev(Solver):
     take over, and the promise does not hold.
     ``window="moving"`` also drops the grains behind the pulse that can no longer change the
     measured peaks (nor the span ``trail`` behind the front at ``trail_times``, default every
-    output): see :mod:`granular_column.solvers.moving` for the rule, its boundary condition
-    ``back_bc``, its margin ``back_margin`` and the self-check (``check_fraction``,
+    output): see :mod:`granular_column.solvers.window.linear_cone` for the rule and its margin
+    ``back_margin``, the module docstring for its boundary condition ``back_bc``, and
+    :mod:`granular_column.solvers.window.check` for the self-check (``check_fraction``,
     ``check_tol``) that every such run makes and records in ``SimulationResult.self_check``.
     """
 
     name = "chebyshev"
     linear_only = True
-    defaults: ClassVar[dict] = {
-        "tol": 1e-12,
-        "trail": None,
-        "trail_times": None,
-        "back_bc": "free",
-        "back_margin": 8.0,
-        "lag_safety": 1.5,
-        "check_fraction": 0.1,
-        "check_tol": 1e-9,
-    }
+    defaults: ClassVar[dict] = {"tol": 1e-12}
     windows: ClassVar[tuple] = (True, False, "moving")
+    cut_rule: ClassVar = LinearCone
+    window_options: ClassVar[dict] = {"back_bc": "free"}
 
     def check_options(self):
         _check_tol(self.options["tol"])
-        moving.check_moving_options(self.options, self.column.n_grains)
+        bc = self.options.get("back_bc", "free")
+        if bc not in BACK_BCS:
+            raise ValueError(f"back_bc must be one of {list(BACK_BCS)}, got back_bc={bc!r}")
         self.work["degree_max"] = 0
         self.self_check = {}
         # the series of this run, by (span, lam_max): computed once per run (and timed with it)
@@ -151,7 +187,7 @@ class Chebyshev(Solver):
         self._w_scale = 0.0
         if self.options["window"] == "moving":
             self._start_run(w0, v0)
-            run = moving.MovingRun(self, times)
+            run = WindowRun(self, self.cut_rule, times, observers)
             self.self_check = run.report
             outputs = run.stream(w0, v0)
         else:
@@ -162,10 +198,41 @@ class Chebyshev(Solver):
             if self.options["window"] == "moving":
                 self.progress(out[0], times[-1])
 
-    def advance(self, state, span, law=None):  # the linear column's A: no law to pass
-        w, v = state
-        diag, off = self.blocks(len(w))
-        return self.propagate(w, v, diag, off, span)
+    # --- the propagator's state (ExactState; the moving window's driver: window.driver) ----
+    def start(self, w, v):
+        return ExactState(w.copy(), v.copy())
+
+    def fields(self, state):
+        return state.w, state.v
+
+    def resize(self, state, m):
+        return ExactState(pad_fields(state.w, m), pad_fields(state.v, m), state.t, state.ghost)
+
+    def copy(self, state):
+        return ExactState(state.w.copy(), state.v.copy(), state.t, state.ghost)
+
+    def drop(self, state, k):
+        """``state`` without its first ``k`` grains; the last of them is the ghost (``back_bc``)."""
+        coast = self.options["back_bc"] == "coast"
+        ghost = (float(state.w[k - 1]), float(state.v[k - 1]) if coast else 0.0, state.t)
+        return ExactState(state.w[k:].copy(), state.v[k:].copy(), state.t, ghost)
+
+    def advance(self, state, span, law=None):
+        """``state`` after ``span`` on the grains of ``law`` (a window's restriction, from its
+        ``lo`` on; None: from the top), the ghost above them as ``back_bc`` says."""
+        lo = 0 if law is None else law.lo
+        diag, off = self.blocks(len(state.w), lo)
+        ghost = None
+        if lo > 0:
+            bc, k = self.options["back_bc"], self.column.springs[lo - 1]
+            if bc == "free":
+                diag = diag.copy()
+                diag[0] -= k
+            else:
+                w_b, v_b, t_b = state.ghost
+                ghost = (k * (w_b + v_b * (state.t - t_b)), k * v_b)
+        w, v = self.propagate(state.w, state.v, diag, off, span, ghost)
+        return ExactState(w, v, state.t + span, state.ghost)
 
     def series(self, span, lam_max, cut=0.0, ghost=0):
         """The run's Chebyshev coefficients for (span, lam_max): the propagator's cut at
@@ -191,7 +258,7 @@ class Chebyshev(Solver):
         """(w, v) after ``span`` under w'' = -A w + f, A the tridiagonal (diag, off).
 
         ``ghost`` = (f0, f1): a force f0 + f1 t on the top grain (the spring to a ghost grain
-        above, see :mod:`granular_column.solvers.moving`); None: no force.
+        above, see the module docstring); None: no force.
         """
         lam_max = quantized_bound(gershgorin_bound(diag, off))
         coefficients = self.series(span, lam_max, self.truncation(w, v))

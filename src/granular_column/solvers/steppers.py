@@ -64,9 +64,10 @@ import numpy as np
 from scipy.optimize import brentq
 
 from granular_column.errors import ConfigError
-from granular_column.solvers import moving_steps
 from granular_column.solvers.base import Solver, is_number, pad_fields, register
 from granular_column.solvers.step_control import StepController
+from granular_column.solvers.window.driver import WindowRun
+from granular_column.solvers.window.wake_cone import WakeCone
 
 # Largest growth of a mode's amplitude per step that still counts as stable (see above).
 STEP_GROWTH = 1e-6
@@ -113,15 +114,17 @@ class Stepper(Solver):
 
     ``window="moving"`` also drops the grains behind the pulse that can no longer change the
     measured peaks (nor what an observer's ``protected`` declares), at the full column's dt:
-    see :mod:`granular_column.solvers.moving_steps` for the rule, its margin ``back_margin``
-    and the self-check (``check_fraction``, ``check_tol``) recorded in ``self_check``.
+    see :mod:`granular_column.solvers.window.wake_cone` for the rule, its margin ``back_margin``
+    and :mod:`granular_column.solvers.window.check` for the self-check (``check_fraction``,
+    ``check_tol``) recorded in ``self_check``.
     """
 
     explicit: ClassVar[bool] = True
     matvecs_per_step: ClassVar[int] = 1
     defaults: ClassVar[dict] = {"dt": 0.01, "max_energy_growth": 0.05, "pulse_steps": 0, "forming_steps": 0}
     windows: ClassVar[tuple] = (True, False, "moving")
-    moving_defaults: ClassVar[dict] = moving_steps.MOVING_DEFAULTS
+    cut_rule: ClassVar = WakeCone
+    window_options: ClassVar[dict] = {"window_step": False}
     shape_options: ClassVar[tuple] = ()  # options that change the step matrix
 
     def check_options(self):
@@ -146,7 +149,7 @@ class Stepper(Solver):
                 self._control(first, v)
             return
         self._start_run(w0, v0)
-        run = moving_steps.SteppingRun(self, times, observers)
+        run = WindowRun(self, self.cut_rule, times, observers)
         self.self_check = run.report
         outputs = run.stream(w0, v0)
         try:

@@ -46,7 +46,7 @@ class ColumnModel(Protocol):
     """What the solvers use from a column (besides what its own law reads from it). A column
     whose ``front_reach`` reads a travel table may also give it, ``travel_table(energy)``
     (:mod:`granular_column.models.travel`): the moving window's cut rule then reads it in
-    numba (:mod:`granular_column.solvers.cone_tables`)."""
+    numba (:mod:`granular_column.solvers.window.cone_tables`)."""
 
     n_grains: int
     force_law: str  # a key of LAWS (a class attribute, or a property that picks one per column)
@@ -63,7 +63,7 @@ class ColumnModel(Protocol):
 
 
 class LinearColumnModel(ColumnModel, Protocol):
-    """What the exact methods (``linear_only``: solvers.exact, solvers.moving) use besides:
+    """What the exact methods (``linear_only``: solvers.exact, its moving window) use besides:
     the matrix A of w'' = -A w and the paper's front, at any energy."""
 
     alpha: float

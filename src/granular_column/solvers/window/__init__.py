@@ -1,5 +1,15 @@
-"""The active window's rule: how many grains an output interval computes (the solvers' and the
-cost models' one copy)."""
+"""The windows of the solvers: the active window's size and guard (this module: how many grains
+an output interval computes, the solvers' and the cost models' one copy), and the moving
+window, one subsystem for every method that has it:
+
+* :mod:`.driver`: the one driver loop (``WindowRun``) over a propagator (the solver: chebyshev
+  or a stepper, :class:`.driver.Propagator`) and a cut rule (:class:`.driver.CutRule`);
+* the two cut rules: :mod:`.linear_cone` (the linear column's long-wave cone, chebyshev's) and
+  :mod:`.wake_cone` (the energy bound and the measured wake, the steppers'), with the wake
+  cone's numba flows in :mod:`.cone_tables`;
+* :mod:`.check`: the self-check (the shadow window) and its report, ``self_check``;
+* :mod:`.options`: the options of ``window="moving"``, declared once.
+"""
 
 import math
 
@@ -12,6 +22,12 @@ from granular_column.models.column import NUMBER
 WINDOW_GUARD = 16
 # The growing window's margin ahead of the long-wave reach: a quarter of the depth reached.
 REACH_MARGIN = 1.25
+# Grains the measurement needs beside the peak grain: the parabola's two neighbours and one
+# more, so that a shift of the argmax by one grain is still inside (the moving window keeps them).
+PEAK_SPAN = 3
+# The later outputs at which a cut rule is evaluated, counted from the next one: all of the next
+# 32, then geometrically spaced (the bound is smooth in t), plus the last and every snapshot.
+LATER_OFFSETS = np.unique(np.concatenate([np.arange(32), np.geomspace(32, 1e8, 160).astype(np.int64)]))
 
 
 def window_size(column, edge, span, energy=None, airy=None, widen=1.0):

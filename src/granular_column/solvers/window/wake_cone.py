@@ -1,11 +1,13 @@
-"""The causal rule of the steppers' moving window (:mod:`.moving_steps`): where the back edge
-may be cut, and the check of every cut made.
+"""The wake cone: the cut rule of the steppers' moving window (``cut_rule = WakeCone``), on any
+column with a force law, one of the two implementations of the driver's cut-rule protocol
+(:mod:`.driver`; the other is :mod:`.linear_cone`): where the back edge may be cut, and the
+check of every cut made.
 
 An error made at depth z_b at time t_c is taken to be negligible beyond
 
     R(z_b, tau) = F + K (F - z_b)^(1/3) + 2 K,
 
-K = ``back_margin``, the dispersive tail of :mod:`.moving`, and F the front of the cut: the
+K = ``back_margin``, the dispersive tail of :mod:`.linear_cone`, and F the front of the cut: the
 depth the fastest wave from z_b reaches after tau. Nothing travels faster than the sound
 speed of the contacts it crosses, and two bounds on that speed are taken, the smaller
 wherever both hold:
@@ -26,15 +28,15 @@ wherever both hold:
 
 Two uses of the bound:
 
-* the rule (:meth:`StepCone.back_edge`): before each output interval, the deepest z_b whose
-  cone stays behind what the later outputs will measure, P_j (:meth:`StepCone.protected`).
+* the rule (:meth:`WakeCone.back_edge`): before each output interval, the deepest z_b whose
+  cone stays behind what the later outputs will measure, P_j (:meth:`WakeCone.protected`).
   The wake of the future is taken as the wake of now, its excess over the static speed
   times ``speed_safety``; the measured span of the future lies ahead of the larger of two
   predictions, each less its lag (``lag_safety`` times the largest lag ratio seen times the
   pulse length, plus PEAK_SPAN): the linear k=0 front z0(t_j), and the static front from
   the peak of now less LOBE_JUMP pulse lengths (a solitary wave outruns the static sound
   speed; at eps = 5000 it leads z0 by 9000 grains at depth 9e5);
-* the check (:class:`ConeCheck`): every cut's front, carried through the speeds measured at
+* the check (:class:`WakeCheck`): every cut's front, carried through the speeds measured at
   every output (the larger of those at the two outputs around each interval), must stay
   behind what each output measures. A cut whose whole reach falls behind the window's first
   grain is retired: what it disturbed is no longer computed.
@@ -47,19 +49,43 @@ import math
 
 import numpy as np
 
+from granular_column.errors import ConfigError
 from granular_column.models import theory
 from granular_column.models.column import NUMBER
 from granular_column.models.peak import LOBE_JUMP
-from granular_column.solvers.cone_tables import EDGE_TRIES, Tables, later_outputs, suffix_max, wake_ratio
-from granular_column.solvers.moving import LATER_OFFSETS, PEAK_SPAN
+from granular_column.solvers.window import LATER_OFFSETS, PEAK_SPAN, window_size
+from granular_column.solvers.window.cone_tables import (
+    EDGE_TRIES,
+    Tables,
+    later_outputs,
+    suffix_max,
+    wake_ratio,
+)
 
 # The wake's measured excess over the static sound speed, times this, in the rule (the check
 # takes the measured speeds as they come)
 SPEED_SAFETY = 2.0
 # The lag ratio (z0 - z_peak) / L the rule assumes before any peak is seen: about the largest
 # seen, so that the early cuts keep no more grains than they need (the cone check tests every
-# cut; the grain-steps it saves: docs/benchmarks.md)
-INITIAL_LAG_RATIO = 1.0
+# cut; the grain-steps it saves: docs/benchmarks.md). The linear cone's is LINEAR_FIRST_LAG (2):
+# the linear pulse lags z0 more than a solitary wave, which may lead it.
+WAKE_FIRST_LAG = 1.0
+# The window ahead: grains of Airy tail per cube root of the reach beyond the reach itself
+# (the linear cone's LONG_WAVE_LEAD is 8: its reach is the long-wave one, which the tail
+# outruns). Here none: the energy bound's reach over one interval outruns the tail (it bounds
+# every contact's speed), and the guard redoes an interval over which the window's end did not
+# stay at the rest level, so the window stays exact to that level (a lead against none:
+# bench_window_cut's ``ahead`` table, docs/benchmarks.md). With window_step the lead also
+# moves the step (the window's deepest contact sets it): the track then changes within the
+# step tolerance.
+ENERGY_BOUND_LEAD = 0.0
+# The cut rule costs about as much as this many forces on one grain (WakeCone.back_edge, a few
+# flows over ~200 later outputs, against one force of rkn4; docs/benchmarks.md). It is
+# evaluated once the forces it could have saved since it last was (the linear front's
+# advance since then, which the back edge follows, times the forces taken) reach that cost:
+# a few more grains kept a few outputs longer, which is safe (the cone check tests the cuts
+# made) and at most doubles the sum of both costs.
+RULE_COST = 1e5
 
 
 class Wake:
@@ -95,12 +121,19 @@ class Wake:
         return self.suffix[i.astype(int)]
 
 
-class StepCone:
-    """The cut rule of one stepper run (module docstring)."""
+class WakeCone:
+    """The cut rule of one stepper run (module docstring). ``ahead_energy``: the energy at
+    which the window's end is found (None: ``energy``); ``forces_per_time``: (dt, forces per
+    step) of the propagator (None: the rule is evaluated before every output interval, else
+    when it pays, RULE_COST)."""
+
+    # the rule's own options (the driver's: options.WINDOW_OPTIONS)
+    options = {"check_fraction": 1.0, "speed_safety": SPEED_SAFETY}
 
     def __init__(
-        self, column, times, energy, margin, lag_safety, protect, stretch=1.0, speed_safety=SPEED_SAFETY
-    ):
+        self, column, times, energy, margin, lag_safety, protect, stretch=1.0, speed_safety=SPEED_SAFETY,
+        ahead_energy=None, forces_per_time=None,
+    ):  # fmt: skip
         self.column, self.times, self.energy = column, times, float(energy)
         self.margin = float(margin) * stretch
         self.lag_safety = float(lag_safety)
@@ -113,13 +146,68 @@ class StepCone:
         # constraint binds, the reach growing with time
         with np.errstate(invalid="ignore"):  # inf - inf: no end
             self.span_ends = np.flatnonzero(np.diff(protect) > 0)
-        self.lag_ratio = INITIAL_LAG_RATIO
+        self.lag_ratio = WAKE_FIRST_LAG
         self.peak, self.t_peak = None, None  # the measured span's start at the last output
         self.wake = None  # the wake of the last output (None: the energy bound alone)
         n = column.n_grains
         self.fastest = float(column.front_reach(n, 1.0, self.energy)) - n
         # the flows on the column's travel tables in numba (the same arithmetic), if it has them
         self.tables = Tables(column, self.energy) if hasattr(column, "travel_table") else None
+        self.ahead_energy = self.energy if ahead_energy is None else float(ahead_energy)
+        self.forces_per_time = forces_per_time
+        self.last_cut, self.waste = 0, 0.0  # the output at which the rule was last evaluated, since then
+        self.shadow_note = "twice the margin"
+
+    @classmethod
+    def check_options(cls, options, n_grains):
+        safety = options["speed_safety"]
+        if not (isinstance(safety, (int, float)) and np.isfinite(safety) and safety >= 0):
+            raise ConfigError(f"speed_safety must be a finite number >= 0, got speed_safety={safety!r}")
+
+    @classmethod
+    def for_run(cls, solver, times, options, protect, stretch=1.0):
+        """The rule of a run of ``solver`` through ``times`` (at its energy bound, its window
+        ahead at its initial energy, evaluated when it pays against its forces per step at
+        ``dt``); ``protect``: the observers' shallowest grain at each output; ``stretch`` 2:
+        the shadow's."""
+        args = (solver.column, times, solver.energy_bound(), options["back_margin"], options["lag_safety"])
+        steps = (options["dt"], solver.matvecs_per_step)
+        cone = cls(*args, protect, stretch, options["speed_safety"], solver.initial_energy, steps)
+        cone.shadow_note = f"twice the margin ({solver.name})"
+        return cone
+
+    def due(self, i, span):
+        """Whether the rule is evaluated before output i, the interval ``span`` before it: once
+        the forces it could have saved since it last was reach RULE_COST."""
+        if self.forces_per_time is None:
+            return True
+        dt, per_step = self.forces_per_time
+        forces = span / dt * per_step
+        self.waste += (self.z0[i] - self.z0[self.last_cut]) * forces
+        if self.waste < RULE_COST:
+            return False
+        self.last_cut, self.waste = i, 0.0
+        return True
+
+    def ahead(self, edge, span, widen):
+        """Where the window ends over ``span`` when grain ``edge`` is the last one moving."""
+        return window_size(self.column, edge, span, self.ahead_energy, airy=ENERGY_BOUND_LEAD, widen=widen)
+
+    def measure(self, lo, w, needed):
+        """The wake of an output (a column with ``sound_speed_suffix``; else None: the energy
+        bound alone): the ratios of the contacts behind the span measured from ``needed`` on."""
+        if not hasattr(self.column, "sound_speed_suffix"):
+            return None
+        return Wake.measured(self.column, lo, w, needed)
+
+    def check(self):
+        return WakeCheck(self)
+
+    def advice(self):
+        return (
+            f"the peaks lag the front more than predicted, or the wake is faster); raise lag_safety (now "
+            f"{self.lag_safety:g}) or speed_safety (now {self.speed_safety:g}"
+        )
 
     def front(self, z, tau, rho=None):
         """The front after ``tau`` of a wave from depth ``z``; with ``rho`` also under the wake
@@ -204,7 +292,7 @@ class StepCone:
         return np.where(start > 1.0, start, 0.0)  # also 0 where nan
 
 
-class ConeCheck:
+class WakeCheck:
     """The check of every cut (module docstring): the fronts of the live cuts, carried from
     output to output through the measured wake."""
 
@@ -214,11 +302,14 @@ class ConeCheck:
         self.wake = None  # the previous output's
         self.worst_gap, self.rho_max = None, 1.0
 
-    def cut(self, z_b):
+    def cut(self, z_b, t_c=None):
         self.origins = np.append(self.origins, z_b)
         self.fronts = np.append(self.fronts, z_b)
 
-    def step(self, span, first, needed, wake):
+    def report(self):
+        return {"cone_worst_gap": self.worst_gap, "wake_ratio_max": self.rho_max}
+
+    def step(self, j, span, first, needed, wake):
         """Carry the fronts over the interval of length ``span`` that ends at this output,
         whose wake is ``wake`` (None: the energy bound alone); return the gap between what is
         measured from depth ``needed`` on and the farthest reach (None: no live cut). Retires

@@ -1,14 +1,14 @@
-"""The cut rule's flows (:mod:`.step_cone`) on a column's travel tables, in numba.
+"""The cut rule's flows (:mod:`.wake_cone`) on a column's travel tables, in numba.
 
 A column with ``travel_table(energy)`` (the Hertz column: its ``front_reach`` is that table
 read both ways, :mod:`granular_column.models.travel`) gives the rule the tables of its two
 bounds, the energy bound at the run's energy and the static sound speed (energy 0). The
-functions here are :class:`.step_cone.StepCone`'s ``back_edge`` (with its ``protected`` and
-``_edge``) and :class:`.step_cone.ConeCheck`'s carry of the fronts, each in one call, with the
+functions here are :class:`.wake_cone.WakeCone`'s ``back_edge`` (with its ``protected`` and
+``_edge``) and :class:`.wake_cone.WakeCheck`'s carry of the fronts, each in one call, with the
 same arithmetic, query by query: the same results bit for bit
 (tests/test_moving_steppers.py compares them), without numpy's per-call cost on a few values,
 which was most of the rule's. Another column (the linear one: a closed form) takes
-:mod:`.step_cone`'s numpy path.
+:mod:`.wake_cone`'s numpy path.
 """
 
 import numpy as np
@@ -16,9 +16,9 @@ from numba import njit
 
 from granular_column.models.peak import LOBE_JUMP
 from granular_column.models.travel import reach
-from granular_column.solvers.moving import PEAK_SPAN
+from granular_column.solvers.window import PEAK_SPAN
 
-# The edges StepCone.back_edge tries before it takes the window's largest ratio
+# The edges WakeCone.back_edge tries before it takes the window's largest ratio
 EDGE_TRIES = 3
 # Relative margin below the least ratio of the two bounds' speeds under which the wake's flow
 # alone is taken (Tables.speed_floor): far above the tables' rounding (~1e-16 relative)
@@ -41,8 +41,8 @@ class Tables:
         self.speed_floor = float(ratio.min()) / (1 + FLOOR_MARGIN)
 
     def carry(self, fronts, origins, span, lookback, wake, previous, margin, first):
-        """ConeCheck.step's carry: each front after ``span``, at the larger ratio of ``wake``
-        and ``previous`` (step_cone.Wake; None: the energy bound alone, or no previous output)
+        """WakeCheck.step's carry: each front after ``span``, at the larger ratio of ``wake``
+        and ``previous`` (wake_cone.Wake; None: the energy bound alone, or no previous output)
         from ``lookback`` behind it on. Returns the fronts and origins of the cuts whose reach
         is ``first`` or deeper (the live ones), the farthest reach of all (NaN propagates) and
         the largest ratio used (1.0 without a wake)."""
@@ -52,11 +52,11 @@ class Tables:
         )
 
     def back_edge(self, i, t_c, offsets, span_ends, protected, edge):
-        """StepCone.back_edge in one call. ``protected``: (z0, length, protect, times, seen,
-        peak, t_peak, stretch, lag_safety, lag_ratio), StepCone.protected's arguments (``seen``:
+        """WakeCone.back_edge in one call. ``protected``: (z0, length, protect, times, seen,
+        peak, t_peak, stretch, lag_safety, lag_ratio), WakeCone.protected's arguments (``seen``:
         a peak was seen, at depth ``peak`` and time ``t_peak``); ``edge``: (margin, wake,
         speed_safety, fastest), the margin, the Wake of now (None: the energy bound alone), and
-        the factors of StepCone.predicted and StepCone.lookback."""
+        the factors of WakeCone.predicted and WakeCone.lookback."""
         margin, wake, speed_safety, fastest = edge
         suffix, lo = _suffix(wake)
         return _back_edge(
@@ -72,13 +72,13 @@ def _suffix(wake):
 
 @njit(cache=True)
 def wake_ratio(suffix, lo, depth):
-    """step_cone.Wake.ratio of one depth (a wake's ``suffix`` and ``lo``; also +-inf)."""
+    """wake_cone.Wake.ratio of one depth (a wake's ``suffix`` and ``lo``; also +-inf)."""
     return suffix[int(min(max(np.floor(depth) - 1 - lo, 0.0), suffix.shape[0] - 1))]
 
 
 @njit(cache=True)
 def suffix_max(ratio, count):
-    """step_cone.Wake's suffix: the largest of max(ratio, 1) from each of the first ``count``
+    """wake_cone.Wake's suffix: the largest of max(ratio, 1) from each of the first ``count``
     contacts on (NaN propagates, as in numpy); [1.0] if count is 0."""
     if count == 0:
         return np.ones(1)
@@ -91,7 +91,7 @@ def suffix_max(ratio, count):
 
 @njit(cache=True)
 def later_outputs(i, n_out, offsets, span_ends):
-    """The outputs the rule protects from output i on (StepCone.back_edge): i + offsets below
+    """The outputs the rule protects from output i on (WakeCone.back_edge): i + offsets below
     n_out, then, if any protected span ends from i on or the last output is not among them, the
     last output and those ends (an output listed twice gives the same edge twice)."""
     count = np.searchsorted(offsets, n_out - i)
@@ -124,7 +124,7 @@ def _protected(idx, z0, length, protect, times, seen, peak, t_peak, stretch, lag
 
 @njit(cache=True)
 def _back(z, tau, rho, tables, guess, floor):
-    """StepCone.back of one depth (rho < 0: the energy bound alone); ``guess`` holds the
+    """WakeCone.back of one depth (rho < 0: the energy bound alone); ``guess`` holds the
     brackets of the last query in each table (see travel.reach), updated. Below ``floor``
     (Tables.speed_floor) the wake's flow is the deeper start: the energy bound's is skipped."""
     travel, grains, travel_0, grains_0 = tables
@@ -162,7 +162,7 @@ def _back_edge(
     target = _protected(idx, *args, tables)
     if not suffix.shape[0]:
         return _edge(target, tau, -1.0, margin, tables, floor)
-    back = fastest * (times[i] - t_c)  # StepCone.lookback of the span to output i
+    back = fastest * (times[i] - t_c)  # WakeCone.lookback of the span to output i
     rho = wake_ratio(suffix, lo, np.inf)
     for _ in range(EDGE_TRIES):
         z_b = _edge(target, tau, 1.0 + speed_safety * (rho - 1.0), margin, tables, floor)
