@@ -19,6 +19,14 @@ when it takes under 10 s. Pinned to one core; each run appends a record (benchma
 
 ``--scan``: the growing run once, then the moving window for every back-edge boundary
 condition and margin (self-check off), each with its peak deviation from the growing run.
+
+``--defaults``: the growing run once, then the moving window with the linear cone's two
+constants that the wake cone has other values of (``LONG_WAVE_LEAD`` 8 against the wake cone's
+lead 0, ``LINEAR_FIRST_LAG`` 2 against its first lag 1): each run's peak deviation from the
+growing run and from the defaults' run, its grain-matvecs against the defaults', its largest
+window, the cone check's worst gap and the lag ratio at the end.
+
+    python -m benchmarks.bench_deep --n-grains 20000 --alpha 1.5 --defaults
 """
 
 from benchmarks import _common  # noqa: I001  (first: it sets the thread counts)
@@ -54,6 +62,37 @@ def scan(column, times):
             print(f"| {bc} | {margin:g} | {deviation:.2e} | {window} | {run.wall_time:.2f} |", flush=True)
 
 
+def defaults(column, times, record):
+    """The linear cone's lead and first lag at the wake cone's values (module docstring)."""
+    from granular_column.solvers.window import linear_cone
+
+    growing = track_peaks(column, times, method_options={"window": True})
+    print("| lead | first lag | deviation (growing) | deviation (defaults) | grain-matvecs | window max "
+          "| cone gap | lag ratio at end |")  # fmt: skip
+    print("|---:|---:|---:|---:|---:|---:|---:|---:|")
+    kept = linear_cone.LONG_WAVE_LEAD, linear_cone.LINEAR_FIRST_LAG
+    base = None
+    try:
+        for lead, lag in ((8.0, 2.0), (0.0, 2.0), (8.0, 1.0)):
+            linear_cone.LONG_WAVE_LEAD, linear_cone.LINEAR_FIRST_LAG = lead, lag
+            run = track_peaks(column, times)
+            base = base or run
+            check, work = run.self_check, run.work["grain_matvecs"] / base.work["grain_matvecs"]
+            cells = (peak_deviation(run.track, growing.track), peak_deviation(run.track, base.track))
+            gap, ratio = check["cone_worst_gap"], check["lag_ratio"]
+            print(
+                f"| {lead:g} | {lag:g} | {cells[0]:.2e} | {cells[1]:.2e} | {work:.4f} | "
+                f"{check['window_max']} | {gap:.1f} | {ratio:.3f} |",
+                flush=True,
+            )
+            key = f"defaults/alpha={column.alpha:g}/lead={lead:g}/lag={lag:g}"
+            record.value(f"{key}/deviation", cells[0])
+            record.value(f"{key}/grain_matvecs", run.work["grain_matvecs"])
+            record.value(f"{key}/lag_ratio", check["lag_ratio"])
+    finally:
+        linear_cone.LONG_WAVE_LEAD, linear_cone.LINEAR_FIRST_LAG = kept
+
+
 def main():
     parser = _common.parser(__doc__)
     parser.add_argument("--n-grains", type=int, default=100_000)
@@ -63,6 +102,7 @@ def main():
     parser.add_argument("--moving-only", action="store_true", help="skip the growing-window run")
     parser.add_argument("--repeats", type=int, default=3, help="moving runs (median) when under 10 s")
     parser.add_argument("--scan", action="store_true", help="deviation for each back_bc and back_margin")
+    parser.add_argument("--defaults", action="store_true", help="the linear cone's lead and first lag")
     args = parser.parse_args()
     record = _common.start("deep", args)
 
@@ -78,6 +118,10 @@ def main():
     )
     if args.scan:
         scan(column, times)
+        return
+    if args.defaults:
+        defaults(column, times, record)
+        _common.finish(record, args)
         return
     cpu0 = time.process_time()
     timing = _common.time_calls(lambda: track_peaks(column, times), args.repeats, single_run_above_s=10.0)

@@ -43,6 +43,16 @@ Two uses of the bound:
 
 On a column with travel tables (the Hertz column) both flows run in numba on its tables
 (:mod:`.cone_tables`, the same arithmetic); on another (the linear column) in numpy here.
+
+The steppers as the driver's propagator: the back boundary is free (the kernels see the law's
+per-contact arrays from the first computed grain on, ``ForceLaw.window``: for the Hertz law
+the contact above keeps its static overlap, for the linear law the spring above is gone), so
+the window's own energy is conserved and never exceeds the column's, and the frequency bound,
+the step and the energy check of the full column stay valid. The time step is the full
+column's (fixed): the windowed run takes exactly the steps of the full run, so they differ
+only by the cut. The rule is evaluated only when it pays (``RULE_COST``, :meth:`WakeCone.due`):
+cutting later keeps more grains and is always safe. The self-check's shadow has twice the
+margin, the lag and the speed safety.
 """
 
 import math
