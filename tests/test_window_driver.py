@@ -10,6 +10,7 @@ from granular_column.errors import ConfigError, MovingWindowError
 from granular_column.measure.observers import PeakTrack
 from granular_column.models import theory
 from granular_column.scenes.deep import peak_deviation
+from granular_column.solvers.base import observe
 from granular_column.solvers.exact import Chebyshev
 from granular_column.solvers.steppers import RKN4, Gear5
 from granular_column.solvers.window import window_size
@@ -204,3 +205,30 @@ def test_the_window_options_are_declared_once():
     with pytest.raises(ConfigError, match=r"\['back_margin'\]"):
         Chebyshev(Column(2.0, 100), back_margin=4.0)
     assert "back_margin" not in Chebyshev(Column(2.0, 100)).options
+
+
+class Keep:
+    """An observer that needs grain 1000 on (1-based) at every time."""
+
+    times = None
+
+    def observe(self, t, first, w, v):
+        self.first = first
+
+    def protected(self, times):
+        return np.full(len(times), 1000.0)
+
+    def result(self):
+        return self.first
+
+
+@pytest.mark.parametrize("method", ["chebyshev", "rkn4"])
+def test_both_cones_keep_what_an_observer_protects(method):
+    column = Column(2.0, 6000)
+    times = times_to(column, 5000)
+    options = {} if method == "chebyshev" else {"dt": 0.5 * stable_dt(column, method)}
+    free = observe(column, times, [PeakTrack(times)], method, window="moving", **options)
+    kept = observe(column, times, [PeakTrack(times), Keep()], method, window="moving", **options)
+    assert free.self_check["first_grain_at_end"] > 3000
+    assert kept.results[1] == kept.self_check["first_grain_at_end"] <= 999  # grain 1000 is index 999
+    assert peak_deviation(kept.results[0], free.results[0]) < 1e-10

@@ -45,7 +45,9 @@ class SimulationResult:
 
 class Solver:
     """Base of every method. Subclasses set ``name`` and ``defaults`` and implement
-    ``advance``; steppers also keep a state of their own (``start``, ``fields``, ``resize``).
+    ``advance``; a method may keep a state of its own (``start``, ``fields``, ``resize``,
+    ``copy``, ``drop``: Gear's derivatives, chebyshev's ``ExactState``), which the windows only
+    pass back to these methods (the moving window's propagator protocol, ``window.driver``).
 
     The active window: grains ahead of the wave that are still at rest (below
     ``window_tol`` times the largest initial value) are not computed. Before each output
