@@ -192,11 +192,14 @@ class Chebyshev(Solver):
             outputs = run.stream(w0, v0)
         else:
             outputs = super().stream(w0, v0, times, observers)
-        for out in outputs:
-            self._w_scale = max(self._w_scale, float(np.abs(out[2]).max()))
-            yield out
-            if self.options["window"] == "moving":
-                self.progress(out[0], times[-1])
+        try:
+            for out in outputs:
+                self._w_scale = max(self._w_scale, float(np.abs(out[2]).max()))
+                yield out
+                if self.options["window"] == "moving":
+                    self.progress(out[0], times[-1])
+        finally:
+            outputs.close()  # stopped early: the moving window's checks still judge what was seen
 
     # --- the propagator's state (ExactState; the moving window's driver: window.driver) ----
     def start(self, w, v):
