@@ -7,10 +7,12 @@ verlet on a damped column in the moving window, gear5 in the moving window, rk4 
 chebyshev in the growing window.
 
     python -m tools.run_fingerprint
+    python -m tools.run_fingerprint --linear-moving   # also chebyshev's moving window (the linear cone)
     git stash; python -m tools.run_fingerprint; git stash pop   # the same lines: the same runs
 """
 
 import hashlib
+import sys
 
 import numpy as np
 
@@ -30,6 +32,12 @@ RUNS = {
     "rk4 growing": (HertzColumn(1.5, 3000, 1.0), "rk4", {"window": True}),
     "chebyshev growing, linear": (Column(2.0, 3000), "chebyshev", {"window": True}),
 }
+# With --linear-moving: the linear cone's runs of the one moving-window driver, on the free end
+# and on a coasting ghost (chebyshev's ExactState carries it)
+LINEAR_MOVING = {
+    "chebyshev moving, linear": (Column(2.0, 3000), "chebyshev", {"window": "moving"}),
+    "chebyshev moving, coast": (Column(5.0, 16000), "chebyshev", {"window": "moving", "back_bc": "coast"}),
+}
 
 
 def fingerprint(column, method, options, front=1500):
@@ -42,7 +50,8 @@ def fingerprint(column, method, options, front=1500):
 
 
 def main():
-    for name, (column, method, options) in RUNS.items():
+    runs = {**RUNS, **(LINEAR_MOVING if "--linear-moving" in sys.argv[1:] else {})}
+    for name, (column, method, options) in runs.items():
         print(f"{fingerprint(column, method, options)}  {name}")
 
 
