@@ -59,6 +59,8 @@ class Propagator(Protocol):
     def quiet(self, w, v) -> bool: ...  # the last WINDOW_GUARD grains at rest
     def check(self, w, v, t, law): ...  # the run's check of the window's fields (its energy)
 
+    # with the option window_step (the steppers): follow_window(depth), the step of the window
+
 
 class CutRule(Protocol):
     """What the driver asks of a cut rule (one per window: the shadow's is stretched twice)."""

@@ -77,7 +77,9 @@ def trail_lengths(trail, z0):
 class LinearCone:
     """The causal rule of the back edge (see the module docstring), for one run."""
 
-    # the rule's own options (the driver's: options.WINDOW_OPTIONS)
+    # the rule's own options (the driver's: options.WINDOW_OPTIONS). The self-check's shadow
+    # runs over the last tenth: the rule is a closed form of the column, the same at every
+    # output (for 1 < alpha < 3 the last output decides), and the shadow doubles the cost
     options = {"check_fraction": 0.1, "trail": None, "trail_times": None}
     shadow_note = "twice the trailing length"
 

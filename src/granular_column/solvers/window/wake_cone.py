@@ -137,7 +137,9 @@ class WakeCone:
     step) of the propagator (None: the rule is evaluated before every output interval, else
     when it pays, RULE_COST)."""
 
-    # the rule's own options (the driver's: options.WINDOW_OPTIONS)
+    # the rule's own options (the driver's: options.WINDOW_OPTIONS). The self-check's shadow
+    # runs over the whole run: the wake bound rests on the wake each output measures, which may
+    # change anywhere (a second solitary wave, contacts that open)
     options = {"check_fraction": 1.0, "speed_safety": SPEED_SAFETY}
 
     def __init__(
