@@ -28,7 +28,10 @@ Pinned to one core; each run appends a record (benchmarks/results/hertz/).
 ``deep-run``: one run at the deep nonlinear scene's settings and tolerance (config.yaml's
 nonlinear_deep with the nonlinear block's method, dt_fraction, pulse_steps and peak_tol: the
 moving window with window_step), N = 10^6, epsilon = 100, front to 0.9 N, then its step check
-(the run again at dt / 2 and 2 pulse_steps); prints both wall times.
+by both routes of solvers.step_check, one after the other on the same run: ``step_check``
+the doubling route (the run again at dt / 2 and 2 pulse_steps, the check before issue 30's
+section 5), ``coarse_check`` the scene's (Richardson against 1.11 dt, its order checked at
+dt / 2 on the first tenth of the outputs); prints the wall times.
 
 ``window-speedup``: the moving window (window="moving", its self-check included) against
 the growing window (which keeps every grain behind the pulse: the scene's run), N = 10^5,
@@ -272,8 +275,10 @@ def deep_run(record, n, epsilon):
     """One run of the deep nonlinear scene at its tolerance (config.yaml's ``nonlinear_deep``
     completed from ``nonlinear``, scenes.nonlinear_deep.deep_scene: method, dt_fraction,
     options with the moving window and window_step, that epsilon's own options from
-    epsilon_options, peak_tol), the front to 0.9 N, and its step check (the run again at
-    dt / 2, scenes.nonlinear.check_step)."""
+    epsilon_options, peak_tol), the front to 0.9 N, and its step check by both routes of
+    solvers.step_check (scenes.nonlinear.check_step): "coarse" (Richardson against 1.11 dt,
+    the scene's) and "doubling" (the run again at dt / 2, the check before it), timed one
+    after the other on the same run."""
     import yaml
 
     from granular_column.measure.observers import PeakTrack
@@ -293,25 +298,34 @@ def deep_run(record, n, epsilon):
         lambda: observe(column, times, [PeakTrack(times, 0.9 * n)], method, dt=dt, **options), 1
     )
     run = timing.result
-    check = _common.time_calls(
-        lambda: check_step(column, run.results[0], None, method, peak_tol, dt=dt, **options), 1
-    )
-    deviation, check_s = check.result, check.median
     record.time("deep-run/run/wall", timing)
-    record.time("deep-run/step_check/wall", check)
     record.value("deep-run/run/grain_steps", run.work["grain_steps"])
     record.value("deep-run/run/steps", run.work["steps"])
-    record.value("deep-run/step_check/deviation", deviation)
     work, window = run.work, run.self_check
     print(
         f"{method} {options}: N={n}, epsilon={epsilon:g}, {len(times)} outputs to t={times[-1]:g}, "
         f"dt={dt:.4g}: "
         f"run {run.wall_time:.1f} s ({work['steps']} steps, the shortest {work['dt_min']:.4g}, "
         f"{work['grain_steps']:.3e} grain-steps, window up to {window['window_max']} grains, "
-        f"self-check {window['check_max_dev']:.2g}); step check {check_s:.1f} s, deviation "
-        f"{deviation:.2g} (peak_tol {peak_tol:g}); run with its step check: {run.wall_time + check_s:.1f} s",
+        f"self-check {window['check_max_dev']:.2g})",
         flush=True,
     )
+    for route, name in (("doubling", "step_check"), ("coarse", "coarse_check")):
+        check = _common.time_calls(
+            lambda route=route, track=run.results[0]: check_step(
+                column, track, method, peak_tol, route=route, dt=dt, **options
+            ),
+            1,
+        )
+        record.time(f"deep-run/{name}/wall", check)
+        record.value(f"deep-run/{name}/deviation", check.result.estimate)
+        print(
+            f"  step check ({check.result.route}, companion at {check.result.ratio:.4g} dt, order "
+            f"{check.result.order}): {check.median:.1f} s, estimate {check.result.estimate:.2g} "
+            f"(peak_tol {peak_tol:g}); run with its check: {run.wall_time + check.median:.1f} s, "
+            f"check / run {check.median / run.wall_time:.2f}",
+            flush=True,
+        )
 
 
 TABLES = {

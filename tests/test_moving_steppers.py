@@ -242,7 +242,7 @@ def test_the_step_check_meets_its_tolerance(epsilon):
     column = HertzColumn(1.5, 2000, epsilon)
     times = np.arange(1.0, 110.001, 1.0)
     bound = stable_dt(column, "rkn4")
-    with pytest.raises(StepTooCoarseError, match="peak_tol=0.0001"):
+    with pytest.raises(StepTooCoarseError, match="above the tolerance 0.0001"):
         measure_peaks(column, times, "rkn4", dt=0.9 * bound, peak_tol=1e-4)  # off by 6e-3 / 3e-2
     passed, _ = measure_peaks(column, times, "rkn4", dt=bound / 9, peak_tol=1e-4)
     finer, _ = measure_peaks(column, times, "rkn4", dt=bound / 90)

@@ -126,28 +126,29 @@ def test_the_step_check_takes_a_lobe_tie_for_a_tie_not_a_step_error():
     # eps = 30 at N = 10^6: where two lobes are as high, the run and its rerun at dt/2 may
     # pick different ones (the depth jumps by a lobe, the value does not move)
     from granular_column.models import theory
-    from granular_column.scenes.nonlinear import LOBE_TIE, check_step
+    from granular_column.measure.peaks import LOBE_TIE
+    from granular_column.scenes.nonlinear import check_step
 
     column = HertzColumn(1.5, 1500, 100.0)
     times = np.arange(10.0, 150.0, 10.0)
     dt = 0.9 * stable_dt(column, "rkn4")
     track, _ = measure_peaks(column, times, "rkn4", dt=dt, pulse_steps=16)
-    assert check_step(column, track, None, "rkn4", 1e-4, dt=dt, pulse_steps=16) < 1e-4
-    row = len(track) // 3  # within the first stretch the check reruns
+    assert check_step(column, track, "rkn4", 1e-4, dt=dt, pulse_steps=16).estimate < 1e-4
+    row = len(track) // 3
     length = float(theory.pulse_length(track.loc[row, "z_v"], 1.5))
     tied = track.copy()
     tied.loc[row, "z_v"] -= 2 * LOBE_TIE * length  # the peak on the lobe behind
-    assert check_step(column, tied, None, "rkn4", 1e-4, dt=dt, pulse_steps=16) < 1e-4
+    assert check_step(column, tied, "rkn4", 1e-4, dt=dt, pulse_steps=16).estimate < 1e-4
     for change in ({"z_v": -0.5 * LOBE_TIE * length}, {"v_max": 1e-3 * track.loc[row, "v_max"]}):
         moved = track.copy()
         ((key, delta),) = change.items()
         moved.loc[row, key] += delta
-        with pytest.raises(StepTooCoarseError, match=key):
-            check_step(column, moved, None, "rkn4", 1e-4, dt=dt, pulse_steps=16)
+        with pytest.raises(StepTooCoarseError, match=f"{key} at output {row} "):
+            check_step(column, moved, "rkn4", 1e-4, dt=dt, pulse_steps=16)
     # a tie is rare (eps = 30: 3 outputs of 10 990); at many outputs it is no tie
     tied.loc[row + 1 : row + 2, "z_v"] -= 2 * LOBE_TIE * length
-    with pytest.raises(StepTooCoarseError, match="another lobe .* at 3 of"):
-        check_step(column, tied, None, "rkn4", 1e-4, dt=dt, pulse_steps=16)
+    with pytest.raises(StepTooCoarseError, match="3 of 14 outputs are not comparable"):
+        check_step(column, tied, "rkn4", 1e-4, dt=dt, pulse_steps=16)
 
 
 def test_refined_options_halve_every_step_the_run_takes():

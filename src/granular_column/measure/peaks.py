@@ -71,3 +71,32 @@ def check_inside(track, n_grains, alpha, margin=PULSE_MARGIN):
             f"at t = {t_last:g} the front is at z0 = {z0:.0f} and the pulse reaches {reach:.0f}, beyond the "
             f"bottom of the column (n_grains = {n_grains}): the track includes the reflected wave"
         )
+
+
+# The least jump (pulse lengths) of a depth between a run and its step check's companion that
+# is a tie between lobes (the peak falls back to a lobe behind, models.peak.LOBE_JUMP), and the
+# largest fraction of the outputs that may tie (eps = 30, N = 10^6: 3 of 10 990)
+LOBE_TIE = 0.5
+MAX_TIES = 0.01
+# The depth columns among a track's peak columns (z_w, w_max, z_v, v_max)
+DEPTH_COLUMNS = (0, 2)
+
+
+def track_deviation(alpha):
+    """The step check's ``compare`` for peak tracks (``solvers.step_check``): the relative
+    deviation of a track's peak columns (z_w, w_max, z_v, v_max; rows x 4) from a companion's.
+    Where two lobes of the pulse are as high the two runs may pick different lobes: a row where
+    a depth moves by more than LOBE_TIE pulse lengths is such a tie, not a step error, and is
+    NaN (the value moves too, by up to the parabola's correction, since the lobe is picked by
+    its largest sample)."""
+
+    def compare(values, companion):
+        values, companion = np.asarray(values, dtype=float), np.asarray(companion, dtype=float)
+        deviation = np.abs(values - companion) / np.maximum(np.abs(companion), 1e-300)
+        depths = companion[:, DEPTH_COLUMNS]
+        jumps = np.abs(values[:, DEPTH_COLUMNS] - depths)
+        ties = np.any(jumps > LOBE_TIE * theory.pulse_length(np.abs(depths), alpha), axis=1)
+        deviation[ties] = np.nan
+        return deviation
+
+    return compare

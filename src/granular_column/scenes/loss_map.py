@@ -27,15 +27,14 @@ from dataclasses import replace
 import numpy as np
 import pandas as pd
 
-from granular_column.errors import ConfigError, StepTooCoarseError
+from granular_column.errors import ConfigError
 from granular_column.measure.losses import loss_depth
 from granular_column.measure.validity import fit_power_law
 from granular_column.models.dashpot import DashpotColumn
 from granular_column.models.hertz import HertzColumn
 from granular_column.reads import Keys
 from granular_column.scenes.losses import Twin, loss_times, measure_losses
-from granular_column.solvers import stable_dt
-from granular_column.solvers.step_control import refined_options
+from granular_column.solvers import stable_dt, step_check
 
 # What a cell of the map reads of the nonlinear block (granular_column.reads; loss_map_cells,
 # restitution_sweep): the scene's alpha and loss settings (not its materials or the material
@@ -181,11 +180,13 @@ def measure_cells(
     (:func:`cell_step`). ``law``: the contact losses (a key of LOSS_LAWS; "dashpot": each tau
     is the dashpot's gamma). Returns a table of ``MAP_COLUMNS``.
 
-    With ``step_tol``, every cell is measured again at half the step (twin and all; with
-    twice the ``pulse_steps`` and ``forming_steps`` of the step control), and a
-    loss depth that moves by more than ``step_tol`` (relative; a cell inside the column at
-    one step and beyond it at the other moves by inf) raises StepTooCoarseError; the table's
-    ``step_change`` column holds each cell's move."""
+    With ``step_tol``, the step check (``solvers.step_check``, route "doubling": a loss depth
+    is read where the change crosses a tolerance between outputs, not a smooth function of
+    dt): every cell measured again at half the step (twin and all; with twice the
+    ``pulse_steps`` and ``forming_steps`` of the step control), and a loss depth that moves
+    by more than ``step_tol`` (relative, :func:`depth_deviation`; a cell inside the column at
+    one step and beyond it at the other moves by inf) raises StepTooCoarseError naming the
+    cell; the table's ``step_change`` column holds each cell's move."""
     if law not in LOSS_LAWS:
         raise ConfigError(f"law={law!r} is not a loss law: known laws are {sorted(LOSS_LAWS)}")
     column = LOSS_LAWS[law]
@@ -195,16 +196,27 @@ def measure_cells(
     args = (scene, epsilon, taus, n_grains, stop_depth, tolerances)
     table = _cells(*args, dt, run_options, progress, law)
     if step_tol is not None:
-        half = _cells(*args, 0.5 * dt, refined_options(run_options), progress, law)
-        table["step_change"] = depth_deviation(table["loss_depth"], half["loss_depth"])
-        worst = table.loc[table["step_change"].idxmax()]
-        if worst["step_change"] > step_tol:
-            raise StepTooCoarseError(
-                f"the loss depth at epsilon={epsilon:g}, tau={worst['tau']:g}, tolerance "
-                f"{worst['tolerance']:g} moved by {worst['step_change']:.3g} at half the step "
-                f"(dt={dt:.4g}; step_tol={step_tol:g}): {worst['loss_depth']:.6g} against "
-                f"{half.loc[worst.name, 'loss_depth']:.6g}"
-            )
+
+        def run(options, count=None):
+            stepper = {k: v for k, v in options.items() if k != "dt"}
+            return _cells(*args, options["dt"], stepper, progress, law)
+
+        def label(row):
+            cell = table.iloc[row]
+            return f"epsilon={epsilon:g}, tau={cell['tau']:g}, tolerance {cell['tolerance']:g}"
+
+        check = step_check.check_step(
+            run,
+            table,
+            {**run_options, "dt": dt},
+            step_tol,
+            ["loss_depth"],
+            method=scene["losses"]["method"],
+            compare=depth_deviation,
+            route="doubling",
+            label=label,
+        )
+        table["step_change"] = check.estimates[:, 0]
     table.attrs["dt"] = dt
     return table
 

@@ -25,9 +25,9 @@ impact speed, directly comparable with the linear model's (the same for every ep
 import numpy as np
 import pandas as pd
 
-from granular_column.errors import ConfigError, RunError, StepTooCoarseError
-from granular_column.measure.observers import BOTTOM_GUARD, BottomAtRest, MinOverlap, PeakTrack, Snapshots
-from granular_column.measure.peaks import PULSE_MARGIN, check_advancing
+from granular_column.errors import ConfigError, RunError
+from granular_column.measure.observers import BOTTOM_GUARD, BottomAtRest, MinOverlap, PeakTrack
+from granular_column.measure.peaks import MAX_TIES, PULSE_MARGIN, check_advancing, track_deviation
 from granular_column.measure.sensors import Sensors, check_grains
 from granular_column.measure.validity import opening_depth
 from granular_column.models import theory
@@ -36,8 +36,8 @@ from granular_column.models.peak import LOBE_JUMP
 from granular_column.reads import Keys
 from granular_column.scenes.grid import interval_times
 from granular_column.scenes.options import check_method_options
-from granular_column.solvers.base import observe
-from granular_column.solvers.step_control import refined_options
+from granular_column.solvers import step_check
+from granular_column.solvers.base import observe, stable_dt
 
 # What each rule's script reads of the nonlinear block (granular_column.reads): the run of one
 # epsilon and its sensors (nonlinear_simulate), the exact linear run beside it (nonlinear_linear)
@@ -166,8 +166,9 @@ def measure_peaks(
     Returns (track, min_overlap): the peak table (t, z_w, w_max, z_v, v_max), which must
     advance (``check_advancing``: it may fall back to a lobe behind, LOBE_JUMP), and the
     smallest sampled overlap of each contact. The track's ``attrs`` hold the run's ``steps``,
-    its shortest step ``dt_min`` (a stepper's), ``step_check``, the deviation ``check_step``
-    measured (None without ``peak_tol``), and with a moving window its largest size
+    its shortest step ``dt_min`` (a stepper's), ``step_check``, the step error
+    :func:`check_step` estimated (None without ``peak_tol``) and ``step_route``, the route that
+    estimated it (``solvers.step_check``), and with a moving window its largest size
     ``window_max`` and its ``self_check`` deviation.
     ``options`` are the method's.
     With ``peak_tol`` (a fixed-step method only), the run also checks its step
@@ -175,19 +176,17 @@ def measure_peaks(
     """
     times = np.asarray(times, dtype=float)
     observers = [PeakTrack(times, stop_depth), MinOverlap(column), BottomAtRest(column, rest)]
-    late = None
-    if peak_tol is not None and STEP_CHECK_FRACTION < 1:
-        late = times[max(0, int(np.floor((1 - STEP_CHECK_FRACTION) * len(times))) - 1)]
-        observers.append(Snapshots([late]))
     run = observe(column, sample_times(times, samples), observers, method, progress=progress, **options)
     track, min_overlap = run.results[:2]
     check_advancing(track, lobes=(column.alpha, LOBE_JUMP))
-    track.attrs.update(steps=run.work.get("steps"), dt_min=run.work.get("dt_min"), step_check=None)
+    track.attrs.update(
+        steps=run.work.get("steps"), dt_min=run.work.get("dt_min"), step_check=None, step_route=None
+    )
     window = run.self_check  # empty unless the window moves
     track.attrs.update(window_max=window.get("window_max"), self_check=window.get("check_max_dev"))
     if peak_tol is not None:
-        snapshot = run.results[3][0] if late is not None and run.results[3] else None
-        track.attrs["step_check"] = check_step(column, track, snapshot, method, peak_tol, **options)
+        check = check_step(column, track, method, peak_tol, **options)
+        track.attrs.update(step_check=check.estimate, step_route=check.route)
     return track, min_overlap
 
 
@@ -214,84 +213,39 @@ def run_summary(track, min_overlap, epsilon, method, dt, peak_tol):
     )
 
 
-# The stretches that check_step reruns at half the step: this fraction of the outputs (1: the
-# whole run once more, step doubling). Two stretches of 10 % (from t = 0, and restarted at the
-# last 10 %) were measured too weak (rkn4, N = 2000, alpha = 3/2, t <= 110, against dt/40):
-# at 0.225 stable_dt they passed 1e-4 while the track was off by 2.1e-4 (eps = 1e3) and
-# 4.1e-4 (eps = 1e4), the error being global (built up over the whole run, largest late)
-# and of low order where contacts open. So the whole run is rerun: 1.5 x the cost of the run.
-STEP_CHECK_FRACTION = 1.0
+def check_step(column, track, method, peak_tol, *, route="coarse", **options):
+    """The step check of a fixed-step run's peak ``track`` (``solvers.step_check``): its
+    columns z_w, w_max, z_v, v_max, rerun over the track's times (from the kick, no shadow
+    window) by ``route``, compared row by row (``measure.peaks.track_deviation``: a peak on
+    another lobe is a tie, at most MAX_TIES of the outputs); StepTooCoarseError above
+    ``peak_tol`` (relative). Returns the ``solvers.step_check.StepCheck``.
 
-
-# The columns z_w and z_v of the track's values (t left out), the least jump (pulse lengths)
-# of a depth between the run and its rerun that is a tie between lobes, and the largest
-# fraction of a stretch's outputs that may tie (check_step; eps = 30, N = 10^6: 3 of 10 990)
-DEPTH_COLUMNS = [0, 2]
-LOBE_TIE = 0.5
-MAX_TIES = 0.01
-
-
-def check_step(column, track, snapshot, method, peak_tol, **options):
-    """Rerun two stretches of a fixed-step run's peak ``track`` at half its ``dt`` and raise
-    StepTooCoarseError if any column (z_w, w_max, z_v, v_max) moves by more than ``peak_tol``
-    (relative) at any of their outputs; return the largest deviation.
-
-    * from t = 0 over the first STEP_CHECK_FRACTION of the outputs (at least 3): the global
-      error as it builds up where the pulse is strongest and contacts open;
-    * from ``snapshot`` (t, first, w, v) of the run over the rest (the last fraction):
-      restarted from the run's own state, it sees the error the step makes there, which the
-      first stretch cannot (the deep pulse is longer and smoother, but the run is long).
-    Between them the error of the whole track is bounded by the first stretch's plus the
-    rate of the last times the time between: a sampling argument, not a proof.
-
-    Where two lobes of the pulse are as high (the peak falls back to a lobe behind, LOBE_JUMP),
-    the two runs may pick different lobes: an output where a depth moves by more than LOBE_TIE
-    pulse lengths is such a tie, not a step error, and is not compared (the value moves too,
-    by up to the parabola's correction, since the lobe is picked by its largest sample). At
-    most a fraction MAX_TIES of a stretch's outputs (or one) may tie, else StepTooCoarseError.
+    The whole run is checked: two stretches of 10 % (from t = 0, and restarted at the last
+    10 %) were measured too weak (rkn4, N = 2000, alpha = 3/2, t <= 110, against dt/40): at
+    0.225 stable_dt they passed 1e-4 while the track was off by 2.1e-4 (eps = 1e3) and 4.1e-4
+    (eps = 1e4), the error being global (built up over the whole run, largest late) and of
+    low order where contacts open.
     """
     if "dt" not in options:
         raise ConfigError(f"peak_tol needs a fixed-step method with a dt option, got method={method!r}")
-    half = refined_options(options, shadow=False)
-    t = track["t"].to_numpy()
-    main = track[list(track.columns[1:])].to_numpy()
-    stretches = [(0, max(3, int(np.ceil(STEP_CHECK_FRACTION * len(t)))), None)]
-    if snapshot is not None:
-        stretches.append((int(np.searchsorted(t, snapshot[0])) + 1, len(t), snapshot))
-    worst = 0.0
-    for begin, end, start in stretches:
-        end = min(end, len(t))
-        if end <= begin:
-            continue
-        w0 = v0 = None
-        t0 = 0.0
-        if start is not None:
-            t0, first, w, v = start
-            w0, v0 = np.zeros(column.n_grains), np.zeros(column.n_grains)
-            w0[first : first + len(w)], v0[first : first + len(v)] = w, v
-        rerun_times = t[begin:end] - t0
-        rerun = observe(column, rerun_times, [PeakTrack(rerun_times)], method, w0, v0, **half).results[0]
-        check = rerun[list(rerun.columns[1:])].to_numpy()
-        deviation = np.abs(main[begin:end] - check) / np.maximum(np.abs(check), 1e-300)
-        depths = check[:, DEPTH_COLUMNS]
-        jumps = np.abs(main[begin:end, DEPTH_COLUMNS] - depths)
-        ties = np.any(jumps > LOBE_TIE * theory.pulse_length(np.abs(depths), column.alpha), axis=1)
-        if ties.sum() > max(1, MAX_TIES * len(ties)):
-            raise StepTooCoarseError(
-                f"{method} at dt={options['dt']:g}: the peak lies on another lobe when rerun at dt/2 at "
-                f"{int(ties.sum())} of {len(ties)} outputs (first t={t[begin + np.argmax(ties)]:g}), more "
-                f"than ties between lobes explain (MAX_TIES={MAX_TIES:g}); lower the step (dt_fraction)"
-            )
-        deviation[ties] = 0.0
-        worst = max(worst, float(deviation.max()))
-        if worst > peak_tol:
-            row, col = np.unravel_index(np.argmax(deviation), deviation.shape)
-            raise StepTooCoarseError(
-                f"{method} at dt={options['dt']:g}: the peak track moves by {worst:.3g} (relative, "
-                f"{track.columns[1 + col]} at t={t[begin + row]:g}) when rerun at dt/2, above "
-                f"peak_tol={peak_tol:g}; lower the step (dt_fraction)"
-            )
-    return worst
+    times = track["t"].to_numpy()
+
+    def run(opts, count):
+        head = times if count is None else times[:count]
+        return observe(column, head, [PeakTrack(head)], method, **opts).results[0]
+
+    return step_check.check_step(
+        run,
+        track,
+        options,
+        peak_tol,
+        list(track.columns[1:]),
+        method=method,
+        stable_dt=stable_dt(column, method, **options) if route == "coarse" else None,
+        compare=track_deviation(column.alpha),
+        max_ties=MAX_TIES,
+        route=route,
+    )
 
 
 def sample_times(times, samples):
@@ -352,7 +306,6 @@ def measure_sensors(column, grains, interval, sensor_interval, method, *, progre
 def scene_step(scene, epsilon):
     """The scene's time step at ``epsilon``: dt_fraction times the method's stable step."""
     from granular_column.models.hertz import HertzColumn
-    from granular_column.solvers import stable_dt
 
     column = HertzColumn(scene["alpha"], scene["n_grains"], float(epsilon))
     return scene["dt_fraction"] * stable_dt(column, scene["method"], **scene.get("options", {}))

@@ -1,0 +1,260 @@
+"""The step check's routes (solvers/step_check.py) against the true step error: named tables
+(markdown), the nonlinear scene's column (config.yaml ``nonlinear``: alpha, epsilons,
+pulse_steps), N = 10^4 (``--n-grains``), the peaks every 10 time units to depth 0.3 N:
+
+- ``reliability``: for each method (rkn4, the scene's; verlet), step (0.9 and 0.45 stable_dt,
+  where the coarse step is 1.11 and 2 dt), pulse_steps (the scene's 20, and 8) and epsilon,
+  the estimate of the coarse route (Richardson against r dt, its order checked at dt / 2 on
+  the first tenth) and of the doubling route (dt / 2), each per quantity (z_w, w_max, z_v,
+  v_max) over the true error (against the run at dt / 8 and 8 times the steps per passage);
+  the least ratio is what the safety factor must cover; the checks' cost over the run's;
+- ``linear``: the coarse route on the linear column (N = 600) against chebyshev, rkn4 and rk4;
+- ``embedded``: a lower-order solution carried along (verlet at rkn4's steps), its difference
+  to rkn4 over rkn4's true error;
+- ``higher-order``: gear5 (3/16, fifth order) at 0.9 of its bound against rkn4's: the wall
+  time of the run and its true error.
+
+Pinned to one core; each run appends a record (benchmarks/results/step_check/).
+
+    python -m benchmarks.bench_step_check [--tables reliability,linear,embedded,higher-order] [--n-grains N]
+"""
+
+from benchmarks import _common  # noqa: I001  (first: it sets the thread counts)
+
+import time
+
+import numpy as np
+import yaml
+
+from granular_column import HertzColumn, stable_dt
+from granular_column.errors import StepTooCoarseError
+from granular_column.measure.observers import PeakTrack
+from granular_column.measure.peaks import MAX_TIES, track_deviation
+from granular_column.scenes.grid import interval_times
+from granular_column.solvers import step_check
+from granular_column.solvers.base import observe
+from granular_column.solvers.step_control import refined_options
+
+QUANTITIES = ["z_w", "w_max", "z_v", "v_max"]
+# the reference: this many times finer (dt / REFINE, REFINE times the steps per passage)
+REFINE = 8
+# the methods' orders (step_check.ORDERS has rkn4's alone: verlet's is given, as the caller would)
+ORDER = {"rkn4": 4.0, "verlet": 2.0, "rk4": 4.0}
+
+
+def scene():
+    return yaml.safe_load(_common.CONFIG.read_text())["nonlinear"]
+
+
+class Case:
+    """One column and method: the run at ``fraction`` of its stable step (with pulse_steps),
+    its track's times, and a timed run function for the step check."""
+
+    def __init__(self, method, fraction, pulse_steps, epsilon, n, alpha):
+        self.column = HertzColumn(alpha, n, epsilon)
+        self.method = method
+        self.stable = stable_dt(self.column, method)
+        self.options = {"dt": fraction * self.stable, "pulse_steps": pulse_steps}
+        depth = 0.3 * n
+        times = interval_times(10, depth, alpha)
+        t0 = time.perf_counter()
+        self.track = observe(self.column, times, [PeakTrack(times, depth)], method, **self.options).results[0]
+        self.run_s = time.perf_counter() - t0
+        self.times = self.track["t"].to_numpy()
+        self.spent = 0.0
+
+    def run(self, options, count=None, method=None):
+        head = self.times if count is None else self.times[:count]
+        t0 = time.perf_counter()
+        track = observe(self.column, head, [PeakTrack(head)], method or self.method, **options).results[0]
+        self.spent += time.perf_counter() - t0
+        return track
+
+    def estimate(self, route):
+        self.spent = 0.0
+        check = step_check.estimate_step_error(
+            self.run,
+            self.track,
+            self.options,
+            QUANTITIES,
+            method=self.method,
+            stable_dt=self.stable,
+            compare=track_deviation(self.column.alpha),
+            max_ties=MAX_TIES,
+            route=route,
+            order=ORDER[self.method],
+        )
+        return check, self.spent / self.run_s
+
+    def true_error(self, values=None):
+        """The largest relative deviation of each quantity from the run at dt / REFINE (ties out)."""
+        reference = self.run(refined_options(self.options, factor=REFINE, shadow=False))
+        values = self.track if values is None else values
+        n = min(len(values), len(reference))
+        deviation = track_deviation(self.column.alpha)(
+            values[QUANTITIES].to_numpy()[:n], reference[QUANTITIES].to_numpy()[:n]
+        )
+        return np.nan_to_num(deviation, nan=0.0).max(axis=0), reference
+
+
+def reliability_table(record, n=10_000):
+    config = scene()
+    print(f"## The step check's estimate over the true error, N={n}, peaks to depth {int(0.3 * n)}\n")
+    print(
+        "| method | dt / stable | K | epsilon | true (max) | coarse / true (min over z_w, w_max, z_v, v_max) "
+        "| order | route | doubling / true (min) | coarse cost | doubling cost | unchecked / true (min) |"
+    )
+    print("|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|")
+    ratios = {"coarse": [], "doubling": []}
+    costs = {"coarse": [], "doubling": []}
+    for method in ("rkn4", "verlet"):
+        Case(method, 0.9, 8, 1.0, n, config["alpha"])  # warm-up: the kernels compile or load
+        for fraction in (0.9, 0.45):
+            for k in (config["options"]["pulse_steps"], 8):
+                for eps in map(float, config["epsilon"]):
+                    case = Case(method, fraction, k, eps, n, config["alpha"])
+                    true, _ = case.true_error()
+                    try:
+                        coarse, coarse_cost = case.estimate("coarse")
+                        double, double_cost = case.estimate("doubling")
+                    except StepTooCoarseError as error:  # lobe ties beyond MAX_TIES
+                        print(f"| {method} | {fraction:g} | {k} | {eps:g} | {true.max():.2e} | {error} |")
+                        continue
+                    # Richardson at the method's order, no order check (what the order check adds)
+                    ratio = min(2.0, step_check.STABLE_MARGIN / fraction)
+                    coarse_track = case.run(refined_options(case.options, factor=1 / ratio, shadow=False))
+                    m = min(len(coarse_track), len(case.track))
+                    raw = track_deviation(case.column.alpha)(
+                        coarse_track[QUANTITIES].to_numpy()[:m], case.track[QUANTITIES].to_numpy()[:m]
+                    )
+                    raw = np.nan_to_num(raw, nan=0.0).max(axis=0) / (ratio ** ORDER[method] - 1)
+                    # per quantity, where the true error is above rounding
+                    seen = true > 1e-12
+                    rc = np.array([coarse.by_quantity[q] for q in QUANTITIES])[seen] / true[seen]
+                    rd = np.array([double.by_quantity[q] for q in QUANTITIES])[seen] / true[seen]
+                    key = f"reliability/{method}/{fraction:g}/K={k}/eps={eps:g}"
+                    record.value(f"{key}/true", float(true.max()))
+                    record.value(f"{key}/unchecked_ratio", float((raw[seen] / true[seen]).min()))
+                    if coarse.route == "coarse":
+                        ratios["coarse"].extend(rc)
+                        costs["coarse"].append(coarse_cost)
+                        record.value(f"{key}/coarse_ratio", float(rc.min()) if rc.size else np.nan)
+                        record.value(f"{key}/order", coarse.order)
+                    ratios["doubling"].extend(rd)
+                    costs["doubling"].append(double_cost)
+                    record.value(f"{key}/doubling_ratio", float(rd.min()) if rd.size else np.nan)
+                    order = "-" if coarse.order is None else f"{coarse.order:.2f}"
+                    print(
+                        f"| {method} | {fraction:g} | {k} | {eps:g} | {true.max():.2e} | "
+                        f"{rc.min() if rc.size else np.nan:.2f} | {order} | {coarse.route} | "
+                        f"{rd.min() if rd.size else np.nan:.2f} | {coarse_cost:.2f} | {double_cost:.2f} | "
+                        f"{(raw[seen] / true[seen]).min():.2f} |",
+                        flush=True,
+                    )
+    print()
+    for route in ("coarse", "doubling"):
+        r = np.asarray(ratios[route])
+        if r.size:
+            record.value(f"reliability/{route}/min_ratio", float(r.min()))
+            record.value(f"reliability/{route}/median_cost", float(np.median(costs[route])))
+            print(
+                f"{route}: estimate / true over {r.size} (case, quantity) pairs: min {r.min():.3g}, median "
+                f"{np.median(r):.3g}, max {r.max():.3g} (SAFETY={step_check.SAFETY:g} included in coarse); "
+                f"check cost / run: median {np.median(costs[route]):.2f}"
+            )
+
+
+def linear_table(record, n=600):
+    """The coarse route on the linear column (Column, alpha = 3/2, N = 600, peaks every 5 to
+    t = 195) against chebyshev (exact to 1e-12): estimate / true per quantity."""
+    from granular_column import Column
+
+    print(f"\n## The coarse route on the linear column against chebyshev, N={n}\n")
+    print("| method | dt / stable | order | estimate / true (min over quantities) |")
+    print("|---|---:|---:|---:|")
+    column = Column(1.5, n)
+    times = np.arange(5.0, 200.0, 5.0)
+    exact = observe(column, times, [PeakTrack(times)], "chebyshev").results[0]
+    for method, fraction in (("rkn4", 0.9), ("rkn4", 0.45), ("rkn4", 0.2), ("rk4", 0.9), ("rk4", 0.45)):
+        options = {"dt": fraction * stable_dt(column, method)}
+
+        def run(opts, count=None, method=method):
+            head = times if count is None else times[:count]
+            return observe(column, head, [PeakTrack(head)], method, **opts).results[0]
+
+        track = run(options)
+        check = step_check.estimate_step_error(
+            run,
+            track,
+            options,
+            QUANTITIES,
+            method=method,
+            stable_dt=stable_dt(column, method),
+            order=ORDER[method],
+        )
+        true = np.nan_to_num(
+            track_deviation(1.5)(track[QUANTITIES].to_numpy(), exact[QUANTITIES].to_numpy()), nan=0.0
+        ).max(axis=0)
+        ratio = float(min(check.by_quantity[q] / t for q, t in zip(QUANTITIES, true, strict=True)))
+        record.value(f"linear/{method}/{fraction:g}/ratio", ratio)
+        order = "-" if check.order is None else f"{check.order:.2f}"
+        print(f"| {method} | {fraction:g} | {order} | {ratio:.2f} |", flush=True)
+
+
+def embedded_table(record, n=10_000):
+    config = scene()
+    print(f"\n## A lower-order solution carried along: verlet at rkn4's steps, N={n}\n")
+    print("| epsilon | rkn4 true error | verlet - rkn4 | ratio |")
+    print("|---:|---:|---:|---:|")
+    for eps in (1e-3, 1.0, 100.0, 1e4):
+        case = Case("rkn4", 0.9, config["options"]["pulse_steps"], eps, n, config["alpha"])
+        true, _ = case.true_error()
+        # verlet at rkn4's step (within verlet's bound: 0.9 * 3.16 / 2 > 1 of verlet's stable dt is not)
+        dt = min(case.options["dt"], 0.999 * stable_dt(case.column, "verlet"))
+        low = case.run({**case.options, "dt": dt}, method="verlet")
+        m = min(len(low), len(case.track))
+        diff = step_check.relative_deviation(
+            low[QUANTITIES].to_numpy()[:m], case.track[QUANTITIES].to_numpy()[:m]
+        )
+        ratio = float(diff.max() / true.max())
+        record.value(f"embedded/eps={eps:g}/ratio", ratio)
+        print(f"| {eps:g} | {true.max():.2e} | {diff.max():.2e} | {ratio:.3g} |", flush=True)
+
+
+def higher_order_table(record, n=10_000):
+    config = scene()
+    print(f"\n## A higher-order stepper: gear5 (3/16) against rkn4, both at 0.9 of their bound, N={n}\n")
+    print("| epsilon | rkn4 run (s) | rkn4 error | gear5 run (s) | gear5 error | gear5 / rkn4 time |")
+    print("|---:|---:|---:|---:|---:|---:|")
+    k = config["options"]["pulse_steps"]
+    Case("gear5", 0.9, k, 1.0, n, config["alpha"])  # warm-up: the kernels compile or load
+    for eps in (1e-3, 1.0, 100.0, 1e4):
+        rkn4 = Case("rkn4", 0.9, k, eps, n, config["alpha"])
+        rkn4_true, reference = rkn4.true_error()
+        gear = Case("gear5", 0.9, k, eps, n, config["alpha"])
+        m = min(len(gear.track), len(reference))
+        gear_true = np.nan_to_num(
+            track_deviation(config["alpha"])(
+                gear.track[QUANTITIES].to_numpy()[:m], reference[QUANTITIES].to_numpy()[:m]
+            ),
+            nan=0.0,
+        ).max()
+        ratio = gear.run_s / rkn4.run_s
+        record.value(f"higher-order/eps={eps:g}/time_ratio", ratio)
+        record.value(f"higher-order/eps={eps:g}/gear5_error", float(gear_true))
+        print(
+            f"| {eps:g} | {rkn4.run_s:.3f} | {rkn4_true.max():.2e} | {gear.run_s:.3f} | {gear_true:.2e} "
+            f"| {ratio:.2f} |",
+            flush=True,
+        )
+
+
+TABLES = {
+    "reliability": (reliability_table, True),
+    "linear": (linear_table, False),
+    "embedded": (embedded_table, True),
+    "higher-order": (higher_order_table, True),
+}
+
+if __name__ == "__main__":
+    _common.run_tables("step_check", __doc__, TABLES, "grains of the column (default 10^4)")

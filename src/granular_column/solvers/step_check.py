@@ -1,0 +1,228 @@
+"""The step check of a fixed-step run, for any stepper: the step error of what the run
+measures, estimated from companion runs and refused above a tolerance (StepTooCoarseError).
+
+The caller gives ``run(options, count)``, which measures the first ``count`` outputs of the
+run (all with None) under a stepper's ``options`` as a table, the run's own table ``values``,
+its ``options``, the columns to check and the tolerance (relative). Two routes:
+
+* ``"coarse"`` (the default): Richardson against a coarser companion. The run again at
+  r dt (r = min(2, STABLE_MARGIN stable_dt / dt), the step control's steps per passage over r:
+  ``step_control.refined_options``), and
+
+      error(dt) ~ |q(r dt) - q(dt)| / (r^p - 1),
+
+  p the method's order on these quantities (ORDERS, measured: docs/solvers.md "Step check"),
+  times SAFETY. The order is checked on the first ORDER_FRACTION of the outputs, run once
+  more at dt / 2: there the ratio of the two differences gives the observed order p_obs
+  (:func:`observed_order`), and the estimate divides by r^min(p, p_obs) - 1. The companion
+  costs 1 / r of a run and the order check 2 ORDER_FRACTION.
+* ``"doubling"``: the run again at dt / 2 (and twice the steps per passage); the estimate is
+  |q(dt) - q(dt/2)|, as the scenes checked before (a second run at twice the steps).
+
+The coarse route falls back to doubling, never passes silently, when the coarse step would be
+unstable or too close to the run's (r < MIN_RATIO), when the coarse run fails (a RunError:
+unstable, a window's check), when the order cannot be measured or lies below MIN_ORDER, or
+for a method without a measured order. :class:`StepCheck` records which route decided and why.
+
+Which rows compare is the caller's (``compare``: the run's table and the companion's to an
+array of relative deviations, rows x columns, NaN where a row is not comparable, e.g. a peak
+that lies on another lobe; ``measure.peaks.track_deviation``); at most ``max_ties`` of the
+rows (a fraction; at least one row) may be NaN.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from granular_column.errors import ConfigError, RunError, StepTooCoarseError
+from granular_column.solvers.step_control import refined_options
+
+# The methods' orders on the peak quantities (z_w, w_max, z_v, v_max) of a conservative run,
+# measured (benchmarks/bench_step_check.py, docs/solvers.md "Step check"): rkn4 4, the order
+# the scenes' runs take. The others take the doubling route unless the caller gives ``order``:
+# verlet's measured order is 2, but at the steps measured its estimate fell to 0.66 of the true
+# error (SAFETY included), and rk4 at 0.45 stable_dt on the linear column was outside the
+# asymptotic range while its order check passed (tests/test_step_check.py). A damped law drops
+# the kick-drift methods to first order (the steppers' module docstring).
+ORDERS = {"rkn4": 4.0}
+# The factor the estimate is multiplied by: the measured estimate / true error over the
+# committed scenes' runs never fell below 1 / SAFETY (docs/solvers.md "Step check")
+SAFETY = 2.0
+# The coarse step's largest fraction of the stable step (rounding must not lift it above)
+STABLE_MARGIN = 0.999
+# Below this step ratio the coarse companion's difference is too small a multiple of the error
+MIN_RATIO = 1.05
+# The stretch of outputs (a fraction, at least ORDER_OUTPUTS) that the order check reruns at dt / 2
+ORDER_FRACTION = 0.1
+ORDER_OUTPUTS = 3
+# The least observed order that the coarse route takes (below: outside the asymptotic range)
+MIN_ORDER = 1.0
+# Differences below this (relative) are rounding, not step error: no order is read from them
+NOISE = 1e-12
+
+
+@dataclass(frozen=True)
+class StepCheck:
+    """What a step check found: the ``route`` that decided ("coarse" or "doubling"), the
+    largest ``estimate`` of the relative step error, the column and row where it lies, the
+    run's and the companion's values there, the companion's step ``ratio`` (r, or 1/2), the
+    observed ``order`` (coarse route) and why the coarse route was not taken (``fallback``)."""
+
+    route: str
+    estimate: float
+    quantity: str
+    row: int
+    value: float
+    companion: float
+    ratio: float
+    order: float | None = None
+    fallback: str | None = None
+    by_quantity: dict | None = None  # the largest estimate of each column
+    estimates: np.ndarray | None = None  # every row's and column's estimate
+    label: str = ""  # the row, as the caller's ``label`` names it
+
+
+def relative_deviation(values, companion):
+    """|values - companion| / |companion|, row by row (the default ``compare``)."""
+    values, companion = np.asarray(values, dtype=float), np.asarray(companion, dtype=float)
+    return np.abs(values - companion) / np.maximum(np.abs(companion), 1e-300)
+
+
+def observed_order(coarse, half, ratio):
+    """The order p at which a coarse difference |q(r dt) - q(dt)| and a fine one
+    |q(dt) - q(dt/2)| stand in the ratio (r^p - 1) / (1 - 2^-p) (increasing in p); None if
+    either is rounding (NOISE)."""
+    if not (coarse > NOISE and half > NOISE):
+        return None
+    target = coarse / half
+    lo, hi = 1e-3, 16.0
+    f = lambda p: (ratio**p - 1) / (1 - 2.0**-p)  # noqa: E731
+    if target <= f(lo):
+        return 0.0
+    if target >= f(hi):
+        return hi
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if f(mid) < target else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+def estimate_step_error(
+    run,
+    values,
+    options,
+    quantities,
+    *,
+    method,
+    stable_dt=None,
+    order=None,
+    compare=None,
+    max_ties=0.0,
+    route="coarse",
+    label=None,
+):
+    """The step error of the run ``values`` (its table) by ``route`` (module docstring);
+    returns a :class:`StepCheck`. ``stable_dt``: the run's stable step (the coarse route needs
+    it); ``order``: the method's order on these quantities (default ORDERS[method]);
+    ``label(row)``: a row's name in messages (default "output <row>")."""
+    if "dt" not in options:
+        raise ConfigError(f"a step check needs a fixed-step method with a dt option, got method={method!r}")
+    if route not in ("coarse", "doubling"):
+        raise ConfigError(f"route={route!r}: a step check's route is 'coarse' or 'doubling'")
+    compare = relative_deviation if compare is None else compare
+    quantities = list(quantities)
+    main = np.asarray(values[quantities], dtype=float)
+    count = len(main)
+    order = ORDERS.get(method) if order is None else order
+    reason = _coarse_refusal(route, options, stable_dt, order)
+    if reason is None:
+        ratio = min(2.0, STABLE_MARGIN * stable_dt / options["dt"])
+        coarser = refined_options(options, factor=1 / ratio, shadow=False)
+        try:
+            coarse = _measure(run, coarser, count, quantities)
+        except (RunError, ConfigError) as error:  # unstable, or refused as above the bound
+            reason = f"the coarse run at {ratio:.4g} dt failed ({type(error).__name__}: {error})"
+    if reason is None:
+        head = max(ORDER_OUTPUTS, math.ceil(ORDER_FRACTION * count))
+        half = _measure(run, refined_options(options, shadow=False), min(head, count), quantities)
+        fine = _deviations(compare, main[: len(half)], half, max_ties, "dt / 2", options, method)
+        near = _deviations(compare, coarse[: len(half)], main[: len(half)], max_ties, "r dt", options, method)
+        p_obs = observed_order(np.nanmax(near), np.nanmax(fine), ratio)
+        if p_obs is None or p_obs < MIN_ORDER:
+            reason = f"the observed order {p_obs} on the first {len(half)} outputs is below {MIN_ORDER:g}"
+        else:
+            deviation = _deviations(compare, coarse, main, max_ties, f"{ratio:.4g} dt", options, method)
+            estimate = SAFETY * deviation / (ratio ** min(order, p_obs) - 1)
+            return _result("coarse", estimate, quantities, main, coarse, ratio, p_obs, None, label)
+    half = _measure(run, refined_options(options, shadow=False), count, quantities)
+    deviation = _deviations(compare, main, half, max_ties, "dt / 2", options, method)
+    return _result("doubling", deviation, quantities, main, half, 0.5, None, reason, label)
+
+
+def check_step(run, values, options, tol, quantities, *, method, **kwargs):
+    """:func:`estimate_step_error`, and StepTooCoarseError naming the quantity, the values,
+    the estimate, the route and the tolerance if the estimate exceeds ``tol``."""
+    check = estimate_step_error(run, values, options, quantities, method=method, **kwargs)
+    if check.estimate > tol:
+        why = "" if check.fallback is None else "; " + check.fallback
+        at = "at dt/2" if check.route == "doubling" else f"at {check.ratio:.4g} dt (order {check.order:.3g})"
+        raise StepTooCoarseError(
+            f"{method} at dt={options['dt']:g}: {check.quantity} at {check.label} is "
+            f"{check.value:.10g}, {check.companion:.10g} {at}: an estimated step error of "
+            f"{check.estimate:.3g} (relative, {check.route} check{why}), above "
+            f"the tolerance {tol:g}; lower the step (dt_fraction)"
+        )
+    return check
+
+
+def _coarse_refusal(route, options, stable_dt, order):
+    """Why the coarse route cannot be taken (None: it can)."""
+    if route != "coarse":
+        return "the doubling route was asked for"
+    if order is None:
+        return "the method has no measured order (ORDERS)"
+    if stable_dt is None:
+        return "no stable step was given"
+    if STABLE_MARGIN * stable_dt / options["dt"] < MIN_RATIO:
+        return f"a coarser step is unstable: stable_dt / dt = {stable_dt / options['dt']:.4g}"
+    return None
+
+
+def _measure(run, options, count, quantities):
+    table = run(options, count)
+    return np.asarray(table[quantities], dtype=float)[:count]
+
+
+def _deviations(compare, values, companion, max_ties, where, options, method):
+    """compare(values, companion) over their common rows; StepTooCoarseError if more rows than
+    ``max_ties`` (a fraction, at least one) are not comparable (NaN)."""
+    n = min(len(values), len(companion))
+    deviation = np.asarray(compare(values[:n], companion[:n]), dtype=float)
+    ties = np.isnan(deviation).any(axis=1)
+    if ties.sum() > max(1, max_ties * n):
+        raise StepTooCoarseError(
+            f"{method} at dt={options['dt']:g}: {int(ties.sum())} of {n} outputs are not comparable with "
+            f"the run at {where} (first output {int(np.argmax(ties))}), more than max_ties={max_ties:g} "
+            f"allows; lower the step (dt_fraction)"
+        )
+    return np.where(np.isnan(deviation), 0.0, deviation)
+
+
+def _result(route, estimate, quantities, main, companion, ratio, order, fallback, label):
+    row, col = np.unravel_index(np.argmax(estimate), estimate.shape)
+    name = f"output {row}" if label is None else label(int(row))
+    return StepCheck(
+        route=route,
+        estimate=float(estimate[row, col]),
+        quantity=quantities[col],
+        row=int(row),
+        value=float(main[row, col]),
+        companion=float(companion[row, col]),
+        ratio=ratio,
+        order=order,
+        fallback=fallback,
+        by_quantity={q: float(e) for q, e in zip(quantities, estimate.max(axis=0), strict=True)},
+        estimates=estimate,
+        label=name,
+    )

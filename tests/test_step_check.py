@@ -1,0 +1,172 @@
+"""The generic step check (solvers/step_check.py): its estimate bounds the true step error on
+the linear column (against chebyshev, exact to 1e-12) and on a Hertz column (against a 16
+times smaller step), a too-coarse step is refused naming the quantity, the coarse route falls
+back to step doubling when 2 dt is unstable, when the coarse run fails and when the order check
+fails, and the scenes' checks go through it."""
+
+import numpy as np
+import pytest
+
+from granular_column import Column, HertzColumn, stable_dt
+from granular_column.errors import StepTooCoarseError, UnstableIntegrationError
+from granular_column.measure.observers import PeakTrack
+from granular_column.measure.peaks import track_deviation
+from granular_column.solvers import step_check
+from granular_column.solvers.base import observe
+from granular_column.solvers.step_control import refined_options
+
+COLUMNS = ["z_w", "w_max", "z_v", "v_max"]
+ORDER = {"rkn4": None, "verlet": 2.0}  # verlet's is not in step_check.ORDERS: given here
+
+
+def peak_run(column, times, method):
+    def run(options, count=None):
+        head = times if count is None else times[:count]
+        return observe(column, head, [PeakTrack(head)], method, **options).results[0]
+
+    return run
+
+
+def true_error(track, reference, alpha):
+    n = min(len(track), len(reference))
+    deviation = track_deviation(alpha)(track[COLUMNS].to_numpy()[:n], reference[COLUMNS].to_numpy()[:n])
+    return np.nan_to_num(deviation, nan=0.0).max(axis=0)
+
+
+@pytest.mark.parametrize(
+    ("method", "fraction"), [("rkn4", 0.9), ("rkn4", 0.45), ("rkn4", 0.2), ("verlet", 0.2)]
+)
+def test_the_estimate_bounds_the_true_error_on_the_linear_column(method, fraction):
+    column = Column(1.5, 600)
+    times = np.arange(5.0, 200.0, 5.0)
+    options = {"dt": fraction * stable_dt(column, method)}
+    run = peak_run(column, times, method)
+    track = run(options)
+    exact = observe(column, times, [PeakTrack(times)], "chebyshev").results[0]
+    check = step_check.estimate_step_error(
+        run, track, options, COLUMNS, method=method, stable_dt=stable_dt(column, method), order=ORDER[method]
+    )
+    assert check.route == "coarse" and check.order > 1
+    true = true_error(track, exact, 1.5)
+    estimate = np.array([check.by_quantity[q] for q in COLUMNS])
+    assert true.max() > 1e-9  # a step error above chebyshev's
+    assert np.all(estimate >= true)
+    assert estimate.max() < 20 * true.max()  # and not wildly above it
+
+
+@pytest.mark.parametrize("epsilon", [1.0, 100.0, 1e4])
+def test_the_estimate_bounds_the_true_error_on_a_hertz_column(epsilon):
+    column = HertzColumn(1.5, 1500, epsilon)
+    times = np.arange(10.0, 160.0, 10.0)
+    bound = stable_dt(column, "rkn4")
+    options = {"dt": 0.9 * bound, "pulse_steps": 8}
+    run = peak_run(column, times, "rkn4")
+    track = run(options)
+    finer = run(refined_options(options, factor=16))
+    check = step_check.estimate_step_error(run, track, options, COLUMNS, method="rkn4", stable_dt=bound)
+    assert check.route == "coarse"
+    true = true_error(track, finer, 1.5)
+    assert true.max() > 1e-9
+    assert np.all(np.array([check.by_quantity[q] for q in COLUMNS]) >= true)
+
+
+def test_a_too_coarse_step_is_refused_naming_the_quantity_the_values_and_the_tolerance():
+    column = HertzColumn(1.5, 1500, 100.0)
+    times = np.arange(10.0, 160.0, 10.0)
+    bound = stable_dt(column, "rkn4")
+    options = {"dt": 0.9 * bound}
+    run = peak_run(column, times, "rkn4")
+    track = run(options)
+    with pytest.raises(
+        StepTooCoarseError, match=r"(z_w|w_max|z_v|v_max) at output \d+ is .* above the tolerance 1e-09"
+    ):
+        step_check.check_step(run, track, options, 1e-9, COLUMNS, method="rkn4", stable_dt=bound)
+    check = step_check.check_step(run, track, options, 1e-2, COLUMNS, method="rkn4", stable_dt=bound)
+    assert check.route == "coarse" and check.estimate < 1e-2
+
+
+def synthetic(order, calls, fail_above=np.inf):
+    """A run whose one quantity is 1 + dt^order at each of 10 outputs (its step error exactly
+    dt^order); it records the steps it ran at and fails (unstable) above ``fail_above``."""
+    import pandas as pd
+
+    def run(options, count=None):
+        calls.append(options["dt"])
+        if options["dt"] > fail_above:
+            raise UnstableIntegrationError(f"dt={options['dt']} blew up")
+        rows = 10 if count is None else count
+        return pd.DataFrame({"q": (1.0 + options["dt"] ** order) * (1.0 + np.arange(rows) / 10)})
+
+    return run
+
+
+@pytest.mark.parametrize("order", [2.0, 4.0])
+def test_the_coarse_route_on_an_exact_power_law_is_safety_times_the_true_error(order):
+    calls = []
+    run = synthetic(order, calls)
+    options = {"dt": 0.1}
+    values = run(options)
+    check = step_check.estimate_step_error(
+        run, values, options, ["q"], method="m", order=order, stable_dt=1.0
+    )
+    assert check.route == "coarse" and check.order == pytest.approx(order, rel=0.02)
+    true = 0.1**order / (1 + 0.1**order)  # relative to the exact 1
+    assert check.estimate == pytest.approx(step_check.SAFETY * true, rel=0.05)
+    assert calls[1:] == [0.2, 0.05]  # the coarse companion, then the order check at dt / 2
+
+
+def test_the_check_falls_back_to_doubling_when_2_dt_is_unstable():
+    calls = []
+    run = synthetic(4.0, calls)
+    values = run({"dt": 0.1})
+    check = step_check.estimate_step_error(
+        run, values, {"dt": 0.1}, ["q"], method="rkn4", stable_dt=0.1 * step_check.MIN_RATIO * 0.99
+    )
+    assert check.route == "doubling" and "unstable" in check.fallback
+    assert calls[1:] == [0.05]  # no coarse run was tried
+    # a coarse run that blows up: the same fallback, after it
+    calls.clear()
+    run = synthetic(4.0, calls, fail_above=0.15)
+    check = step_check.estimate_step_error(run, values, {"dt": 0.1}, ["q"], method="rkn4", stable_dt=1.0)
+    assert check.route == "doubling" and "UnstableIntegrationError" in check.fallback
+    assert calls == [0.2, 0.05]
+    # and a real column: rkn4 at 0.99 of its bound has no stable coarser step
+    column = HertzColumn(1.5, 800, 100.0)
+    times = np.arange(10.0, 60.0, 10.0)
+    bound = stable_dt(column, "rkn4")
+    peaks = peak_run(column, times, "rkn4")
+    check = step_check.estimate_step_error(
+        peaks, peaks({"dt": 0.99 * bound}), {"dt": 0.99 * bound}, COLUMNS, method="rkn4", stable_dt=bound
+    )
+    assert check.route == "doubling" and check.ratio == 0.5
+
+
+def test_the_check_falls_back_to_doubling_outside_the_asymptotic_range():
+    # the error falls as dt^0.5: the order check sees 0.5 < MIN_ORDER; Richardson at the
+    # method's order 4 would underestimate it 3-fold, doubling measures it
+    calls = []
+    run = synthetic(0.5, calls)
+    values = run({"dt": 0.1})
+    check = step_check.estimate_step_error(run, values, {"dt": 0.1}, ["q"], method="rkn4", stable_dt=1.0)
+    assert check.route == "doubling" and "observed order" in check.fallback
+    with pytest.raises(StepTooCoarseError, match=r"q at output \d+ .* doubling check; the observed order"):
+        step_check.check_step(run, values, {"dt": 0.1}, 0.01, ["q"], method="rkn4", stable_dt=1.0)
+
+
+def test_the_scenes_checks_go_through_the_generic_one(monkeypatch):
+    from granular_column.scenes import loss_map
+    from granular_column.scenes.nonlinear import measure_peaks
+    from test_loss_map import small
+
+    def refuse(*args, **kwargs):
+        raise StepTooCoarseError("forced by the test")
+
+    column = HertzColumn(1.5, 800, 1.0)
+    times = np.arange(10.0, 60.0, 10.0)
+    dt = 0.9 * stable_dt(column, "rkn4")
+    assert measure_peaks(column, times, "rkn4", dt=dt, peak_tol=1e-4)[0].attrs["step_route"] == "coarse"
+    monkeypatch.setattr(step_check, "estimate_step_error", refuse)
+    with pytest.raises(StepTooCoarseError, match="forced by the test"):
+        measure_peaks(column, times, "rkn4", dt=dt, peak_tol=1e-4)
+    with pytest.raises(StepTooCoarseError, match="forced by the test"):
+        loss_map.measure_cells(small(), 1.0, [3e-2], 300, 250, {}, [0.1], step_tol=0.02)
