@@ -321,7 +321,8 @@ def deep_run(record, n, epsilon):
         record.value(f"deep-run/{name}/deviation", check.result.estimate)
         print(
             f"  step check ({check.result.route}, companion at {check.result.ratio:.4g} dt, order "
-            f"{check.result.order}): {check.median:.1f} s, estimate {check.result.estimate:.2g} "
+            f"{check.result.order}, fallback: {check.result.fallback}): {check.median:.1f} s, "
+            f"estimate {check.result.estimate:.2g} "
             f"(peak_tol {peak_tol:g}); run with its check: {run.wall_time + check.median:.1f} s, "
             f"check / run {check.median / run.wall_time:.2f}",
             flush=True,

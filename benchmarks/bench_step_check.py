@@ -8,6 +8,7 @@ pulse_steps), N = 10^4 (``--n-grains``), the peaks every 10 time units to depth 
   the first tenth) and of the doubling route (dt / 2), each per quantity (z_w, w_max, z_v,
   v_max) over the true error (against the run at dt / 8 and 8 times the steps per passage);
   the least ratio is what the safety factor must cover; the checks' cost over the run's;
+- ``deep``: the deep scene's runs at N = 10^5 (eps = 1e-3, 1, 100, 1e4), both routes;
 - ``linear``: the coarse route on the linear column (N = 600) against chebyshev, rkn4 and rk4;
 - ``embedded``: a lower-order solution carried along (verlet at rkn4's steps), its difference
   to rkn4 over rkn4's true error;
@@ -16,7 +17,8 @@ pulse_steps), N = 10^4 (``--n-grains``), the peaks every 10 time units to depth 
 
 Pinned to one core; each run appends a record (benchmarks/results/step_check/).
 
-    python -m benchmarks.bench_step_check [--tables reliability,linear,embedded,higher-order] [--n-grains N]
+    python -m benchmarks.bench_step_check [--tables reliability,deep,linear,embedded,higher-order]
+        [--n-grains N]
 """
 
 from benchmarks import _common  # noqa: I001  (first: it sets the thread counts)
@@ -164,6 +166,44 @@ def reliability_table(record, n=10_000):
             )
 
 
+def deep_table(record, n=100_000):
+    """The deep scene's runs (config.yaml ``nonlinear_deep``: the moving window, window_step,
+    pulse_steps 16, forming_steps 128) at N = 10^5, the front to 0.9 N: the estimate of each
+    route against the true error (dt / 8), and where the true error is largest (row, depth)."""
+    from granular_column.models import theory
+    from granular_column.scenes.nonlinear import check_step, scene_step
+    from granular_column.scenes.nonlinear_deep import deep_scene, run_options
+
+    deep = deep_scene(yaml.safe_load(_common.CONFIG.read_text()))
+    print(f"\n## The deep scene's runs, N={n}, front to 0.9 N\n")
+    print("| epsilon | true | worst row | its z_v | doubling | coarse | coarse order | coarse / true |")
+    print("|---:|---:|---:|---:|---:|---:|---:|---:|")
+    for eps in (1e-3, 1.0, 100.0, 1e4):
+        column = HertzColumn(deep["alpha"], n, eps)
+        options = {"dt": scene_step({**deep, "n_grains": n}, eps), **run_options(deep, eps)}
+        times = np.arange(10.0, float(theory.front_arrival_time(0.9 * n, deep["alpha"])), 10.0)
+        track = observe(column, times, [PeakTrack(times, 0.9 * n)], deep["method"], **options).results[0]
+        head = track["t"].to_numpy()
+        finer = observe(
+            column, head, [PeakTrack(head)], deep["method"], **refined_options(options, REFINE, shadow=False)
+        ).results[0]
+        compare = track_deviation(deep["alpha"])
+        true = np.nan_to_num(compare(track[QUANTITIES].to_numpy(), finer[QUANTITIES].to_numpy()), nan=0.0)
+        row = int(np.unravel_index(np.argmax(true), true.shape)[0])
+        double = check_step(column, track, deep["method"], 1.0, route="doubling", **options)
+        coarse = check_step(column, track, deep["method"], 1.0, route="coarse", **options)
+        key = f"deep/eps={eps:g}"
+        record.value(f"{key}/true", float(true.max()))
+        record.value(f"{key}/doubling", double.estimate)
+        record.value(f"{key}/coarse", coarse.estimate)
+        order = "-" if coarse.order is None else f"{coarse.order:.2f}"
+        print(
+            f"| {eps:g} | {true.max():.3g} | {row} | {track['z_v'].iloc[row]:.5f} | {double.estimate:.3g} | "
+            f"{coarse.estimate:.3g} | {order} | {coarse.estimate / true.max():.2f} |",
+            flush=True,
+        )
+
+
 def linear_table(record, n=600):
     """The coarse route on the linear column (Column, alpha = 3/2, N = 600, peaks every 5 to
     t = 195) against chebyshev (exact to 1e-12): estimate / true per quantity."""
@@ -251,6 +291,7 @@ def higher_order_table(record, n=10_000):
 
 TABLES = {
     "reliability": (reliability_table, True),
+    "deep": (deep_table, False),
     "linear": (linear_table, False),
     "embedded": (embedded_table, True),
     "higher-order": (higher_order_table, True),

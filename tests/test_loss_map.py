@@ -85,7 +85,8 @@ def test_steel_at_one_millimetre_per_second_loses_from_depth_13():
 @pytest.mark.slow
 def test_a_step_check_stricter_than_the_step_refuses_the_cells():
     """Deep cells (depth ~500, where the step is no longer the outputs') move at dt/2."""
-    with pytest.raises(StepTooCoarseError, match=r"loss_depth at epsilon=1, tau=0.003, tolerance 0.1 is .* at dt/2"):
+    named = r"loss_depth at epsilon=1, tau=0.003, tolerance 0.1 is .* at dt/2"
+    with pytest.raises(StepTooCoarseError, match=named):
         loss_map.measure_cells(small(), 1.0, [3e-3], 2000, 1800, {}, [0.1], step_tol=1e-9)
 
 

@@ -155,7 +155,7 @@ def test_the_check_falls_back_to_doubling_outside_the_asymptotic_range():
 
 def test_the_scenes_checks_go_through_the_generic_one(monkeypatch):
     from granular_column.scenes import loss_map
-    from granular_column.scenes.nonlinear import measure_peaks
+    from granular_column.scenes.nonlinear import STEP_ROUTE, measure_peaks
     from test_loss_map import small
 
     def refuse(*args, **kwargs):
@@ -164,7 +164,7 @@ def test_the_scenes_checks_go_through_the_generic_one(monkeypatch):
     column = HertzColumn(1.5, 800, 1.0)
     times = np.arange(10.0, 60.0, 10.0)
     dt = 0.9 * stable_dt(column, "rkn4")
-    assert measure_peaks(column, times, "rkn4", dt=dt, peak_tol=1e-4)[0].attrs["step_route"] == "coarse"
+    assert measure_peaks(column, times, "rkn4", dt=dt, peak_tol=1e-4)[0].attrs["step_route"] == STEP_ROUTE
     monkeypatch.setattr(step_check, "estimate_step_error", refuse)
     with pytest.raises(StepTooCoarseError, match="forced by the test"):
         measure_peaks(column, times, "rkn4", dt=dt, peak_tol=1e-4)

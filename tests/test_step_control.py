@@ -125,8 +125,8 @@ def test_the_controlled_step_meets_its_tolerance_where_the_fixed_one_fails(epsil
 def test_the_step_check_takes_a_lobe_tie_for_a_tie_not_a_step_error():
     # eps = 30 at N = 10^6: where two lobes are as high, the run and its rerun at dt/2 may
     # pick different ones (the depth jumps by a lobe, the value does not move)
-    from granular_column.models import theory
     from granular_column.measure.peaks import LOBE_TIE
+    from granular_column.models import theory
     from granular_column.scenes.nonlinear import check_step
 
     column = HertzColumn(1.5, 1500, 100.0)

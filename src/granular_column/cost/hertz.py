@@ -28,7 +28,6 @@ from granular_column.models import theory
 from granular_column.models.hertz import HertzColumn
 from granular_column.scenes.grid import interval_times
 from granular_column.solvers.base import energy_bound
-from granular_column.solvers.step_check import ORDER_FRACTION
 from granular_column.solvers.steppers import Stepper
 from granular_column.solvers.window import window_size
 
@@ -46,9 +45,6 @@ DOP853_RHS_PER_TIME = 500.0
 ALPHA_PENALTY = 20.0  # pow instead of d sqrt(d)
 # the driver's and the observers' Python work per output, which dominates a run sampled finely
 OUTPUT_S = section("hertz")["output_s"]
-# The step check's order check (solvers.step_check): the first ORDER_FRACTION of the outputs at
-# dt / 2, a fraction of the run at dt / 2 (its early outputs are the cheaper: the pulse is near the top)
-CHECK_PREFIX = ORDER_FRACTION
 STATE_ARRAYS = 24  # arrays of N doubles a run holds besides its outputs: the state, its copies
 
 
@@ -121,9 +117,9 @@ def scene_job(scene, epsilon, dt) -> dict:
     t_end = interval_times(scene["interval"], scene["stop_depth"], scene["alpha"])[-1]
     every = scene["interval"] / scene["samples"]
     seconds, _ = run_cost(*args, t_end, epsilon, method, dt=dt, output_every=every, pulse_steps=k)
-    if scene.get("peak_tol") is not None:  # check_step at its worst: coarse, its order check, doubling
+    if scene.get("peak_tol") is not None:  # check_step: the run again at dt / 2 (and 2 K)
         half = run_cost(*args, t_end, epsilon, method, dt=dt / 2, output_every=every, pulse_steps=2 * k)
-        seconds += half[0] * (1 + CHECK_PREFIX) + seconds
+        seconds += half[0]
     depth = sensor_stop_depth(scene["sensors"], scene["alpha"])
     t_sensors = interval_times(scene["interval"], depth, scene["alpha"])[-1]
     every = scene["sensor_interval"]
@@ -241,16 +237,13 @@ def _column(alpha, n_grains, epsilon) -> HertzColumn:
 def deep_job(scene, epsilon, dt) -> dict:
     """``{"mem_mb", "runtime"}`` of one run of the deep nonlinear scene
     (``scenes.nonlinear_deep.deep_scene``): the moving-window run with its shadow, and with
-    ``peak_tol`` its step check at its worst (``solvers.step_check``: the coarse companion,
-    priced as a run at dt, its order check at dt / 2 and the doubling it falls back to, the
-    run at dt / 2 and 2 pulse_steps, all without a shadow)."""
+    ``peak_tol`` its step check (the run at dt / 2 and 2 pulse_steps, without a shadow)."""
     column = _column(scene["alpha"], scene["n_grains"], float(epsilon))
     times = interval_times(scene["interval"], scene["stop_depth"], scene["alpha"])
     k = scene.get("options", {}).get("pulse_steps", 0)
     work = moving_grain_steps(column, times, 1.0 / dt, k)
-    if scene.get("peak_tol") is not None:  # at its worst: coarse (at most a run), its order check, doubling
-        half = moving_grain_steps(column, times, 2.0 / dt, 2 * k, shadow=False)
-        work += half * (1 + CHECK_PREFIX) + moving_grain_steps(column, times, 1.0 / dt, k, shadow=False)
+    if scene.get("peak_tol") is not None:
+        work += moving_grain_steps(column, times, 2.0 / dt, 2 * k, shadow=False)
     seconds = work * NS_PER_GRAIN_STEP[scene["method"]] * 1e-9 + 2 * len(times) * OUTPUT_S
     return request(seconds, STATE_ARRAYS * scene["n_grains"] * 8 / 1e6)
 

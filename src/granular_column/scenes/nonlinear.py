@@ -213,7 +213,15 @@ def run_summary(track, min_overlap, epsilon, method, dt, peak_tol):
     )
 
 
-def check_step(column, track, method, peak_tol, *, route="coarse", **options):
+# The route of the scenes' step checks (solvers.step_check): step doubling. The coarse route
+# (Richardson against 1.11 dt) bounds the smooth step error, but a peak measured at a grain's
+# midpoint jumps (the parabola through the largest grain and its neighbours changes grain): the
+# deep run at eps = 1e-3, N = 1e5 is off by 5.1e-5 in v_max at one such output, which dt / 2
+# sees (5.0e-5) and 1.11 dt does not (1.5e-5). docs/solvers.md "Step check".
+STEP_ROUTE = "doubling"
+
+
+def check_step(column, track, method, peak_tol, *, route=STEP_ROUTE, **options):
     """The step check of a fixed-step run's peak ``track`` (``solvers.step_check``): its
     columns z_w, w_max, z_v, v_max, rerun over the track's times (from the kick, no shadow
     window) by ``route``, compared row by row (``measure.peaks.track_deviation``: a peak on
