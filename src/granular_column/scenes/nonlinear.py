@@ -215,9 +215,9 @@ def run_summary(track, min_overlap, epsilon, method, dt, peak_tol):
 
 # The route of the scenes' step checks (solvers.step_check): step doubling. The coarse route
 # (Richardson against 1.11 dt) bounds the smooth step error, but a peak measured at a grain's
-# midpoint jumps (the parabola through the largest grain and its neighbours changes grain): the
-# deep run at eps = 1e-3, N = 1e5 is off by 5.1e-5 in v_max at one such output, which dt / 2
-# sees (5.0e-5) and 1.11 dt does not (1.5e-5). docs/solvers.md "Step check".
+# midpoint jumps (the parabola through the largest grain and its neighbours changes grain):
+# dt / 2 sees the jump where the true solution lies across the midpoint, 1.11 dt does not (the
+# deep run at eps = 1e-3: docs/solvers.md "Step check").
 STEP_ROUTE = "doubling"
 
 

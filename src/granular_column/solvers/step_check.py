@@ -5,7 +5,7 @@ The caller gives ``run(options, count)``, which measures the first ``count`` out
 run (all with None) under a stepper's ``options`` as a table, the run's own table ``values``,
 its ``options``, the columns to check and the tolerance (relative). Two routes:
 
-* ``"coarse"`` (the default): Richardson against a coarser companion. The run again at
+* ``"coarse"`` (the default here): Richardson against a coarser companion. The run again at
   r dt (r = min(2, STABLE_MARGIN stable_dt / dt), the step control's steps per passage over r:
   ``step_control.refined_options``), and
 
@@ -18,6 +18,11 @@ its ``options``, the columns to check and the tolerance (relative). Two routes:
   costs 1 / r of a run and the order check 2 ORDER_FRACTION.
 * ``"doubling"``: the run again at dt / 2 (and twice the steps per passage); the estimate is
   |q(dt) - q(dt/2)|, as the scenes checked before (a second run at twice the steps).
+
+The coarse route cannot see a jump of the measurement itself between the run's solution and
+the true one (a peak read at a grain's midpoint changes grain): dt / 2 lies on the true side,
+r dt on the run's. So the scenes take the doubling route (``scenes.nonlinear.STEP_ROUTE``;
+docs/solvers.md "Step check").
 
 The coarse route falls back to doubling, never passes silently, when the coarse step would be
 unstable or too close to the run's (r < MIN_RATIO), when the coarse run fails (a RunError:
@@ -39,15 +44,14 @@ from granular_column.errors import ConfigError, RunError, StepTooCoarseError
 from granular_column.solvers.step_control import refined_options
 
 # The methods' orders on the peak quantities (z_w, w_max, z_v, v_max) of a conservative run,
-# measured (benchmarks/bench_step_check.py, docs/solvers.md "Step check"): rkn4 4, the order
-# the scenes' runs take. The others take the doubling route unless the caller gives ``order``:
-# verlet's measured order is 2, but at the steps measured its estimate fell to 0.66 of the true
-# error (SAFETY included), and rk4 at 0.45 stable_dt on the linear column was outside the
-# asymptotic range while its order check passed (tests/test_step_check.py). A damped law drops
-# the kick-drift methods to first order (the steppers' module docstring).
+# measured (benchmarks/bench_step_check.py, docs/solvers.md "Step check"): rkn4's 4, the
+# scenes' method. The others take the doubling route unless the caller gives ``order``: verlet's
+# and rk4's estimates fell below the true error by more than SAFETY covers (rk4 while its order
+# check passed). A damped law drops the kick-drift methods to first order (the steppers' module
+# docstring).
 ORDERS = {"rkn4": 4.0}
-# The factor the estimate is multiplied by: the measured estimate / true error over the
-# committed scenes' runs never fell below 1 / SAFETY (docs/solvers.md "Step check")
+# The factor the estimate is multiplied by: rkn4's measured Richardson estimate / true error
+# over the scenes' epsilons, steps and pulse_steps stayed above 1 / SAFETY (docs/solvers.md)
 SAFETY = 2.0
 # The coarse step's largest fraction of the stable step (rounding must not lift it above)
 STABLE_MARGIN = 0.999
