@@ -175,8 +175,8 @@ class Solver:
             if span > 0:
                 state = self._advance_windowed(state, span) if windowed else self.advance(state, span)
                 t_now = t
+            self.check_state(state, t)
             w, v = self.fields(state)
-            self.check(w, v, t)
             yield t, 0, w, v
             self.progress(t, times[-1])
 
@@ -216,6 +216,11 @@ class Solver:
         return energy_bound(
             self.initial_energy if energy is None else energy, self.options["max_energy_growth"]
         )
+
+    def check_state(self, state, t, law=None):
+        """:meth:`check` on the fields of ``state`` that the method's recurrence carries (a
+        stepper's: its grid point's, not the interpolated output's, see solvers.dense)."""
+        self.check(*self.fields(state), t, law)
 
     def check(self, w, v, t, law=None):
         """Explicit methods: fail loudly on non-finite fields or energy growth (the energy of

@@ -157,7 +157,7 @@ class SteppingRun:
 
     def _check(self, win, t):
         """The driver's energy check on the window's own energy."""
-        self.solver.check(*self.solver.fields(win.state), t, win.law(self.solver.law))
+        self.solver.check_state(win.state, t, win.law(self.solver.law))
 
     def stream(self, w0, v0):
         solver, times = self.solver, self.times

@@ -91,7 +91,7 @@ def forming(first, v, pulse_steps, forming_steps):
 
 
 class StepController:
-    """The step of each output interval of one run (:meth:`next_dt`): the method's ``dt``
+    """The step of one run (:meth:`step`, at each control point of the steppers' grid): the method's ``dt``
     capped by the pulse's passage over ``pulse_steps`` (``forming_steps`` while it forms,
     :meth:`observe`), and under a moving window with ``window_step`` dt scaled to the stable
     step of the window's grains (:meth:`follow_window`).
@@ -109,14 +109,24 @@ class StepController:
         self.window_depth = None  # the depth of the last follow_window
 
     def next_dt(self) -> float:
-        """The step of the next output interval."""
-        return min(self.cap, self.passage)
+        """The step after the last :meth:`observe`: :meth:`step` of its passage."""
+        return self.step(self.passage)
+
+    def step(self, passage) -> float:
+        """The step at the pulse's ``passage`` step (:meth:`passage_step`): the cap (dt, or the
+        window's, :meth:`follow_window`) where that is shorter."""
+        return min(self.cap, passage)
+
+    def passage_step(self, first, v) -> float:
+        """The pulse's passage step (option pulse_steps; inf without) from velocities ``v`` of
+        grains first, first + 1, ... (0-based): the steppers ask at their grid's control
+        points (solvers.dense), so that the step does not depend on where the outputs fall."""
+        steps = forming(first, v, self.pulse_steps, self.forming_steps)
+        return controlled_step(self.column, first, v, self.energy, np.inf, steps)
 
     def observe(self, first, v):
-        """After an output with velocities ``v`` of grains first, first + 1, ... (0-based):
-        the pulse's passage step for the next interval (option pulse_steps)."""
-        steps = forming(first, v, self.pulse_steps, self.forming_steps)
-        self.passage = controlled_step(self.column, first, v, self.energy, np.inf, steps)
+        """:meth:`passage_step` of (first, v), kept for :meth:`next_dt`."""
+        self.passage = self.passage_step(first, v)
 
     def follow_window(self, depth):
         """The moving window's option ``window_step``: the next interval's cap is dt times the

@@ -64,8 +64,9 @@ import numpy as np
 from scipy.optimize import brentq
 
 from granular_column.errors import ConfigError
-from granular_column.solvers import moving_steps
+from granular_column.solvers import dense, moving_steps
 from granular_column.solvers.base import Solver, is_number, pad_fields, register
+from granular_column.solvers.kernels import padded_pair
 from granular_column.solvers.step_control import StepController
 
 # Largest growth of a mode's amplitude per step that still counts as stable (see above).
@@ -106,10 +107,11 @@ STEPPER_VARIANTS = (
 
 
 class Stepper(Solver):
-    """A fixed-step method: ``dt`` is shortened to fit each output interval exactly; with
-    ``pulse_steps`` > 0 an interval's step is shorter where the pulse is short, and with
-    ``forming_steps`` shorter still while the pulse forms at the top
-    (:mod:`granular_column.solvers.step_control`).
+    """A fixed-step method on its own step grid, the outputs interpolated between its points
+    (:mod:`granular_column.solvers.dense`); with ``pulse_steps`` > 0 the step is shorter where
+    the pulse is short, and with ``forming_steps`` shorter still while the pulse forms at the
+    top (:mod:`granular_column.solvers.step_control`), set at the grid's control points, every
+    ``control_every`` time units.
 
     ``window="moving"`` also drops the grains behind the pulse that can no longer change the
     measured peaks (nor what an observer's ``protected`` declares), at the full column's dt:
@@ -119,7 +121,13 @@ class Stepper(Solver):
 
     explicit: ClassVar[bool] = True
     matvecs_per_step: ClassVar[int] = 1
-    defaults: ClassVar[dict] = {"dt": 0.01, "max_energy_growth": 0.05, "pulse_steps": 0, "forming_steps": 0}
+    defaults: ClassVar[dict] = {
+        "dt": 0.01,
+        "max_energy_growth": 0.05,
+        "pulse_steps": 0,
+        "forming_steps": 0,
+        "control_every": 1.0,
+    }
     windows: ClassVar[tuple] = (True, False, "moving")
     moving_defaults: ClassVar[dict] = moving_steps.MOVING_DEFAULTS
     shape_options: ClassVar[tuple] = ()  # options that change the step matrix
@@ -135,15 +143,16 @@ class Stepper(Solver):
             steps = self.options[key]
             if not (is_number(steps) and np.isfinite(steps) and steps >= 0):
                 raise ValueError(f"{key} must be a finite number >= 0, got {key}={steps!r}")
+        every = self.options["control_every"]
+        if not (is_number(every) and np.isfinite(every) and every > 0):
+            raise ValueError(f"control_every must be a finite number > 0, got control_every={every!r}")
         self.work.update(steps=0, grain_steps=0, dt_min=float(dt))
         self.stable_dt = None  # the whole column's stable step (prepare: a nonlinear column)
         self.self_check = {}
 
     def stream(self, w0, v0, times, observers=()):
         if self.options["window"] != "moving":
-            for t, first, w, v in super().stream(w0, v0, times, observers):
-                yield t, first, w, v
-                self._control(first, v)
+            yield from super().stream(w0, v0, times, observers)
             return
         self._start_run(w0, v0)
         run = moving_steps.SteppingRun(self, times, observers)
@@ -152,7 +161,6 @@ class Stepper(Solver):
         try:
             for out in outputs:
                 yield out
-                self._control(out[1], out[3])
                 self.progress(out[0], times[-1])
         finally:
             outputs.close()  # stopped early: the window's checks still judge what was seen
@@ -169,24 +177,59 @@ class Stepper(Solver):
             self.step_interval,
             self.stable_dt,
         )
-        self._control(0, v0)
-
-    def _control(self, first, v):
-        """After an output: the pulse's step for the next interval (:class:`.StepController`)."""
-        self.controller.observe(first, v)
-        self._record_step()
-
-    def _record_step(self):
-        self.work["dt_min"] = min(self.work["dt_min"], self.controller.next_dt())
 
     def follow_window(self, depth):
-        """The moving window's ``window_step``: :meth:`.StepController.follow_window`."""
+        """The moving window's ``window_step``: :meth:`.StepController.follow_window` (the next
+        :meth:`advance` re-anchors the grid where it changes the step)."""
         self.controller.follow_window(depth)
-        self._record_step()
+
+    # --- the run state: dense.DenseState over the method's own (grid_*) ---------------------
+    def start(self, w, v):
+        grid = self.grid_start(w, v)
+        state = dense.DenseState(grid, 0.0, self.options["dt"], 0, np.inf, 0.0, 0.0, self.grid_fields(grid))
+        self._control(state, self.law)
+        return state
+
+    def fields(self, state):
+        return state.out
+
+    def resize(self, state, m):
+        return state.with_arrays(self.grid_resize(state.grid, m), lambda x: pad_fields(x, m))
+
+    def copy(self, state):
+        return state.with_arrays(self.grid_copy(state.grid), np.copy)
 
     def drop(self, state, k):
         """``state`` without its first ``k`` grains (behind a moving window)."""
-        return tuple(x[..., k:].copy() for x in state)
+        return state.with_arrays(self.grid_drop(state.grid, k), lambda x: x[k:].copy())
+
+    # the method's own state at a grid point; the default is the plain pair (w, v)
+    own_extension: ClassVar[bool] = False  # interpolates from its grid state alone (gear5)
+
+    def grid_start(self, w, v):
+        return w.copy(), v.copy()
+
+    def grid_fields(self, grid):
+        return grid
+
+    def grid_resize(self, grid, m):
+        return padded_pair(*grid, m)
+
+    def grid_copy(self, grid):
+        return tuple(x.copy() for x in grid)
+
+    def grid_drop(self, grid, k):
+        return tuple(x[k:].copy() for x in grid)
+
+    def check_state(self, state, t, law=None):
+        """The energy check on the grid point's fields: the interpolant of a mode near the
+        stability bound overshoots its energy (by as much as the method's own grid values
+        oscillate: docs/solvers.md) without any growth of the recurrence."""
+        self.check(*self.grid_fields(state.grid), t, law)
+
+    def interpolate(self, state, back):
+        """The fields ``back`` before the grid point (inside the last step)."""
+        return dense.hermite5(state.ends, state.ends[6] - back)
 
     def omega_bound(self, w0, v0):
         """The column's frequency bound at the energy of (w0, v0) times 1 + max_energy_growth
@@ -235,14 +278,68 @@ class Stepper(Solver):
             )
 
     def advance(self, state, span, law=None):
-        n_steps = math.ceil(span / self.controller.next_dt() * (1 - 1e-12))
-        dt = span / n_steps
-        m = self.fields(state)[0].shape[-1]
-        state, matvecs = self.step(state, dt, n_steps, self.law if law is None else law)
-        self.work["steps"] += n_steps
-        self.work["grain_steps"] += m * n_steps
-        self.count(m, matvecs)
+        """Step the grid on until it passes t_out + ``span`` (the step control's step, set at
+        its control points; dense), and interpolate the fields there."""
+        law = self.law if law is None else law
+        t_out = state.t_out + span
+        dt = self.controller.step(state.passage)
+        if dt != state.dt:  # the window's cap moved the step: the grid re-anchors here
+            state.anchor, state.k, state.dt = state.t_grid, 0, dt
+            self._record_step(dt)
+        while t_out - state.t_grid > dense.GRID_TOL * state.dt:
+            if state.t_grid >= state.next_control - dense.GRID_TOL * state.dt:
+                self._control(state, law)
+            target = min(t_out, state.next_control)
+            n = max(1, math.ceil((target - state.t_grid) / state.dt - dense.GRID_TOL))
+            ends = state.anchor + (state.k + n) * state.dt > t_out + dense.GRID_TOL * state.dt
+            self._steps(state, n, law, ends and not self.own_extension)
+        state.t_out = t_out
+        back = state.t_grid - t_out
+        if back <= dense.GRID_TOL * state.dt:
+            state.out = self.grid_fields(state.grid)
+        else:
+            state.out = self.interpolate(state, back)
         return state
+
+    def _steps(self, state, n, law, ends):
+        """``n`` steps of the grid; ``ends``: keep (w, v, a) at both ends of the last."""
+        m = self.grid_fields(state.grid)[0].shape[-1]
+        matvecs = 0
+        if ends:
+            if n > 1:
+                state.grid, forces = self.step(state.grid, state.dt, n - 1, law)
+                matvecs += forces
+            w_a, v_a = (x.copy() for x in self.grid_fields(state.grid))
+            state.grid, forces = self.step(state.grid, state.dt, 1, law)
+            w_b, v_b = (x.copy() for x in self.grid_fields(state.grid))
+            a_a, a_b = dense.acceleration(law, w_a, v_a), dense.acceleration(law, w_b, v_b)
+            state.ends = (w_a, v_a, a_a, w_b, v_b, a_b, state.dt)
+            matvecs += forces + 2
+        else:
+            state.grid, forces = self.step(state.grid, state.dt, n, law)
+            state.ends = None
+            matvecs += forces
+        state.k += n
+        self.work["steps"] += n
+        self.work["grain_steps"] += m * n
+        self.count(m, matvecs)
+
+    def _control(self, state, law):
+        """A control point of the grid: the pulse's passage step from the grid's own fields
+        (:class:`.StepController`), the grid re-anchored at it, the next control point."""
+        opts = self.options
+        if not (opts["pulse_steps"] or opts["forming_steps"]):
+            state.next_control = np.inf  # nothing to control: dt alone
+            return
+        t_grid = state.t_grid
+        state.passage = self.controller.passage_step(law.lo, self.grid_fields(state.grid)[1])
+        dt = self.controller.step(state.passage)
+        state.anchor, state.k, state.dt = t_grid, 0, dt
+        state.next_control = (math.floor(t_grid / opts["control_every"] * (1 + 1e-12)) + 1) * opts["control_every"]
+        self._record_step(dt)
+
+    def _record_step(self, dt):
+        self.work["dt_min"] = min(self.work["dt_min"], dt)
 
     def step(self, state, dt, n_steps, law):
         """Advance ``state`` by ``n_steps`` of ``dt`` under ``law``; return it and the forces it took."""
@@ -391,25 +488,31 @@ class Gear5(Stepper):
                 f"got corrector={self.options['corrector']!r}"
             )
 
-    def start(self, w, v):
+    own_extension = True  # its Nordsieck vector's Taylor polynomial (dense.nordsieck)
+
+    def grid_start(self, w, v):
         derivatives, forces = self.law.derivatives(w, v)
         self.count(len(w), forces)
         dt = self.options["dt"]
         factorials = np.cumprod([1, 1, 2, 3, 4, 5])
         return np.array(derivatives) * (dt ** np.arange(6) / factorials)[:, None], dt
 
-    def fields(self, state):
-        r, dt = state
+    def grid_fields(self, grid):
+        r, dt = grid
         return r[0], r[1] / dt
 
-    def resize(self, state, m):
-        return pad_fields(state[0], m), state[1]
+    def grid_resize(self, grid, m):
+        return pad_fields(grid[0], m), grid[1]
 
-    def copy(self, state):
-        return state[0].copy(), state[1]
+    def grid_copy(self, grid):
+        return grid[0].copy(), grid[1]
 
-    def drop(self, state, k):
-        return state[0][:, k:].copy(), state[1]
+    def grid_drop(self, grid, k):
+        return grid[0][:, k:].copy(), grid[1]
+
+    def interpolate(self, state, back):
+        r, dt = state.grid
+        return dense.nordsieck(r, dt, back)
 
     def step(self, state, dt, n_steps, law):
         r, dt_r = state

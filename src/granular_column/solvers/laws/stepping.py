@@ -332,6 +332,7 @@ class ForceLaw:
     linear: ClassVar[bool]
     kernels: Kernels
     damping: float = 0.0
+    lo: int = 0  # the column's grain that is the law's top (a moving window's: WindowLaw)
     # energy() does numpy arithmetic, which warns on overflow (the driver's check quiets it);
     # False for a numba pass, which does not
     energy_warns: ClassVar[bool] = True

@@ -1,0 +1,55 @@
+"""The last peaks (z_w, w_max, z_v, v_max) of a short run of every stepper on a 10^4-grain Hertz
+column, as the nonlinear scene runs it (0.9 stable_dt, pulse_steps 20, outputs every 1, to depth
+2000), printed as JSON: run it at two commits to see what a change of the numerics moves.
+
+    python -m tools.stepper_peaks > before.json; (change); python -m tools.stepper_peaks > after.json
+    python -m tools.stepper_peaks --compare before.json after.json
+"""
+
+import argparse
+import json
+
+import numpy as np
+
+from granular_column import HertzColumn, stable_dt
+from granular_column.measure.observers import PeakTrack
+from granular_column.models import theory
+from granular_column.solvers.base import observe
+from granular_column.solvers.steppers import STEPPER_VARIANTS
+
+EPSILONS = (1.0, 100.0, 1.0e4)
+
+
+def peaks(depth=2000.0):
+    out = {}
+    for eps in EPSILONS:
+        column = HertzColumn(1.5, 10_000, eps)
+        times = np.arange(1.0, float(theory.front_arrival_time(depth, 1.5)), 1.0)
+        for method, extra in STEPPER_VARIANTS:
+            options = {"dt": 0.9 * stable_dt(column, method, **extra), "pulse_steps": 20, **extra}
+            track = observe(column, times, [PeakTrack(times, depth)], method, **options).results[0]
+            key = f"{method}{'/' + extra['corrector'] if extra else ''} eps={eps:g}"
+            out[key] = [float(x) for x in track.iloc[-1][["t", "z_w", "w_max", "z_v", "v_max"]]]
+    return out
+
+
+def compare(before, after):
+    for key, old in before.items():
+        new = after[key]
+        rel = [abs(b - a) / abs(a) for a, b in zip(old[1:], new[1:], strict=True)]
+        print(f"{key:24s} t={old[0]:g} " + " ".join(f"{name}={r:.2e}" for name, r in zip(
+            ("z_w", "w_max", "z_v", "v_max"), rel, strict=True)))
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--compare", nargs=2, metavar=("BEFORE", "AFTER"))
+    args = parser.parse_args()
+    if args.compare:
+        compare(*(json.load(open(path)) for path in args.compare))
+        return
+    print(json.dumps(peaks(), indent=1))
+
+
+if __name__ == "__main__":
+    main()
