@@ -15,7 +15,8 @@ def grid_and_between(dt, t_end, phase=0.37):
     """Grid points k dt (every 7th) and times a fraction ``phase`` of a step after each."""
     k = np.arange(7, int(t_end / dt) - 1, 7)
     grid, between = k * dt, (k + phase) * dt
-    return np.sort(np.concatenate([grid, between])), np.isin(np.arange(2 * len(k)), np.arange(0, 2 * len(k), 2))
+    on_grid = np.arange(2 * len(k)) % 2 == 0
+    return np.sort(np.concatenate([grid, between])), on_grid
 
 
 def interpolation_excess(run, exact, on_grid):
@@ -78,8 +79,15 @@ def test_the_step_grid_does_not_depend_on_the_outputs(method, extra):
     dt = 0.9 * stable_dt(column, method, **extra)
     t_end = 37.0
     runs = [
-        simulate(column, np.arange(1, t_end / every + 0.5) * every, method, dt=dt, pulse_steps=20,
-                 window=False, **extra)
+        simulate(
+            column,
+            np.arange(1, t_end / every + 0.5) * every,
+            method,
+            dt=dt,
+            pulse_steps=20,
+            window=False,
+            **extra,
+        )
         for every in (1.0, 0.37)
     ]
     a, b = runs

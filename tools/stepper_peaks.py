@@ -37,8 +37,12 @@ def compare(before, after):
     for key, old in before.items():
         new = after[key]
         rel = [abs(b - a) / abs(a) for a, b in zip(old[1:], new[1:], strict=True)]
-        print(f"{key:24s} t={old[0]:g} " + " ".join(f"{name}={r:.2e}" for name, r in zip(
-            ("z_w", "w_max", "z_v", "v_max"), rel, strict=True)))
+        print(
+            f"{key:24s} t={old[0]:g} "
+            + " ".join(
+                f"{name}={r:.2e}" for name, r in zip(("z_w", "w_max", "z_v", "v_max"), rel, strict=True)
+            )
+        )
 
 
 def main():

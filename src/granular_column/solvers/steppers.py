@@ -335,7 +335,8 @@ class Stepper(Solver):
         state.passage = self.controller.passage_step(law.lo, self.grid_fields(state.grid)[1])
         dt = self.controller.step(state.passage)
         state.anchor, state.k, state.dt = t_grid, 0, dt
-        state.next_control = (math.floor(t_grid / opts["control_every"] * (1 + 1e-12)) + 1) * opts["control_every"]
+        every = opts["control_every"]
+        state.next_control = (math.floor(t_grid / every * (1 + 1e-12)) + 1) * every
         self._record_step(dt)
 
     def _record_step(self, dt):
