@@ -21,9 +21,13 @@ An output inside a step is interpolated:
   step's end (:func:`nordsieck`): no force at all.
 """
 
+import math
 from dataclasses import dataclass, replace
+from typing import ClassVar
 
 import numpy as np
+
+from granular_column.solvers.kernels import padded, padded_pair
 
 # An output within GRID_TOL steps of a grid point is that point (roundoff of anchor + k dt)
 GRID_TOL = 1e-9
@@ -111,3 +115,124 @@ def acceleration(law, w, v):
     out = np.empty(len(w))
     law.acceleration(w, out, v)
     return out
+
+
+class DenseStepping:
+    """The run state protocol of the steppers on :class:`DenseState` (``start``, ``fields``,
+    ``resize``, ``copy``, ``drop``, ``advance``, ``check_state``; the drivers treat the state as
+    opaque), over the method's own state at a grid point (``grid_start``, ``grid_fields``,
+    ``grid_resize``, ``grid_copy``, ``grid_drop``: the plain pair (w, v) by default) and its
+    ``step(grid, dt, n_steps, law)``. A mixin of ``steppers.Stepper``, which gives ``options``,
+    ``law``, ``controller`` (set when a run starts), ``work``, ``count`` and ``check``."""
+
+    def start(self, w, v):
+        grid = self.grid_start(w, v)
+        state = DenseState(grid, 0.0, self.options["dt"], 0, np.inf, 0.0, 0.0, self.grid_fields(grid))
+        self._control(state, self.law)
+        return state
+
+    def fields(self, state):
+        return state.out
+
+    def resize(self, state, m):
+        return state.with_arrays(self.grid_resize(state.grid, m), lambda x: padded(x, m))
+
+    def copy(self, state):
+        return state.with_arrays(self.grid_copy(state.grid), np.copy)
+
+    def drop(self, state, k):
+        """``state`` without its first ``k`` grains (behind a moving window)."""
+        return state.with_arrays(self.grid_drop(state.grid, k), lambda x: x[k:].copy())
+
+    # the method's own state at a grid point; the default is the plain pair (w, v)
+    own_extension: ClassVar[bool] = False  # interpolates from its grid state alone (gear5)
+
+    def grid_start(self, w, v):
+        return w.copy(), v.copy()
+
+    def grid_fields(self, grid):
+        return grid
+
+    def grid_resize(self, grid, m):
+        return padded_pair(*grid, m)
+
+    def grid_copy(self, grid):
+        return tuple(x.copy() for x in grid)
+
+    def grid_drop(self, grid, k):
+        return tuple(x[k:].copy() for x in grid)
+
+    def check_state(self, state, t, law=None):
+        """The energy check on the grid point's fields: the interpolant of a mode near the
+        stability bound overshoots its energy (by as much as the method's own grid values
+        oscillate: docs/solvers.md) without any growth of the recurrence."""
+        self.check(*self.grid_fields(state.grid), t, law)
+
+    def interpolate(self, state, back):
+        """The fields ``back`` before the grid point (inside the last step)."""
+        return hermite5(state.ends, state.ends[6] - back)
+
+    def advance(self, state, span, law=None):
+        """Step the grid on until it passes t_out + ``span`` (the step control's step, set at
+        its control points; dense), and interpolate the fields there."""
+        law = self.law if law is None else law
+        t_out = state.t_out + span
+        dt = self.controller.step(state.passage)
+        if dt != state.dt:  # the window's cap moved the step: the grid re-anchors here
+            state.anchor, state.k, state.dt = state.t_grid, 0, dt
+            self._record_step(dt)
+        while t_out - state.t_grid > GRID_TOL * state.dt:
+            if state.t_grid >= state.next_control - GRID_TOL * state.dt:
+                self._control(state, law)
+            target = min(t_out, state.next_control)
+            n = max(1, math.ceil((target - state.t_grid) / state.dt - GRID_TOL))
+            ends = state.anchor + (state.k + n) * state.dt > t_out + GRID_TOL * state.dt
+            self._steps(state, n, law, ends and not self.own_extension)
+        state.t_out = t_out
+        back = state.t_grid - t_out
+        if back <= GRID_TOL * state.dt:
+            state.out = self.grid_fields(state.grid)
+        else:
+            state.out = self.interpolate(state, back)
+        return state
+
+    def _steps(self, state, n, law, ends):
+        """``n`` steps of the grid; ``ends``: keep (w, v, a) at both ends of the last."""
+        m = self.grid_fields(state.grid)[0].shape[-1]
+        matvecs = 0
+        if ends:
+            if n > 1:
+                state.grid, forces = self.step(state.grid, state.dt, n - 1, law)
+                matvecs += forces
+            w_a, v_a = (x.copy() for x in self.grid_fields(state.grid))
+            state.grid, forces = self.step(state.grid, state.dt, 1, law)
+            w_b, v_b = (x.copy() for x in self.grid_fields(state.grid))
+            a_a, a_b = acceleration(law, w_a, v_a), acceleration(law, w_b, v_b)
+            state.ends = (w_a, v_a, a_a, w_b, v_b, a_b, state.dt)
+            matvecs += forces + 2
+        else:
+            state.grid, forces = self.step(state.grid, state.dt, n, law)
+            state.ends = None
+            matvecs += forces
+        state.k += n
+        self.work["steps"] += n
+        self.work["grain_steps"] += m * n
+        self.count(m, matvecs)
+
+    def _control(self, state, law):
+        """A control point of the grid: the pulse's passage step from the grid's own fields
+        (:class:`.StepController`), the grid re-anchored at it, the next control point."""
+        opts = self.options
+        if not (opts["pulse_steps"] or opts["forming_steps"]):
+            state.next_control = np.inf  # nothing to control: dt alone
+            return
+        t_grid = state.t_grid
+        state.passage = self.controller.passage_step(law.lo, self.grid_fields(state.grid)[1])
+        dt = self.controller.step(state.passage)
+        state.anchor, state.k, state.dt = t_grid, 0, dt
+        every = opts["control_every"]
+        state.next_control = (math.floor(t_grid / every * (1 + 1e-12)) + 1) * every
+        self._record_step(dt)
+
+    def _record_step(self, dt):
+        self.work["dt_min"] = min(self.work["dt_min"], dt)

@@ -56,7 +56,6 @@ velocity), rk4 keeps 4, gear5 has 5 with either corrector (3/20 loses its sixth 
 contacts that open and clamp, rk4 2-3.5, gear5 1.5-2.5 (erratic), verlet and rkn4 stay at 1.
 """
 
-import math
 from functools import cache
 from typing import ClassVar
 
@@ -66,7 +65,6 @@ from scipy.optimize import brentq
 from granular_column.errors import ConfigError
 from granular_column.solvers import dense, moving_steps
 from granular_column.solvers.base import Solver, is_number, pad_fields, register
-from granular_column.solvers.kernels import padded_pair
 from granular_column.solvers.step_control import StepController
 
 # Largest growth of a mode's amplitude per step that still counts as stable (see above).
@@ -106,7 +104,7 @@ STEPPER_VARIANTS = (
 )
 
 
-class Stepper(Solver):
+class Stepper(dense.DenseStepping, Solver):
     """A fixed-step method on its own step grid, the outputs interpolated between its points
     (:mod:`granular_column.solvers.dense`); with ``pulse_steps`` > 0 the step is shorter where
     the pulse is short, and with ``forming_steps`` shorter still while the pulse forms at the
@@ -183,54 +181,6 @@ class Stepper(Solver):
         :meth:`advance` re-anchors the grid where it changes the step)."""
         self.controller.follow_window(depth)
 
-    # --- the run state: dense.DenseState over the method's own (grid_*) ---------------------
-    def start(self, w, v):
-        grid = self.grid_start(w, v)
-        state = dense.DenseState(grid, 0.0, self.options["dt"], 0, np.inf, 0.0, 0.0, self.grid_fields(grid))
-        self._control(state, self.law)
-        return state
-
-    def fields(self, state):
-        return state.out
-
-    def resize(self, state, m):
-        return state.with_arrays(self.grid_resize(state.grid, m), lambda x: pad_fields(x, m))
-
-    def copy(self, state):
-        return state.with_arrays(self.grid_copy(state.grid), np.copy)
-
-    def drop(self, state, k):
-        """``state`` without its first ``k`` grains (behind a moving window)."""
-        return state.with_arrays(self.grid_drop(state.grid, k), lambda x: x[k:].copy())
-
-    # the method's own state at a grid point; the default is the plain pair (w, v)
-    own_extension: ClassVar[bool] = False  # interpolates from its grid state alone (gear5)
-
-    def grid_start(self, w, v):
-        return w.copy(), v.copy()
-
-    def grid_fields(self, grid):
-        return grid
-
-    def grid_resize(self, grid, m):
-        return padded_pair(*grid, m)
-
-    def grid_copy(self, grid):
-        return tuple(x.copy() for x in grid)
-
-    def grid_drop(self, grid, k):
-        return tuple(x[k:].copy() for x in grid)
-
-    def check_state(self, state, t, law=None):
-        """The energy check on the grid point's fields: the interpolant of a mode near the
-        stability bound overshoots its energy (by as much as the method's own grid values
-        oscillate: docs/solvers.md) without any growth of the recurrence."""
-        self.check(*self.grid_fields(state.grid), t, law)
-
-    def interpolate(self, state, back):
-        """The fields ``back`` before the grid point (inside the last step)."""
-        return dense.hermite5(state.ends, state.ends[6] - back)
-
     def omega_bound(self, w0, v0):
         """The column's frequency bound at the energy of (w0, v0) times 1 + max_energy_growth
         (the most a run may reach before :meth:`check` stops it)."""
@@ -276,71 +226,6 @@ class Stepper(Solver):
                 f"omega_bound={omega:.6g}, the highest linearised frequency at energy {energy:.4g}"
                 f"{damped if self.law.damping else ''}); see stable_dt"
             )
-
-    def advance(self, state, span, law=None):
-        """Step the grid on until it passes t_out + ``span`` (the step control's step, set at
-        its control points; dense), and interpolate the fields there."""
-        law = self.law if law is None else law
-        t_out = state.t_out + span
-        dt = self.controller.step(state.passage)
-        if dt != state.dt:  # the window's cap moved the step: the grid re-anchors here
-            state.anchor, state.k, state.dt = state.t_grid, 0, dt
-            self._record_step(dt)
-        while t_out - state.t_grid > dense.GRID_TOL * state.dt:
-            if state.t_grid >= state.next_control - dense.GRID_TOL * state.dt:
-                self._control(state, law)
-            target = min(t_out, state.next_control)
-            n = max(1, math.ceil((target - state.t_grid) / state.dt - dense.GRID_TOL))
-            ends = state.anchor + (state.k + n) * state.dt > t_out + dense.GRID_TOL * state.dt
-            self._steps(state, n, law, ends and not self.own_extension)
-        state.t_out = t_out
-        back = state.t_grid - t_out
-        if back <= dense.GRID_TOL * state.dt:
-            state.out = self.grid_fields(state.grid)
-        else:
-            state.out = self.interpolate(state, back)
-        return state
-
-    def _steps(self, state, n, law, ends):
-        """``n`` steps of the grid; ``ends``: keep (w, v, a) at both ends of the last."""
-        m = self.grid_fields(state.grid)[0].shape[-1]
-        matvecs = 0
-        if ends:
-            if n > 1:
-                state.grid, forces = self.step(state.grid, state.dt, n - 1, law)
-                matvecs += forces
-            w_a, v_a = (x.copy() for x in self.grid_fields(state.grid))
-            state.grid, forces = self.step(state.grid, state.dt, 1, law)
-            w_b, v_b = (x.copy() for x in self.grid_fields(state.grid))
-            a_a, a_b = dense.acceleration(law, w_a, v_a), dense.acceleration(law, w_b, v_b)
-            state.ends = (w_a, v_a, a_a, w_b, v_b, a_b, state.dt)
-            matvecs += forces + 2
-        else:
-            state.grid, forces = self.step(state.grid, state.dt, n, law)
-            state.ends = None
-            matvecs += forces
-        state.k += n
-        self.work["steps"] += n
-        self.work["grain_steps"] += m * n
-        self.count(m, matvecs)
-
-    def _control(self, state, law):
-        """A control point of the grid: the pulse's passage step from the grid's own fields
-        (:class:`.StepController`), the grid re-anchored at it, the next control point."""
-        opts = self.options
-        if not (opts["pulse_steps"] or opts["forming_steps"]):
-            state.next_control = np.inf  # nothing to control: dt alone
-            return
-        t_grid = state.t_grid
-        state.passage = self.controller.passage_step(law.lo, self.grid_fields(state.grid)[1])
-        dt = self.controller.step(state.passage)
-        state.anchor, state.k, state.dt = t_grid, 0, dt
-        every = opts["control_every"]
-        state.next_control = (math.floor(t_grid / every * (1 + 1e-12)) + 1) * every
-        self._record_step(dt)
-
-    def _record_step(self, dt):
-        self.work["dt_min"] = min(self.work["dt_min"], dt)
 
     def step(self, state, dt, n_steps, law):
         """Advance ``state`` by ``n_steps`` of ``dt`` under ``law``; return it and the forces it took."""
