@@ -1,6 +1,7 @@
-"""The last peaks (z_w, w_max, z_v, v_max) of a short run of every stepper on a 10^4-grain Hertz
-column, as the nonlinear scene runs it (0.9 stable_dt, pulse_steps 20, outputs every 1, to depth
-2000), printed as JSON: run it at two commits to see what a change of the numerics moves.
+"""The peak tracks (z_w, w_max, z_v, v_max at every output) of a short run of every stepper on a
+10^4-grain Hertz column, as the nonlinear scene runs it (0.9 stable_dt, pulse_steps 20, outputs
+every 1, to depth 2000), printed as JSON: run it at two commits to see what a change of the
+numerics moves (``--compare``: the largest relative change of each column over the track).
 
     python -m tools.stepper_peaks > before.json; (change); python -m tools.stepper_peaks > after.json
     python -m tools.stepper_peaks --compare before.json after.json
@@ -29,16 +30,18 @@ def peaks(depth=2000.0):
             options = {"dt": 0.9 * stable_dt(column, method, **extra), "pulse_steps": 20, **extra}
             track = observe(column, times, [PeakTrack(times, depth)], method, **options).results[0]
             key = f"{method}{'/' + extra['corrector'] if extra else ''} eps={eps:g}"
-            out[key] = [float(x) for x in track.iloc[-1][["t", "z_w", "w_max", "z_v", "v_max"]]]
+            out[key] = track[["t", "z_w", "w_max", "z_v", "v_max"]].to_numpy().tolist()
     return out
 
 
 def compare(before, after):
     for key, old in before.items():
-        new = after[key]
-        rel = [abs(b - a) / abs(a) for a, b in zip(old[1:], new[1:], strict=True)]
+        old, new = np.array(old), np.array(after[key])
+        rows = min(len(old), len(new))  # (a run stops at the first output past the depth)
+        old, new = old[:rows], new[:rows]
+        rel = (np.abs(new[:, 1:] - old[:, 1:]) / np.abs(old[:, 1:])).max(axis=0)
         print(
-            f"{key:24s} t={old[0]:g} "
+            f"{key:24s} {rows} outputs to t={old[-1, 0]:g}: "
             + " ".join(
                 f"{name}={r:.2e}" for name, r in zip(("z_w", "w_max", "z_v", "v_max"), rel, strict=True)
             )

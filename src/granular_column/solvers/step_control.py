@@ -36,6 +36,10 @@ HALF = 0.5
 # The depth (grains) above which the pulse is forming (see forming): at eps = 1e5 contacts
 # open within the top ten grains
 FORMING_DEPTH = 100
+# The passage step is rounded down to a power of 2^(1/PASSAGE_LEVELS) (StepController.passage_step):
+# at most 1.1 % shorter, and two runs whose fields differ by roundoff (a moving window and its
+# shadow) take the same steps
+PASSAGE_LEVELS = 64
 
 
 def pulse_width(v):
@@ -119,10 +123,14 @@ class StepController:
 
     def passage_step(self, first, v) -> float:
         """The pulse's passage step (option pulse_steps; inf without) from velocities ``v`` of
-        grains first, first + 1, ... (0-based): the steppers ask at their grid's control
-        points (solvers.dense), so that the step does not depend on where the outputs fall."""
+        grains first, first + 1, ... (0-based), rounded down to a level (PASSAGE_LEVELS): the
+        steppers ask at their grid's control points (solvers.dense), so that the step does not
+        depend on where the outputs fall."""
         steps = forming(first, v, self.pulse_steps, self.forming_steps)
-        return controlled_step(self.column, first, v, self.energy, np.inf, steps)
+        passage = controlled_step(self.column, first, v, self.energy, np.inf, steps)
+        if not np.isfinite(passage):
+            return passage
+        return float(2.0 ** (np.floor(PASSAGE_LEVELS * np.log2(passage)) / PASSAGE_LEVELS))
 
     def observe(self, first, v):
         """:meth:`passage_step` of (first, v), kept for :meth:`next_dt`."""
