@@ -1,6 +1,6 @@
 """Rule nonlinear_simulate: the peak track of the Hertz column at one epsilon, measured while
-simulating, and the deepest contact that opened; then, from a second, short run sampled
-finely, what sensors in a few grains record (their maxima, and the pulse's passage)."""
+simulating, the deepest contact that opened, and, sampled finely in the same run, what sensors
+in a few grains record (their maxima, and the pulse's passage)."""
 
 import time
 
@@ -31,7 +31,7 @@ def main(scene, epsilon, dt, outputs, log_path):
     )
 
     start = time.perf_counter()
-    track, min_overlap = nonlinear.measure_peaks(
+    track, min_overlap, (maxima, trace) = nonlinear.measure_scene(
         column,
         times,
         scene["method"],
@@ -39,6 +39,7 @@ def main(scene, epsilon, dt, outputs, log_path):
         samples=scene["samples"],
         progress=progress_logger(log, every_s=2.0),
         peak_tol=scene["peak_tol"],
+        sensors=(scene["sensors"], scene["interval"], scene["sensor_interval"]),
         dt=dt,
         **scene["options"],
     )
@@ -61,22 +62,10 @@ def main(scene, epsilon, dt, outputs, log_path):
     summary = nonlinear.run_summary(track, min_overlap, epsilon, scene["method"], dt, scene["peak_tol"])
     write_csv(summary, outputs.summary)
 
-    start = time.perf_counter()
-    maxima, trace = nonlinear.measure_sensors(
-        column,
-        scene["sensors"],
-        scene["interval"],
-        scene["sensor_interval"],
-        scene["method"],
-        progress=progress_logger(log, every_s=2.0),
-        dt=dt,
-        **scene["options"],
-    )
     log.info(
-        "sensors at grains %s, sampled every %g: done in %.2f s, to t=%g\n%s",
+        "sensors at grains %s, sampled every %g to t=%g\n%s",
         scene["sensors"],
         scene["sensor_interval"],
-        time.perf_counter() - start,
         trace["t"].iloc[-1],
         maxima.to_string(index=False),
     )

@@ -179,6 +179,26 @@ def test_measure_sensors_matches_a_finer_sampling_and_keeps_the_passage():
         assert near["force"].max() == pytest.approx(row.force_max, rel=0.05)
 
 
+def test_the_scenes_one_run_serves_the_peaks_and_the_sensors():
+    """measure_scene: the peak track, the overlaps and the sensors from one run, the same as
+    the peaks' run and the sensors' run apart (the steppers' dense output: the sensors' samples
+    do not move the steps; the kick-drift calls split at other outputs, so to roundoff)."""
+    column = HertzColumn(1.5, 400, 100.0)
+    grains, times, dt = [5, 40], np.arange(10.0, 110.0, 10.0), 0.05
+    track, overlaps, (maxima, trace) = nonlinear.measure_scene(
+        column, times, "rkn4", samples=10, sensors=(grains, 10, H), dt=dt, pulse_steps=20
+    )
+    alone, overlaps_alone = nonlinear.measure_peaks(column, times, "rkn4", samples=10, dt=dt, pulse_steps=20)
+    sensors_alone, trace_alone = nonlinear.measure_sensors(
+        column, grains, 10, H, "rkn4", dt=dt, pulse_steps=20
+    )
+    assert track.attrs["steps"] == alone.attrs["steps"]
+    np.testing.assert_allclose(track.to_numpy(), alone.to_numpy(), rtol=1e-12)
+    np.testing.assert_allclose(overlaps, overlaps_alone, rtol=1e-12)
+    np.testing.assert_allclose(maxima.to_numpy(), sensors_alone.to_numpy(), rtol=1e-10)
+    assert len(trace) >= len(trace_alone)  # (the sensors' run alone stops once they passed)
+
+
 def test_decay_exponents_of_power_laws():
     depths = np.array([10, 100, 1000])
     maxima = pd.DataFrame({"n": depths, "force_max": 2.0 * depths**-0.3, "v_max": depths**-0.2})

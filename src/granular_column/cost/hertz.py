@@ -104,9 +104,9 @@ def run_cost(
 def scene_job(scene, epsilon, dt) -> dict:
     """``{"mem_mb", "runtime"}`` of one job of the nonlinear scene at step ``dt`` (the scene's
     :func:`~granular_column.scenes.nonlinear.scene_step`): the windowed run of
-    :func:`~granular_column.scenes.nonlinear.measure_peaks` with an output at every sample, plus
-    the sensors' run (:func:`~granular_column.scenes.nonlinear.measure_sensors`, sampled every
-    ``sensor_interval`` until the pulse has passed the deepest sensor); the memory of the state
+    :func:`~granular_column.scenes.nonlinear.measure_scene` with an output at every sample, and
+    the sensors' samples in the same run (every ``sensor_interval`` until the pulse has passed
+    the deepest sensor: OUTPUT_S each, the steps stay the run's, solvers.dense); the memory of the state
     and the observers' two arrays per grain (the overlaps and their minimum), no fields being
     stored (at N = 10^4 the job stays at the baseline; the sensors' samples, 2 x sensors x
     samples floats, are far less)."""
@@ -122,8 +122,7 @@ def scene_job(scene, epsilon, dt) -> dict:
         seconds += half[0]
     depth = sensor_stop_depth(scene["sensors"], scene["alpha"])
     t_sensors = interval_times(scene["interval"], depth, scene["alpha"])[-1]
-    every = scene["sensor_interval"]
-    sensors, _ = run_cost(*args, t_sensors, epsilon, method, dt=dt, output_every=every, pulse_steps=k)
+    sensors = np.ceil(t_sensors / scene["sensor_interval"]) * OUTPUT_S
     return request(seconds + sensors, (STATE_ARRAYS + 2) * scene["n_grains"] * 8 / 1e6)
 
 

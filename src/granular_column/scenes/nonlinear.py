@@ -10,8 +10,10 @@ storing the fields:
 * :func:`linear_times`: the times of the linear prediction (the exact linear run of the
   same column, which covers every nonlinear peak); the scene's own are
   ``scenes.grid.interval_times(interval, stop_depth, alpha)``, as the decay scene's;
-* :func:`measure_sensors`: what sensors in a few grains record (force and velocity,
-  :mod:`granular_column.measure.sensors`), from a second, short run sampled finely;
+* :func:`measure_scene`: both, and what sensors in a few grains record (force and velocity,
+  :mod:`granular_column.measure.sensors`), sampled finely in the same run (the steppers'
+  dense output: the samples do not move the steps); :func:`measure_sensors`, the sensors'
+  run alone;
 * :func:`check_scene`, :func:`max_stop_depth`: the config checks (the pulse stays inside);
 * :func:`scene_step`: the time step at one epsilon (the run's and its request's,
   :func:`granular_column.cost.hertz.scene_job`).
@@ -173,22 +175,65 @@ def measure_peaks(
     With ``peak_tol`` (a fixed-step method only), the run also checks its step
     (:func:`check_step`) and raises ``StepTooCoarseError`` above that tolerance.
     """
+    track, min_overlap, _ = measure_scene(
+        column,
+        times,
+        method,
+        stop_depth=stop_depth,
+        samples=samples,
+        rest=rest,
+        progress=progress,
+        peak_tol=peak_tol,
+        **options,
+    )
+    return track, min_overlap
+
+
+def measure_scene(
+    column,
+    times,
+    method,
+    *,
+    stop_depth=None,
+    samples=1,
+    rest=1e-8,
+    progress=None,
+    peak_tol=None,
+    sensors=None,
+    **options,
+):
+    """:func:`measure_peaks`, and in the same run what the sensors record: ``sensors`` = None
+    or (grains, interval, sensor_interval), sampled as :func:`measure_sensors` samples them
+    (every sensor_interval until the linear front passes :func:`sensor_stop_depth`; the
+    steppers' dense output keeps the steps where they are, solvers.dense). Returns (track,
+    min_overlap, (maxima, trace) or None), as ``Sensors.result()``; RunError as
+    :func:`measure_sensors`."""
     times = np.asarray(times, dtype=float)
-    observers = [PeakTrack(times, stop_depth), MinOverlap(column), BottomAtRest(column, rest)]
+    samples_at = sample_times(times, samples)
+    observers = [
+        PeakTrack(times, stop_depth),
+        MinOverlap(column, samples_at),
+        BottomAtRest(column, rest, times=samples_at),
+    ]
+    run_times = samples_at
+    if sensors is not None:
+        fine = _sensor_times(column, *sensors)
+        observers.append(Sensors(column, sensors[0], fine, trace=True))
+        run_times = np.union1d(samples_at, fine)
     late = None
     if peak_tol is not None and STEP_CHECK_FRACTION < 1:
         late = times[max(0, int(np.floor((1 - STEP_CHECK_FRACTION) * len(times))) - 1)]
         observers.append(Snapshots([late]))
-    run = observe(column, sample_times(times, samples), observers, method, progress=progress, **options)
+    run = observe(column, run_times, observers, method, progress=progress, **options)
     track, min_overlap = run.results[:2]
     check_advancing(track, lobes=(column.alpha, LOBE_JUMP))
     track.attrs.update(steps=run.work.get("steps"), dt_min=run.work.get("dt_min"), step_check=None)
     window = run.self_check  # empty unless the window moves
     track.attrs.update(window_max=window.get("window_max"), self_check=window.get("check_max_dev"))
     if peak_tol is not None:
-        snapshot = run.results[3][0] if late is not None and run.results[3] else None
+        snapshot = run.results[-1][0] if late is not None and run.results[-1] else None
         track.attrs["step_check"] = check_step(column, track, snapshot, method, peak_tol, **options)
-    return track, min_overlap
+    return track, min_overlap, None if sensors is None else _passed(observers[3])
 
 
 def run_summary(track, min_overlap, epsilon, method, dt, peak_tol):
@@ -327,18 +372,30 @@ def measure_sensors(column, grains, interval, sensor_interval, method, *, progre
     """What sensors at ``grains`` (1-based) record (``measure.sensors.Sensors``): one run of
     ``column`` from the kick, sampled every ``sensor_interval``, that stops at the first
     output (every ``interval``) at which the velocity peak lies deeper than :func:`sensor_stop_depth`,
-    or once the linear front has passed it. It is a run of its own: sampling the scene's run
-    that finely would shorten its steps and change its peak track.
+    or once the linear front has passed it. The scene records them in its own run
+    (:func:`measure_scene`); this run alone is the reference of the tests.
 
     Returns (maxima, trace) as ``Sensors.result()``; RunError if a maximum lies at the last
     sample (the pulse has not passed that sensor). ``options`` are the method's.
     """
     depth = sensor_stop_depth(grains, column.alpha)
     times = interval_times(interval, depth, column.alpha)
-    fine = sample_times(times, sensor_samples(interval, sensor_interval))
+    fine = _sensor_times(column, grains, interval, sensor_interval)
     sensors = Sensors(column, grains, fine, trace=True)
     observers = [PeakTrack(times, depth), sensors, BottomAtRest(column)]
     observe(column, fine, observers, method, progress=progress, **options)
+    return _passed(sensors)
+
+
+def _sensor_times(column, grains, interval, sensor_interval):
+    """The sensors' samples: every sensor_interval until the linear front passes
+    :func:`sensor_stop_depth`."""
+    times = interval_times(interval, sensor_stop_depth(grains, column.alpha), column.alpha)
+    return sample_times(times, sensor_samples(interval, sensor_interval))
+
+
+def _passed(sensors):
+    """``sensors.result()``, or RunError if a maximum lies at the last sample."""
     rising = ~sensors.passed()
     if rising.any():
         fields = np.array(["force", "velocity"])[rising.any(axis=1)]
