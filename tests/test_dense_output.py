@@ -5,68 +5,72 @@ import numpy as np
 import pytest
 
 from granular_column import Column, HertzColumn, simulate, stable_dt
-from granular_column.solvers import dense
+from granular_column.solvers import METHODS, dense
 from granular_column.solvers.steppers import STEPPER_VARIANTS
 
 VARIANTS = [pytest.param(m, o, id=f"{m}{'-' + o['corrector'] if o else ''}") for m, o in STEPPER_VARIANTS]
 
 
-def grid_and_between(dt, t_end, phase=0.37):
-    """Grid points k dt (every 7th) and times a fraction ``phase`` of a step after each."""
-    k = np.arange(7, int(t_end / dt) - 1, 7)
-    grid, between = k * dt, (k + phase) * dt
-    on_grid = np.arange(2 * len(k)) % 2 == 0
-    return np.sort(np.concatenate([grid, between])), on_grid
+# The kick (a delta on the top grain) excites every mode: over the first steps the method's
+# error is still tiny and the interpolant's of the top modes shows (up to 2x); judged after it
+AFTER_KICK = 2.5
+TOLERANCE = 1.25  # the error mid-step over the larger at the step's ends
 
 
-def interpolation_excess(run, exact, on_grid):
-    """The largest error of the outputs between grid points over that of those on them (w, v)."""
+def step_triples(dt, t_end):
+    """Every 7th grid point k dt from AFTER_KICK on, the middle of its step and its end."""
+    k = np.arange(int(AFTER_KICK / dt) + 1, int(t_end / dt) - 2, 7)
+    return (np.stack([k, k + 0.5, k + 1], axis=1) * dt).ravel()
+
+
+def interpolation_excess(run, exact):
+    """The largest error at the middle of a step over the larger at its two ends (w and v)."""
     ratios = []
     for field in ("w", "v"):
-        err = np.abs(getattr(run, field) - getattr(exact, field)).max(axis=1)
-        ratios.append(err[~on_grid].max() / err[on_grid].max())
+        err = np.abs(getattr(run, field) - getattr(exact, field)).max(axis=1).reshape(-1, 3)
+        ratios.append(np.max(err[:, 1] / np.maximum(err[:, 0], err[:, 2])))
     return max(ratios)
 
 
-@pytest.mark.parametrize("method, extra", VARIANTS)
-def test_the_interpolation_costs_no_accuracy_on_the_linear_column(method, extra):
-    """Against chebyshev (exact to roundoff): the outputs between grid points are no worse than
-    those on them (their error the method's own)."""
+def linear_run(method, extra):
     column = Column(2.0, 300)
     dt = 0.5 * stable_dt(column, method, **extra)
-    times, on_grid = grid_and_between(dt, 30.0)
-    exact = simulate(column, times, "chebyshev")
-    run = simulate(column, times, method, dt=dt, **extra)
-    assert interpolation_excess(run, exact, on_grid) < 1.5
+    times = step_triples(dt, 30.0)
+    return simulate(column, times, method, dt=dt, **extra), simulate(column, times, "chebyshev")
+
+
+def hertz_run(method, extra):
+    """A Hertz column kicked hard enough that contacts open behind the pulse (in the top
+    grains, t < 25), against dop853 at rtol 1e-12."""
+    column = HertzColumn(1.5, 120, 1000.0)
+    dt = 0.25 * stable_dt(column, method, **extra)
+    times = step_triples(dt, 25.0)
+    exact = simulate(column, times, "dop853", rtol=1e-12, atol=1e-15, window=False)
+    assert (np.array([column.overlap(w) for w in exact.w]) <= 0).any()  # contacts open
+    return simulate(column, times, method, dt=dt, window=False, **extra), exact
 
 
 @pytest.mark.parametrize("method, extra", VARIANTS)
-def test_the_interpolation_costs_no_accuracy_on_the_hertz_column_where_contacts_open(method, extra):
-    """Against dop853 at rtol 1e-12, on a Hertz column kicked hard enough that contacts open
-    behind the pulse (in the top grains, t < 30): outputs between grid points no worse."""
-    column = HertzColumn(1.5, 120, 1000.0)
-    dt = 0.25 * stable_dt(column, method, **extra)
-    times, on_grid = grid_and_between(dt, 25.0)
-    exact = simulate(column, times, "dop853", rtol=1e-12, atol=1e-15, window=False)
-    run = simulate(column, times, method, dt=dt, window=False, **extra)
-    assert (np.array([column.overlap(w) for w in exact.w]) <= 0).any()  # contacts open
-    assert interpolation_excess(run, exact, on_grid) < 1.5
+@pytest.mark.parametrize("runs", [linear_run, hertz_run], ids=["linear-chebyshev", "hertz-dop853"])
+def test_the_interpolation_costs_no_accuracy(runs, method, extra):
+    """At the middle of a step the error (w and v, the largest over the grains) is no larger
+    than at the step's ends, the method's own there (measured: at most 1.1)."""
+    assert interpolation_excess(*runs(method, extra)) < TOLERANCE
 
 
-def test_a_linear_interpolant_fails_the_accuracy_test(monkeypatch):
-    """The tests above can fail: with straight lines between the grid points (rkn4)."""
-    monkeypatch.setattr(dense, "hermite5", dense.linear_interpolant)
-    column = Column(2.0, 300)
-    dt = 0.5 * stable_dt(column, "rkn4")
-    times, on_grid = grid_and_between(dt, 30.0)
-    run = simulate(column, times, "rkn4", dt=dt)
-    assert interpolation_excess(run, simulate(column, times, "chebyshev"), on_grid) > 100  # measured 4e3
-    column = HertzColumn(1.5, 120, 1000.0)
-    dt = 0.25 * stable_dt(column, "rkn4")
-    times, on_grid = grid_and_between(dt, 25.0)
-    run = simulate(column, times, "rkn4", dt=dt, window=False)
-    exact = simulate(column, times, "dop853", rtol=1e-12, atol=1e-15, window=False)
-    assert interpolation_excess(run, exact, on_grid) > 10  # measured 140
+@pytest.mark.parametrize(
+    "method, worse, excess",
+    [
+        ("rkn4", dense.linear_interpolant, 100),  # far worse (> 1e3)
+        ("rk4", dense.kick_drift_path, TOLERANCE),  # measured 6.5 (linear column), 2.0 (Hertz)
+        ("verlet", dense.hermite5, TOLERANCE),  # 1.8, 1.3: Verlet's velocities do not fit the quintic
+    ],
+)
+@pytest.mark.parametrize("runs", [linear_run, hertz_run], ids=["linear-chebyshev", "hertz-dop853"])
+def test_a_worse_interpolant_fails_the_accuracy_test(monkeypatch, runs, method, worse, excess):
+    """The test above can fail: with a worse interpolant than the method's."""
+    monkeypatch.setattr(METHODS[method], "interpolant", staticmethod(worse))
+    assert interpolation_excess(*runs(method, {})) > excess
 
 
 @pytest.mark.parametrize("method, extra", VARIANTS)

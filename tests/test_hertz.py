@@ -116,10 +116,14 @@ ENERGY_BOUND = {"verlet": 0.05, "rkn4": 0.01}  # at half the stable step
 
 
 def energy_deviation(method, eps):
-    """|E/E_0 - 1| every 10 time units up to t = 4000 (about 40 wall reflections), N = 100."""
+    """|E/E_0 - 1| about every 10 time units up to t = 4000 (about 40 wall reflections), N = 100,
+    at the grid points of the steps: what the method conserves (between them the dense output,
+    solvers.dense, is as accurate as the points but not symplectic: its energy deviates up to
+    2x more at eps = 100, where contacts open)."""
     column = HertzColumn(1.5, 100, eps)
-    times = np.arange(10.0, 4001.0, 10.0)
-    result = simulate(column, times, method, dt=0.5 * stable_dt(column, method))
+    dt = 0.5 * stable_dt(column, method)
+    times = np.round(np.arange(10.0, 4001.0, 10.0) / dt) * dt
+    result = simulate(column, times, method, dt=dt)
     if eps > 1:
         assert np.any(column.overlap(result.w) < 0)  # contacts open
     return np.abs(column.energy(result.w, result.v) / 0.5 - 1)

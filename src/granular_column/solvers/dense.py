@@ -12,11 +12,14 @@ about the grid is independent of where the outputs fall.
 
 An output inside a step is interpolated:
 
-* verlet, rkn4, rk4: the quintic Hermite interpolant of (w, v, a) at both ends of the step
-  that holds it (:func:`hermite5`; a = the law's acceleration at each end, with the velocities
-  a damped law needs): two forces per output that falls inside a step, none for one on a grid
-  point. Its error is O(h^6) in w and O(h^5) in v, below the local error of the method's step
-  (h^5 for the fourth-order methods, h^3 for verlet);
+* rkn4, rk4: the quintic Hermite interpolant of (w, v, a) at both ends of the step that holds
+  it (:func:`hermite5`; a = the law's acceleration at each end, with the velocities a damped
+  law needs). Its error is O(h^6) in w and O(h^5) in v, below the local error h^5 of the
+  fourth-order methods;
+* verlet: its own path through the step (:func:`kick_drift_path`, from the same ends);
+* the steppers above pay two forces for an output that falls inside a new step (none for
+  one inside the last step or on a grid point), and the kick-drift methods one more (the
+  kernel call splits at the step's start, so the merged kick there is two);
 * gear5: its own continuous extension, the Taylor polynomial of its Nordsieck vector at the
   step's end (:func:`nordsieck`): no force at all.
 """
@@ -101,6 +104,16 @@ def nordsieck(r, dt, back):
     return w, v / dt
 
 
+def kick_drift_path(ends, tau):
+    """(w, v) at time ``tau`` into a velocity Verlet step of ``ends``: the position its opening
+    kick and drift follow, w_a + tau v_a + tau^2 a_a / 2 (which ends at w_b), and the velocity
+    of the acceleration linear between the ends (which ends at v_b). Verlet's velocities are
+    second order and do not match the slope of its positions: through them, the quintic
+    interpolant is 3-5 times worse than the grid points mid-step (tests/test_dense_output.py)."""
+    w_a, v_a, a_a, _, _, a_b, h = ends
+    return w_a + tau * v_a + 0.5 * tau * tau * a_a, v_a + tau * a_a + 0.5 * tau * tau / h * (a_b - a_a)
+
+
 def linear_interpolant(ends, tau):
     """The straight line between the ends (w and v alike): not used by the steppers; the
     tests show that it fails where :func:`hermite5` passes (the interpolation costs accuracy)."""
@@ -146,6 +159,7 @@ class DenseStepping:
 
     # the method's own state at a grid point; the default is the plain pair (w, v)
     own_extension: ClassVar[bool] = False  # interpolates from its grid state alone (gear5)
+    interpolant = staticmethod(hermite5)  # (ends, tau) -> (w, v) inside a step
 
     def grid_start(self, w, v):
         return w.copy(), v.copy()
@@ -169,8 +183,8 @@ class DenseStepping:
         self.check(*self.grid_fields(state.grid), t, law)
 
     def interpolate(self, state, back):
-        """The fields ``back`` before the grid point (inside the last step)."""
-        return hermite5(state.ends, state.ends[6] - back)
+        """The fields ``back`` before the grid point (inside the last step): ``interpolant``."""
+        return self.interpolant(state.ends, state.ends[6] - back)
 
     def advance(self, state, span, law=None):
         """Step the grid on until it passes t_out + ``span`` (the step control's step, set at

@@ -317,6 +317,7 @@ class Verlet(_KickDrift):
 
     name = "verlet"
     kicks, drifts = VERLET_KICKS, VERLET_DRIFTS
+    interpolant = staticmethod(dense.kick_drift_path)
 
 
 @register
