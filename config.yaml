@@ -150,12 +150,11 @@ nonlinear:
   stop_depth: 9000  # ...until the velocity peak passes this depth (or the linear front does)
   samples: 10  # overlaps sampled per interval, for the contacts that open
   # Sensors (issue 15): the force beyond the static load and the velocity that an experiment
-  # records at these grains (measure/sensors.py), from a second run of each epsilon that
-  # stops once the pulse has passed the deepest (sampling the scene's run this finely would
-  # shorten its steps and change its peak track). sensor_interval 0.02 resolves every maximum
+  # records at these grains (measure/sensors.py), sampled in the scene's own run until the
+  # pulse has passed the deepest (the steppers' dense output: the samples do not move the
+  # steps, docs/solvers.md). sensor_interval 0.02 resolves every maximum
   # to 3e-5 relative with the parabola through three samples (eps = 1e4, where the pulse
-  # passes a grain in 0.3 time units; 4e-7 at eps <= 100; 1e-3 at 0.05). Its steps are
-  # shortened to the samples: 2.6-6 s a run, mostly the driver's work per sample.
+  # passes a grain in 0.3 time units; 4e-7 at eps <= 100; 1e-3 at 0.05).
   sensors: [10, 100, 1000]
   sensor_interval: 0.02
   figure_sensors: [0.01, 30.0, 300.0]  # Fig 11's epsilons: the linear limit, 1.6 and 2.6 times its force at n = 10
@@ -279,7 +278,9 @@ nonlinear_deep:
   # 1.1e-5, 3e4: 2.2e-5 at dt/2); 128 while the pulse forms in the top grains, where contacts
   # open (solvers.step_control.forming: at eps = 1e5, N = 2e4, the track's error at 32 falls
   # from 2.5e-5 to 1.3e-6 with it; python -m benchmarks.bench_pulse_steps --tables forming)
-  options: {window: moving, window_step: true, pulse_steps: 16, forming_steps: 128}
+  # control_every 10: the step control's decision once per output interval, as when it decided
+  # from the outputs (every 1 cost 2.3 s of a 8.9 s run at 10^5 grains: docs/solvers.md)
+  options: {window: moving, window_step: true, pulse_steps: 16, forming_steps: 128, control_every: 10}
   # single runs' options over those. eps = 30: at t = 4.3e4 (depth 2.9e5) its velocity peak
   # jumps back 170 grains to a lobe behind that has grown as high (the lag ratio goes from
   # 0.51 to 2.30 pulse lengths and stays), and at lag_safety 1.5 the cone check refuses the

@@ -5,6 +5,7 @@ numerics moves (``--compare``: the largest relative change of each column over t
 
     python -m tools.stepper_peaks > before.json; (change); python -m tools.stepper_peaks > after.json
     python -m tools.stepper_peaks --compare before.json after.json
+    python -m tools.stepper_peaks --factor 2 > half.json   # each method's own error: compare with it
 """
 
 import argparse
@@ -21,13 +22,15 @@ from granular_column.solvers.steppers import STEPPER_VARIANTS
 EPSILONS = (1.0, 100.0, 1.0e4)
 
 
-def peaks(depth=2000.0):
+def peaks(depth=2000.0, factor=1):
+    """The tracks; ``factor``: at dt / factor and factor x pulse_steps (the step check's rerun)."""
     out = {}
     for eps in EPSILONS:
         column = HertzColumn(1.5, 10_000, eps)
         times = np.arange(1.0, float(theory.front_arrival_time(depth, 1.5)), 1.0)
         for method, extra in STEPPER_VARIANTS:
-            options = {"dt": 0.9 * stable_dt(column, method, **extra), "pulse_steps": 20, **extra}
+            dt = 0.9 * stable_dt(column, method, **extra) / factor
+            options = {"dt": dt, "pulse_steps": 20 * factor, **extra}
             track = observe(column, times, [PeakTrack(times, depth)], method, **options).results[0]
             key = f"{method}{'/' + extra['corrector'] if extra else ''} eps={eps:g}"
             out[key] = track[["t", "z_w", "w_max", "z_v", "v_max"]].to_numpy().tolist()
@@ -51,11 +54,12 @@ def compare(before, after):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--compare", nargs=2, metavar=("BEFORE", "AFTER"))
+    parser.add_argument("--factor", type=int, default=1, help="dt / factor, factor x pulse_steps")
     args = parser.parse_args()
     if args.compare:
         compare(*(json.load(open(path)) for path in args.compare))
         return
-    print(json.dumps(peaks(), indent=1))
+    print(json.dumps(peaks(factor=args.factor), indent=1))
 
 
 if __name__ == "__main__":

@@ -9,7 +9,7 @@ JOB = job("nonlinear_simulate", "eps_{epsilon}")
 
 rule nonlinear_simulate:
     """The peak track of the Hertz column at one epsilon, the deepest opening contact, and
-    what sensors in a few grains record (a second, short run)."""
+    what sensors in a few grains record (sampled in the same run)."""
     output:
         peaks=f"{RESULTS}/nonlinear/peaks/eps_{{epsilon}}.csv",
         summary=f"{RESULTS}/nonlinear/runs/eps_{{epsilon}}.csv",

@@ -25,10 +25,11 @@ An output inside a step is interpolated:
 """
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
+from numba import njit
 
 from granular_column.solvers.kernels import padded, padded_pair
 
@@ -60,34 +61,55 @@ class DenseState:
 
     def with_arrays(self, grid, each):
         """A copy with method state ``grid`` and ``each`` applied to every array of out and ends."""
-        ends = None if self.ends is None else (*(each(x) for x in self.ends[:6]), self.ends[6])
-        return replace(self, grid=grid, out=tuple(each(x) for x in self.out), ends=ends)
+        ends = None if self.ends is None else (*map(each, self.ends[:6]), self.ends[6])
+        out = (each(self.out[0]), each(self.out[1]))
+        return DenseState(
+            grid, self.anchor, self.dt, self.k, self.passage, self.next_control, self.t_out, out, ends
+        )
 
 
 def hermite5(ends, tau):
     """(w, v) at time ``tau`` into the step of ``ends`` = (w_a, v_a, a_a, w_b, v_b, a_b, h): the
     quintic Hermite interpolant of the position, velocity and acceleration at both ends."""
-    w_a, v_a, a_a, w_b, v_b, a_b, h = ends
+    h = ends[6]
     s, u = tau / h, 1.0 - tau / h
     s2, s3, u2, u3 = s * s, s * s * s, u * u, u * u * u
     # basis at s (from a) and at u = 1 - s (from b): H0 = 1 - 10 s^3 + 15 s^4 - 6 s^5,
     # H1 = s - 6 s^3 + 8 s^4 - 3 s^5, H2 = (s^2 - 3 s^3 + 3 s^4 - s^5) / 2, and their derivatives
-    w = (
-        (1 - s3 * (10 - 15 * s + 6 * s2)) * w_a
-        + (s - s3 * (6 - 8 * s + 3 * s2)) * h * v_a
-        + 0.5 * s2 * (1 - 3 * s + 3 * s2 - s3) * h * h * a_a
-        + (1 - u3 * (10 - 15 * u + 6 * u2)) * w_b
-        - (u - u3 * (6 - 8 * u + 3 * u2)) * h * v_b
-        + 0.5 * u2 * (1 - 3 * u + 3 * u2 - u3) * h * h * a_b
+    to_w = (
+        1 - s3 * (10 - 15 * s + 6 * s2),
+        (s - s3 * (6 - 8 * s + 3 * s2)) * h,
+        0.5 * s2 * (1 - 3 * s + 3 * s2 - s3) * h * h,
+        1 - u3 * (10 - 15 * u + 6 * u2),
+        -(u - u3 * (6 - 8 * u + 3 * u2)) * h,
+        0.5 * u2 * (1 - 3 * u + 3 * u2 - u3) * h * h,
     )
-    v = (
-        -30 * s2 * (1 - 2 * s + s2) / h * w_a
-        + (1 - s2 * (18 - 32 * s + 15 * s2)) * v_a
-        + 0.5 * s * (2 - 9 * s + 12 * s2 - 5 * s3) * h * a_a
-        + 30 * u2 * (1 - 2 * u + u2) / h * w_b
-        + (1 - u2 * (18 - 32 * u + 15 * u2)) * v_b
-        - 0.5 * u * (2 - 9 * u + 12 * u2 - 5 * u3) * h * a_b
+    to_v = (
+        -30 * s2 * (1 - 2 * s + s2) / h,
+        1 - s2 * (18 - 32 * s + 15 * s2),
+        0.5 * s * (2 - 9 * s + 12 * s2 - 5 * s3) * h,
+        30 * u2 * (1 - 2 * u + u2) / h,
+        1 - u2 * (18 - 32 * u + 15 * u2),
+        -0.5 * u * (2 - 9 * u + 12 * u2 - 5 * u3) * h,
     )
+    return combine(ends, to_w, to_v)
+
+
+def combine(ends, to_w, to_v):
+    """(sum_j to_w[j] x_j, sum_j to_v[j] x_j) over x = the six arrays of ``ends``, in one pass
+    over the grains (numpy's expression makes a temporary array per term)."""
+    return _combine(*ends[:6], np.array(to_w), np.array(to_v))
+
+
+@njit(cache=True)
+def _combine(w_a, v_a, a_a, w_b, v_b, a_b, to_w, to_v):
+    w = np.empty(w_a.shape[0])
+    v = np.empty(w_a.shape[0])
+    for i in range(w_a.shape[0]):
+        w[i] = to_w[0] * w_a[i] + to_w[1] * v_a[i] + to_w[2] * a_a[i]
+        w[i] += to_w[3] * w_b[i] + to_w[4] * v_b[i] + to_w[5] * a_b[i]
+        v[i] = to_v[0] * w_a[i] + to_v[1] * v_a[i] + to_v[2] * a_a[i]
+        v[i] += to_v[3] * w_b[i] + to_v[4] * v_b[i] + to_v[5] * a_b[i]
     return w, v
 
 
@@ -110,16 +132,16 @@ def kick_drift_path(ends, tau):
     of the acceleration linear between the ends (which ends at v_b). Verlet's velocities are
     second order and do not match the slope of its positions: through them, the quintic
     interpolant is 3-5 times worse than the grid points mid-step (tests/test_dense_output.py)."""
-    w_a, v_a, a_a, _, _, a_b, h = ends
-    return w_a + tau * v_a + 0.5 * tau * tau * a_a, v_a + tau * a_a + 0.5 * tau * tau / h * (a_b - a_a)
+    h = ends[6]
+    to_w = (1.0, tau, 0.5 * tau * tau, 0.0, 0.0, 0.0)
+    return combine(ends, to_w, (0.0, 1.0, tau - 0.5 * tau * tau / h, 0.0, 0.0, 0.5 * tau * tau / h))
 
 
 def linear_interpolant(ends, tau):
     """The straight line between the ends (w and v alike): not used by the steppers; the
     tests show that it fails where :func:`hermite5` passes (the interpolation costs accuracy)."""
-    w_a, v_a, _, w_b, v_b, _, h = ends
-    s = tau / h
-    return (1 - s) * w_a + s * w_b, (1 - s) * v_a + s * v_b
+    s = tau / ends[6]
+    return combine(ends, (1 - s, 0.0, 0.0, s, 0.0, 0.0), (0.0, 1 - s, 0.0, 0.0, s, 0.0))
 
 
 def acceleration(law, w, v):
