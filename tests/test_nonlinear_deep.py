@@ -37,8 +37,15 @@ def test_the_shipped_scene_takes_the_nonlinear_scenes_method_and_tolerance(confi
     scene = deep_scene(config)
     for key in ("alpha", "method", "dt_fraction", "peak_tol", "interval"):
         assert scene[key] == config["nonlinear"][key]
-    # its own options over the nonlinear scene's: the moving window, and its own pulse_steps
-    deep = {"window": "moving", "window_step": True, "pulse_steps": 16, "forming_steps": 128}
+    # its own options over the nonlinear scene's: the moving window, its own pulse_steps, and a
+    # step decision per output interval (control_every)
+    deep = {
+        "window": "moving",
+        "window_step": True,
+        "pulse_steps": 16,
+        "forming_steps": 128,
+        "control_every": 10,
+    }
     assert scene["options"] == {**config["nonlinear"]["options"], **deep} != config["nonlinear"]["options"]
     assert scene["n_grains"] == config["deep"]["n_grains"] == 1_000_000
 
