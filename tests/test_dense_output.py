@@ -73,6 +73,19 @@ def test_a_worse_interpolant_fails_the_accuracy_test(monkeypatch, runs, method, 
     assert interpolation_excess(*runs(method, {})) > excess
 
 
+@pytest.mark.parametrize("runs", [linear_run, hertz_run], ids=["linear-chebyshev", "hertz-dop853"])
+def test_gear5_with_a_shorter_taylor_polynomial_fails_the_accuracy_test(monkeypatch, runs):
+    """gear5's extension is its whole Nordsieck vector: cut to the first three terms (x, x', x''
+    scaled), the middle of a step is far worse than its ends."""
+    full = dense.nordsieck
+
+    def quadratic(r, dt, back):
+        return full(np.concatenate([r[:3], np.zeros_like(r[3:])]), dt, back)
+
+    monkeypatch.setattr(dense, "nordsieck", quadratic)
+    assert interpolation_excess(*runs("gear5", {"corrector": "3/16"})) > 10
+
+
 @pytest.mark.parametrize("method, extra", VARIANTS)
 def test_the_step_grid_does_not_depend_on_the_outputs(method, extra):
     """The same run (step control on: pulse_steps) output every 1 and every 0.37 takes the same
