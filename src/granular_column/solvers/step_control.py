@@ -10,11 +10,12 @@ grain or two wide: at epsilon >= 1000 rkn4 at 0.9 stable_dt puts its peak off by
 the half-maximum crossings, interpolated linearly, so that it varies continuously), and
 ``speed`` the column's bound on the signal speed at the velocity peak (``front_reach`` over
 one time unit at the run's energy bound: never below the pulse's speed, so the passage is
-never overestimated). With ``pulse_steps = K`` each output interval is stepped at
+never overestimated). With ``pulse_steps = K`` the steppers' grid is stepped at
 
-    dt_k = min(dt, passage_k / K),
+    dt_k = min(dt, passage_k / K)
 
-from the fields at its start (the first from the kick: one grain wide). As the pulse
+from its control point k on, the passage from the fields there (the first from the kick: one
+grain wide; the control points are the grid's own, every ``control_every``, solvers.dense). As the pulse
 broadens with depth, the step grows back to ``dt``: the step is short only while and where
 the pulse is short.
 
@@ -95,10 +96,10 @@ def forming(first, v, pulse_steps, forming_steps):
 
 
 class StepController:
-    """The step of one run (:meth:`step`, at each control point of the steppers' grid): the method's ``dt``
-    capped by the pulse's passage over ``pulse_steps`` (``forming_steps`` while it forms,
-    :meth:`observe`), and under a moving window with ``window_step`` dt scaled to the stable
-    step of the window's grains (:meth:`follow_window`).
+    """The step of one run (:meth:`step`, at each control point of the steppers' grid): the
+    method's ``dt`` capped by the pulse's passage over ``pulse_steps`` (``forming_steps`` while
+    it forms, :meth:`passage_step`; the run state keeps it), and under a moving window with
+    ``window_step`` dt scaled to the stable step of the window's grains (:meth:`follow_window`).
 
     ``column`` and ``energy`` (the run's energy bound) give the passage and the frequency
     bound; ``interval(omega)`` is the method's stable omega dt for every mode up to omega and
@@ -109,12 +110,7 @@ class StepController:
         self.pulse_steps, self.forming_steps = pulse_steps, forming_steps
         self.interval, self.stable_dt = interval, stable_dt
         self.cap = dt  # dt, or with window_step the window's (follow_window)
-        self.passage = np.inf  # the pulse's passage step (observe)
         self.window_depth = None  # the depth of the last follow_window
-
-    def next_dt(self) -> float:
-        """The step after the last :meth:`observe`: :meth:`step` of its passage."""
-        return self.step(self.passage)
 
     def step(self, passage) -> float:
         """The step at the pulse's ``passage`` step (:meth:`passage_step`): the cap (dt, or the
@@ -131,10 +127,6 @@ class StepController:
         if not np.isfinite(passage):
             return passage
         return float(2.0 ** (np.floor(PASSAGE_LEVELS * np.log2(passage)) / PASSAGE_LEVELS))
-
-    def observe(self, first, v):
-        """:meth:`passage_step` of (first, v), kept for :meth:`next_dt`."""
-        self.passage = self.passage_step(first, v)
 
     def follow_window(self, depth):
         """The moving window's option ``window_step``: the next interval's cap is dt times the
