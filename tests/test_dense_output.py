@@ -54,7 +54,7 @@ def hertz_run(method, extra):
 @pytest.mark.parametrize("runs", [linear_run, hertz_run], ids=["linear-chebyshev", "hertz-dop853"])
 def test_the_interpolation_costs_no_accuracy(runs, method, extra):
     """At the middle of a step the error (w and v, the largest over the grains) is no larger
-    than at the step's ends, the method's own there (measured: at most 1.1)."""
+    than at the step's ends, the method's own there (measured: at most 1.15, rk4 on the Hertz column)."""
     assert interpolation_excess(*runs(method, extra)) < TOLERANCE
 
 
