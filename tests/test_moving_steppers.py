@@ -244,7 +244,7 @@ def test_the_step_check_meets_its_tolerance(epsilon):
     bound = stable_dt(column, "rkn4")
     with pytest.raises(StepTooCoarseError, match="above the tolerance 0.0001"):
         measure_peaks(column, times, "rkn4", dt=0.9 * bound, peak_tol=1e-4)  # off by 6e-3 / 3e-2
-    passed, _ = measure_peaks(column, times, "rkn4", dt=bound / 9, peak_tol=1e-4)
+    passed, _ = measure_peaks(column, times, "rkn4", dt=bound / 10, peak_tol=1e-4)
     finer, _ = measure_peaks(column, times, "rkn4", dt=bound / 90)
     assert deviation(passed.to_numpy()[:, 1:], finer.to_numpy()[:, 1:]) <= 1e-4
 

@@ -10,11 +10,12 @@ grain or two wide: at epsilon >= 1000 rkn4 at 0.9 stable_dt puts its peak off by
 the half-maximum crossings, interpolated linearly, so that it varies continuously), and
 ``speed`` the column's bound on the signal speed at the velocity peak (``front_reach`` over
 one time unit at the run's energy bound: never below the pulse's speed, so the passage is
-never overestimated). With ``pulse_steps = K`` each output interval is stepped at
+never overestimated). With ``pulse_steps = K`` the steppers' grid is stepped at
 
-    dt_k = min(dt, passage_k / K),
+    dt_k = min(dt, passage_k / K)
 
-from the fields at its start (the first from the kick: one grain wide). As the pulse
+from its control point k on, the passage from the fields there (the first from the kick: one
+grain wide; the control points are the grid's own, every ``control_every``, solvers.dense). As the pulse
 broadens with depth, the step grows back to ``dt``: the step is short only while and where
 the pulse is short.
 
@@ -36,6 +37,10 @@ HALF = 0.5
 # The depth (grains) above which the pulse is forming (see forming): at eps = 1e5 contacts
 # open within the top ten grains
 FORMING_DEPTH = 100
+# The passage step is rounded down to a power of 2^(1/PASSAGE_LEVELS) (StepController.passage_step):
+# at most 1.1 % shorter, and two runs whose fields differ by roundoff (a moving window and its
+# shadow) take the same steps
+PASSAGE_LEVELS = 64
 
 
 def pulse_width(v):
@@ -91,10 +96,10 @@ def forming(first, v, pulse_steps, forming_steps):
 
 
 class StepController:
-    """The step of each output interval of one run (:meth:`next_dt`): the method's ``dt``
-    capped by the pulse's passage over ``pulse_steps`` (``forming_steps`` while it forms,
-    :meth:`observe`), and under a moving window with ``window_step`` dt scaled to the stable
-    step of the window's grains (:meth:`follow_window`).
+    """The step of one run (:meth:`step`, at each control point of the steppers' grid): the
+    method's ``dt`` capped by the pulse's passage over ``pulse_steps`` (``forming_steps`` while
+    it forms, :meth:`passage_step`; the run state keeps it), and under a moving window with
+    ``window_step`` dt scaled to the stable step of the window's grains (:meth:`follow_window`).
 
     ``column`` and ``energy`` (the run's energy bound) give the passage and the frequency
     bound; ``interval(omega)`` is the method's stable omega dt for every mode up to omega and
@@ -105,18 +110,23 @@ class StepController:
         self.pulse_steps, self.forming_steps = pulse_steps, forming_steps
         self.interval, self.stable_dt = interval, stable_dt
         self.cap = dt  # dt, or with window_step the window's (follow_window)
-        self.passage = np.inf  # the pulse's passage step (observe)
         self.window_depth = None  # the depth of the last follow_window
 
-    def next_dt(self) -> float:
-        """The step of the next output interval."""
-        return min(self.cap, self.passage)
+    def step(self, passage) -> float:
+        """The step at the pulse's ``passage`` step (:meth:`passage_step`): the cap (dt, or the
+        window's, :meth:`follow_window`) where that is shorter."""
+        return min(self.cap, passage)
 
-    def observe(self, first, v):
-        """After an output with velocities ``v`` of grains first, first + 1, ... (0-based):
-        the pulse's passage step for the next interval (option pulse_steps)."""
+    def passage_step(self, first, v) -> float:
+        """The pulse's passage step (option pulse_steps; inf without) from velocities ``v`` of
+        grains first, first + 1, ... (0-based), rounded down to a level (PASSAGE_LEVELS): the
+        steppers ask at their grid's control points (solvers.dense), so that the step does not
+        depend on where the outputs fall."""
         steps = forming(first, v, self.pulse_steps, self.forming_steps)
-        self.passage = controlled_step(self.column, first, v, self.energy, np.inf, steps)
+        passage = controlled_step(self.column, first, v, self.energy, np.inf, steps)
+        if not np.isfinite(passage):
+            return passage
+        return float(2.0 ** (np.floor(PASSAGE_LEVELS * np.log2(passage)) / PASSAGE_LEVELS))
 
     def follow_window(self, depth):
         """The moving window's option ``window_step``: the next interval's cap is dt times the

@@ -56,7 +56,6 @@ velocity), rk4 keeps 4, gear5 has 5 with either corrector (3/20 loses its sixth 
 contacts that open and clamp, rk4 2-3.5, gear5 1.5-2.5 (erratic), verlet and rkn4 stay at 1.
 """
 
-import math
 from functools import cache
 from typing import ClassVar
 
@@ -64,6 +63,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from granular_column.errors import ConfigError
+from granular_column.solvers import dense
 from granular_column.solvers.base import Solver, is_number, pad_fields, register
 from granular_column.solvers.step_control import StepController
 from granular_column.solvers.window.driver import WindowRun
@@ -106,11 +106,12 @@ STEPPER_VARIANTS = (
 )
 
 
-class Stepper(Solver):
-    """A fixed-step method: ``dt`` is shortened to fit each output interval exactly; with
-    ``pulse_steps`` > 0 an interval's step is shorter where the pulse is short, and with
-    ``forming_steps`` shorter still while the pulse forms at the top
-    (:mod:`granular_column.solvers.step_control`).
+class Stepper(dense.DenseStepping, Solver):
+    """A fixed-step method on its own step grid, the outputs interpolated between its points
+    (:mod:`granular_column.solvers.dense`); with ``pulse_steps`` > 0 the step is shorter where
+    the pulse is short, and with ``forming_steps`` shorter still while the pulse forms at the
+    top (:mod:`granular_column.solvers.step_control`), set at the grid's control points, every
+    ``control_every`` time units.
 
     ``window="moving"`` also drops the grains behind the pulse that can no longer change the
     measured peaks (nor what an observer's ``protected`` declares), at the full column's dt:
@@ -121,7 +122,13 @@ class Stepper(Solver):
 
     explicit: ClassVar[bool] = True
     matvecs_per_step: ClassVar[int] = 1
-    defaults: ClassVar[dict] = {"dt": 0.01, "max_energy_growth": 0.05, "pulse_steps": 0, "forming_steps": 0}
+    defaults: ClassVar[dict] = {
+        "dt": 0.01,
+        "max_energy_growth": 0.05,
+        "pulse_steps": 0,
+        "forming_steps": 0,
+        "control_every": 1.0,
+    }
     windows: ClassVar[tuple] = (True, False, "moving")
     cut_rule: ClassVar = WakeCone
     window_options: ClassVar[dict] = {"window_step": False}
@@ -138,15 +145,16 @@ class Stepper(Solver):
             steps = self.options[key]
             if not (is_number(steps) and np.isfinite(steps) and steps >= 0):
                 raise ValueError(f"{key} must be a finite number >= 0, got {key}={steps!r}")
+        every = self.options["control_every"]
+        if not (is_number(every) and np.isfinite(every) and every > 0):
+            raise ValueError(f"control_every must be a finite number > 0, got control_every={every!r}")
         self.work.update(steps=0, grain_steps=0, dt_min=float(dt))
         self.stable_dt = None  # the whole column's stable step (prepare: a nonlinear column)
         self.self_check = {}
 
     def stream(self, w0, v0, times, observers=()):
         if self.options["window"] != "moving":
-            for t, first, w, v in super().stream(w0, v0, times, observers):
-                yield t, first, w, v
-                self._control(first, v)
+            yield from super().stream(w0, v0, times, observers)
             return
         self._start_run(w0, v0)
         run = WindowRun(self, self.cut_rule, times, observers)
@@ -155,7 +163,6 @@ class Stepper(Solver):
         try:
             for out in outputs:
                 yield out
-                self._control(out[1], out[3])
                 self.progress(out[0], times[-1])
         finally:
             outputs.close()  # stopped early: the window's checks still judge what was seen
@@ -172,24 +179,11 @@ class Stepper(Solver):
             self.step_interval,
             self.stable_dt,
         )
-        self._control(0, v0)
-
-    def _control(self, first, v):
-        """After an output: the pulse's step for the next interval (:class:`.StepController`)."""
-        self.controller.observe(first, v)
-        self._record_step()
-
-    def _record_step(self):
-        self.work["dt_min"] = min(self.work["dt_min"], self.controller.next_dt())
 
     def follow_window(self, depth):
-        """The moving window's ``window_step``: :meth:`.StepController.follow_window`."""
+        """The moving window's ``window_step``: :meth:`.StepController.follow_window` (the next
+        :meth:`advance` re-anchors the grid where it changes the step)."""
         self.controller.follow_window(depth)
-        self._record_step()
-
-    def drop(self, state, k):
-        """``state`` without its first ``k`` grains (behind a moving window)."""
-        return tuple(x[..., k:].copy() for x in state)
 
     def omega_bound(self, w0, v0):
         """The column's frequency bound at the energy of (w0, v0) times 1 + max_energy_growth
@@ -236,16 +230,6 @@ class Stepper(Solver):
                 f"omega_bound={omega:.6g}, the highest linearised frequency at energy {energy:.4g}"
                 f"{damped if self.law.damping else ''}); see stable_dt"
             )
-
-    def advance(self, state, span, law=None):
-        n_steps = math.ceil(span / self.controller.next_dt() * (1 - 1e-12))
-        dt = span / n_steps
-        m = self.fields(state)[0].shape[-1]
-        state, matvecs = self.step(state, dt, n_steps, self.law if law is None else law)
-        self.work["steps"] += n_steps
-        self.work["grain_steps"] += m * n_steps
-        self.count(m, matvecs)
-        return state
 
     def step(self, state, dt, n_steps, law):
         """Advance ``state`` by ``n_steps`` of ``dt`` under ``law``; return it and the forces it took."""
@@ -337,6 +321,7 @@ class Verlet(_KickDrift):
 
     name = "verlet"
     kicks, drifts = VERLET_KICKS, VERLET_DRIFTS
+    interpolant = staticmethod(dense.kick_drift_path)
 
 
 @register
@@ -394,25 +379,31 @@ class Gear5(Stepper):
                 f"got corrector={self.options['corrector']!r}"
             )
 
-    def start(self, w, v):
+    own_extension = True  # its Nordsieck vector's Taylor polynomial (dense.nordsieck)
+
+    def grid_start(self, w, v):
         derivatives, forces = self.law.derivatives(w, v)
         self.count(len(w), forces)
         dt = self.options["dt"]
         factorials = np.cumprod([1, 1, 2, 3, 4, 5])
         return np.array(derivatives) * (dt ** np.arange(6) / factorials)[:, None], dt
 
-    def fields(self, state):
-        r, dt = state
+    def grid_fields(self, grid):
+        r, dt = grid
         return r[0], r[1] / dt
 
-    def resize(self, state, m):
-        return pad_fields(state[0], m), state[1]
+    def grid_resize(self, grid, m):
+        return pad_fields(grid[0], m), grid[1]
 
-    def copy(self, state):
-        return state[0].copy(), state[1]
+    def grid_copy(self, grid):
+        return grid[0].copy(), grid[1]
 
-    def drop(self, state, k):
-        return state[0][:, k:].copy(), state[1]
+    def grid_drop(self, grid, k):
+        return grid[0][:, k:].copy(), grid[1]
+
+    def interpolate(self, state, back):
+        r, dt = state.grid
+        return dense.nordsieck(r, dt, back)
 
     def step(self, state, dt, n_steps, law):
         r, dt_r = state

@@ -57,7 +57,7 @@ class Propagator(Protocol):
     def blocks(self, m, lo): ...  # A on the m grains from lo (the exact propagators')
     def edge(self, w, v) -> int: ...  # the leading grains above the rest level
     def quiet(self, w, v) -> bool: ...  # the last WINDOW_GUARD grains at rest
-    def check(self, w, v, t, law): ...  # the run's check of the window's fields (its energy)
+    def check_state(self, state, t, law): ...  # the run's check of the window's state (its energy)
 
     # with the option window_step (the steppers): follow_window(depth), the step of the window
 
@@ -181,8 +181,8 @@ class WindowRun:
                 if shadow is not None:
                     self.advance(shadow, span, self.shadow_cone, end)
                 t_now = t
+            solver.check_state(win.state, t, win.law(solver.law))
             w, v = solver.fields(win.state)
-            solver.check(w, v, t, win.law(solver.law))
             track = window_peaks(win.lo, w, v)
             self.check_cuts(i, span, win.lo, w, min(track[0], track[2]))
             if shadow is not None:
