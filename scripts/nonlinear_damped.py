@@ -4,7 +4,7 @@ stop_change (or the peak passes stop_depth)."""
 
 import time
 
-from granular_column.measure.losses import DAMPED_COLUMNS, loss_depth
+from granular_column.measure.losses import DAMPED_COLUMNS
 from granular_column.pipeline.io import logger_to, progress_logger, write_csv
 from granular_column.scenes import losses
 
@@ -27,15 +27,8 @@ def main(params, output_path, log_path):
         times[-1],
     )
     start = time.perf_counter()
-    track = losses.measure_losses(
-        column,
-        times,
-        settings["method"],
-        settings["stop_change"],
-        stop_depth=params.scene["stop_depth"],
-        progress=progress_logger(log, every_s=2.0),
-        dt=params.dt,
-        **settings.get("options", {}),
+    track = losses.measure_checked_losses(
+        column, times, params.scene, dt=params.dt, progress=progress_logger(log, every_s=2.0)
     )
     last = track.iloc[-1]
     log.info(
@@ -49,9 +42,10 @@ def main(params, output_path, log_path):
         last["change"],
     )
     log.info(
-        "loss depth (change > %g beyond it): %.4g",
+        "loss depth (change > %g beyond it): %.6g; its step check (at dt/2): %s",
         settings["tolerance"],
-        loss_depth(track["z_v"], track["change"], settings["tolerance"]),
+        track.attrs["loss_depth"],
+        "none" if track.attrs["step_change"] is None else f"{track.attrs['step_change']:.3g}",
     )
     write_csv(track[list(DAMPED_COLUMNS)], output_path)
 

@@ -10,7 +10,7 @@ import yaml
 
 from conftest import ROOT
 from granular_column.errors import ConfigError, StepTooCoarseError
-from granular_column.measure.losses import loss_depth
+from granular_column.measure.losses import depth_deviation, loss_depth
 from granular_column.models.beads import bead, material_units
 from granular_column.models.hertz import HertzColumn
 from granular_column.pipeline.config import check_config
@@ -91,7 +91,7 @@ def test_a_step_check_stricter_than_the_step_refuses_the_cells():
 
 
 def test_depth_deviation_counts_a_cell_beyond_the_column_at_one_step_only_as_infinite():
-    out = loss_map.depth_deviation([10.0, np.inf, np.inf, 0.0, 5.0], [11.0, np.inf, 900.0, 0.0, 0.0])
+    out = depth_deviation([10.0, np.inf, np.inf, 0.0, 5.0], [11.0, np.inf, 900.0, 0.0, 0.0])
     np.testing.assert_allclose(out, [1 / 11, 0.0, np.inf, 0.0, np.inf])
 
 

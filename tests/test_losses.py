@@ -171,6 +171,7 @@ def test_an_unknown_axis_material_is_named(config):
     [
         ({"materials": ["steel", "steel"]}, "each material once"),
         ({"stop_change": 0.1}, r"\['stop_change'\]=0.1 must be > .*\['tolerance'\]=0.1"),
+        ({"method": "dop853"}, r"\['step_tol'\]=0.01 checks a fixed step, but .*\['method'\]='dop853'"),
     ],
 )
 def test_bad_losses_are_refused(config, change, match):
@@ -250,12 +251,65 @@ def test_material_table_and_markdown():
     ]
 
 
-def test_a_damped_job_asks_for_both_runs(config):
+def test_a_damped_job_asks_for_both_runs_and_their_step_check(config):
     scene = config["nonlinear"]
     job = hertz_cost.damped_job(scene, 100.0, 0.27)
     times = loss_scene.loss_times(scene)
-    seconds, _ = hertz_cost.run_cost(
-        1.5, scene["n_grains"], times[-1], 100.0, "rk4", dt=0.27, output_every=times[-1] / len(times)
-    )
+    k = scene["losses"]["options"]["pulse_steps"]
+
+    def cost(dt, pulse_steps):
+        every = times[-1] / len(times)
+        return hertz_cost.run_cost(
+            1.5,
+            scene["n_grains"],
+            times[-1],
+            100.0,
+            "rk4",
+            dt=dt,
+            output_every=every,
+            pulse_steps=pulse_steps,
+        )[0]
+
+    seconds = cost(0.27, k) + cost(0.135, 2 * k)  # the run and its step check at dt / 2
     assert job == hertz_cost.request(2 * seconds, 2 * hertz_cost.STATE_ARRAYS * scene["n_grains"] * 8 / 1e6)
+    unchecked = {**scene, "losses": {k: v for k, v in scene["losses"].items() if k != "step_tol"}}
+    assert hertz_cost.damped_job(unchecked, 100.0, 0.27)["runtime"] <= job["runtime"]
     assert hertz_cost.damped_job({**scene, "n_grains": 10**6}, 100.0, 0.27)["mem_mb"] > job["mem_mb"]
+
+
+def _steel_run(config, epsilon, **losses):
+    """A steel column of the nonlinear scene at ``epsilon``, 3000 grains followed to 600, its
+    times and its scene with ``losses`` over the config's."""
+    scene = {**config["nonlinear"], "n_grains": 3000, "stop_depth": 600}
+    scene["losses"] = {**scene["losses"], **losses}
+    column = loss_scene.damped_column(
+        scene, bead(config["materials"]["steel"], config["restitution"]["steel"]), epsilon
+    )
+    return column, loss_scene.loss_times(scene), scene, loss_scene.loss_step(scene, column)
+
+
+def test_a_checked_material_run_is_within_its_step_tol_of_a_far_smaller_step(config):
+    """With the config's pulse_steps the loss depth passes its check, and lies within step_tol
+    of the same run at dt / 16 (the reference)."""
+    column, times, scene, dt = _steel_run(config, 1e4)
+    track = loss_scene.measure_checked_losses(column, times, scene, dt=dt)
+    assert track.attrs["step_change"] < scene["losses"]["step_tol"]
+    k = scene["losses"]["options"]["pulse_steps"]
+    fine = loss_scene.measure_losses(
+        column, times, "rk4", 0.15, stop_depth=600, dt=dt / 16, pulse_steps=16 * k
+    )
+    reference = losses.loss_depth(fine["z_v"], fine["change"], scene["losses"]["tolerance"])
+    assert abs(track.attrs["loss_depth"] / reference - 1) < scene["losses"]["step_tol"]
+
+
+def test_a_material_run_without_pulse_steps_is_refused_by_its_step_check(config):
+    """At eps = 1e4 the loss depth at 0.9 x stable_dt alone moves by percents at dt / 2."""
+    from granular_column.errors import StepTooCoarseError
+
+    column, times, scene, dt = _steel_run(config, 1e4, options={})
+    with pytest.raises(
+        StepTooCoarseError, match=r"loss_depth at the loss depth of 10000 .*above the tolerance 0.01"
+    ):
+        loss_scene.measure_checked_losses(column, times, scene, dt=dt)
+    unchecked = {**scene, "losses": {k: v for k, v in scene["losses"].items() if k != "step_tol"}}
+    assert loss_scene.measure_checked_losses(column, times, unchecked, dt=dt).attrs["step_change"] is None

@@ -242,8 +242,10 @@ def test_the_step_check_meets_its_tolerance(epsilon):
     column = HertzColumn(1.5, 2000, epsilon)
     times = np.arange(1.0, 110.001, 1.0)
     bound = stable_dt(column, "rkn4")
-    with pytest.raises(StepTooCoarseError, match="above the tolerance 0.0001"):
-        measure_peaks(column, times, "rkn4", dt=0.9 * bound, peak_tol=1e-4)  # off by 6e-3 / 3e-2
+    # off by 6e-3 / 3e-2: beyond peak_tol, or (eps = 1e4) on another lobe at dt/2
+    refused = "above the tolerance 0.0001|not comparable with the run at dt / 2"
+    with pytest.raises(StepTooCoarseError, match=refused):
+        measure_peaks(column, times, "rkn4", dt=0.9 * bound, peak_tol=1e-4)
     passed, _ = measure_peaks(column, times, "rkn4", dt=bound / 10, peak_tol=1e-4)
     finer, _ = measure_peaks(column, times, "rkn4", dt=bound / 90)
     assert deviation(passed.to_numpy()[:, 1:], finer.to_numpy()[:, 1:]) <= 1e-4

@@ -162,6 +162,9 @@ def boxed(cls):
         def drop(self, state, k):
             return box(state, super().drop(inner(state), k))
 
+        def check_state(self, state, t, law=None):
+            super().check_state(inner(state), t, law)
+
         def advance(self, state, span, law=None):
             new = box(state, super().advance(inner(state), span, law), span)
             if isinstance(new, Boxed):

@@ -239,6 +239,7 @@ properties:
           method: {type: string, enum: [verlet, rkn4, rk4, gear5, dop853]}
           options: {$ref: "#/definitions/options"}
           dt_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+          step_tol: {type: number, exclusiveMinimum: 0, maximum: 0.5, description: "each material run's loss depth, rerun at dt/2, moves by less"}
       loss_map:
         type: object
         additionalProperties: false

@@ -130,20 +130,30 @@ def damped_job(scene, epsilon, dt) -> dict:
     """``{"mem_mb", "runtime"}`` of one damped run of the nonlinear scene at step ``dt``
     (:func:`~granular_column.scenes.losses.measure_losses`): the damped run and its
     conservative twin, both output at ``loss_times``, costed to the scene's ``stop_depth``:
-    a bound, since most stop far above it, where the losses take over. The memory: two runs'
-    states."""
+    a bound, since most stop far above it, where the losses take over; with ``step_tol``, both
+    again at half the step. The memory: two runs' states."""
     from granular_column.scenes.losses import loss_times
 
     times = loss_times(scene)
-    seconds, _ = run_cost(
-        scene["alpha"],
-        scene["n_grains"],
-        times[-1],
-        epsilon,
-        scene["losses"]["method"],
-        dt=dt,
-        output_every=times[-1] / len(times),  # as many outputs as the run has
-    )
+    losses = scene["losses"]
+    k = losses.get("options", {}).get("pulse_steps", 0)
+
+    def cost(step, pulse_steps):
+        seconds, _ = run_cost(
+            scene["alpha"],
+            scene["n_grains"],
+            times[-1],
+            epsilon,
+            losses["method"],
+            dt=step,
+            output_every=times[-1] / len(times),  # as many outputs as the run has
+            pulse_steps=pulse_steps,
+        )
+        return seconds
+
+    seconds = cost(dt, k)
+    if losses.get("step_tol") is not None:  # the step check: both again at dt / 2 (and 2 K)
+        seconds += cost(dt / 2, 2 * k)
     return request(2 * seconds, 2 * STATE_ARRAYS * scene["n_grains"] * 8 / 1e6)
 
 

@@ -50,6 +50,18 @@ def loss_depth(z, change, tol, loss_from=LOSS_FROM):
     return float(z[i] + (z[i + 1] - z[i]) * c0 / (c0 - c1))
 
 
+def depth_deviation(depth, reference):
+    """|depth / reference - 1| per cell; 0 where both are 0 or both inf (the same answer),
+    inf where only one is."""
+    depth, reference = np.asarray(depth, dtype=float), np.asarray(reference, dtype=float)
+    same = (depth == reference) & ((depth == 0) | np.isinf(depth))
+    finite = np.isfinite(depth) & np.isfinite(reference) & (reference > 0)
+    out = np.full(depth.shape, np.inf)
+    out[finite] = np.abs(depth[finite] / reference[finite] - 1)
+    out[same] = 0.0
+    return out
+
+
 def loss_table(runs, tolerance, restitution=None):
     """One row per damped run: material, epsilon, tau (the damping), loss_depth_<tolerance>
     (:func:`loss_depth`) and deepest (the deepest damped peak compared); with

@@ -28,7 +28,7 @@ import numpy as np
 import pandas as pd
 
 from granular_column.errors import ConfigError
-from granular_column.measure.losses import loss_depth
+from granular_column.measure.losses import depth_deviation, loss_depth
 from granular_column.measure.validity import fit_power_law
 from granular_column.models.dashpot import DashpotColumn
 from granular_column.models.hertz import HertzColumn
@@ -42,7 +42,7 @@ from granular_column.solvers import stable_dt, step_check
 CELLS = Keys(
     ("alpha",),
     parts={
-        "losses": Keys(without=("materials", "restitution_sweep", "tolerance")),
+        "losses": Keys(without=("materials", "restitution_sweep", "tolerance", "step_tol")),
         "loss_map": Keys(("tau", "tolerances", "step_tol", "columns")),
     },
 )
@@ -146,18 +146,6 @@ def _cells(scene, epsilon, taus, n_grains, stop_depth, tolerances, dt, run_optio
     finally:
         twin.close()
     return pd.DataFrame(rows, columns=list(MAP_COLUMNS))
-
-
-def depth_deviation(depth, reference):
-    """|depth / reference - 1| per cell; 0 where both are 0 or both inf (the same answer),
-    inf where only one is."""
-    depth, reference = np.asarray(depth, dtype=float), np.asarray(reference, dtype=float)
-    same = (depth == reference) & ((depth == 0) | np.isinf(depth))
-    finite = np.isfinite(depth) & np.isfinite(reference) & (reference > 0)
-    out = np.full(depth.shape, np.inf)
-    out[finite] = np.abs(depth[finite] / reference[finite] - 1)
-    out[same] = 0.0
-    return out
 
 
 def measure_cells(

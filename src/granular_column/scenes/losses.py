@@ -30,7 +30,7 @@ import numpy as np
 import pandas as pd
 
 from granular_column.errors import ConfigError
-from granular_column.measure.losses import LOSS_FROM, peak_change
+from granular_column.measure.losses import LOSS_FROM, depth_deviation, loss_depth, peak_change
 from granular_column.measure.observers import BottomAtRest, PeakTrack
 from granular_column.measure.peaks import check_advancing
 from granular_column.measure.validity import linear_at
@@ -42,7 +42,7 @@ from granular_column.models.peak import TRACK_COLUMNS
 from granular_column.models.restitution import damping_for_restitution, restitution
 from granular_column.reads import Keys
 from granular_column.scenes.grid import interval_times
-from granular_column.solvers import get_method, observe, stable_dt
+from granular_column.solvers import get_method, observe, stable_dt, step_check
 
 # What a damped run reads of the nonlinear block (granular_column.reads; nonlinear_damped): a
 # new material or speed adds runs, it reruns none
@@ -109,9 +109,9 @@ def restitution_at(material, e, speed, speeds, law="kuwabara_kono"):
 
 def check_losses(scene, materials):
     """The ``losses`` block of the config's ``nonlinear`` block: its materials must be entries
-    of the config's ``materials`` block, each once, and ``stop_change`` above ``tolerance``;
-    else ConfigError naming the key, the value and what is allowed. (Their restitution:
-    :func:`granular_column.models.beads.check_restitution`.)"""
+    of the config's ``materials`` block, each once, ``stop_change`` above ``tolerance``, and
+    ``step_tol`` only with a fixed-step method; else ConfigError naming the key, the value and
+    what is allowed. (Their restitution: :func:`granular_column.models.beads.check_restitution`.)"""
     where = "config['nonlinear']['losses']"
     losses = scene["losses"]
     known = sorted(materials or {})
@@ -127,6 +127,11 @@ def check_losses(scene, materials):
         raise ConfigError(
             f"{where}['stop_change']={losses['stop_change']!r} must be > {where}['tolerance']="
             f"{losses['tolerance']!r}: a run must go on past the loss depth"
+        )
+    if losses.get("step_tol") is not None and "dt" not in get_method(losses["method"]).defaults:
+        raise ConfigError(
+            f"{where}['step_tol']={losses['step_tol']!r} checks a fixed step, but {where}['method']="
+            f"{losses['method']!r} is adaptive: leave step_tol out or take a stepper"
         )
     axis = scene.get("axis_material")
     if axis is not None and axis not in known:
@@ -285,4 +290,49 @@ def measure_losses(
             twin.close()
     track = losses.result()
     check_advancing(track[(track["z_w"] > LOSS_FROM) & (track["z_v"] > LOSS_FROM)])
+    return track
+
+
+def measure_checked_losses(column, times, scene, *, dt, progress=None):
+    """:func:`measure_losses` of the damped ``column`` with the scene's ``losses`` settings
+    (method, options, ``stop_change``, the scene's ``stop_depth``) at step ``dt``, its step
+    checked where ``losses.step_tol`` is given: the run again at dt / 2 (twice the steps per
+    passage; ``solvers.step_check``, route "doubling") must move the loss depth at
+    ``losses.tolerance`` by less than step_tol (relative, ``depth_deviation``), else
+    StepTooCoarseError. Returns the track; its ``attrs`` hold ``loss_depth`` and
+    ``step_change`` (None unchecked)."""
+    losses = scene["losses"]
+    method, tolerance = losses["method"], losses["tolerance"]
+
+    def run(options, count=None):
+        stepper = {k: v for k, v in options.items() if k != "dt"}
+        track = measure_losses(
+            column,
+            times,
+            method,
+            losses["stop_change"],
+            stop_depth=scene["stop_depth"],
+            progress=progress,
+            dt=options["dt"],
+            **stepper,
+        )
+        depth = loss_depth(track["z_v"], track["change"], tolerance)
+        return track, pd.DataFrame({"loss_depth": [depth]})
+
+    options = {**losses.get("options", {}), "dt": dt}
+    track, depth = run(options)
+    track.attrs.update(loss_depth=float(depth["loss_depth"].iloc[0]), step_change=None)
+    if losses.get("step_tol") is not None:
+        check = step_check.check_step(
+            lambda opts, count=None: run(opts)[1],
+            depth,
+            options,
+            losses["step_tol"],
+            ["loss_depth"],
+            method=method,
+            compare=depth_deviation,
+            route="doubling",
+            label=lambda row: f"the loss depth of {column.epsilon:g} (tau={column.damping:g})",
+        )
+        track.attrs["step_change"] = float(check.estimate)
     return track
