@@ -210,8 +210,9 @@ nonlinear:
     dt_fraction: 0.9
     # ...and shorter while the pulse is short (pulse_steps, as the loss map's columns). The
     # steps no longer land on the outputs (solvers.dense), so the step is this one: at 0.9 x
-    # stable_dt alone steel's loss depth was off by 1.0 % at eps = 100 and 5.3 % at 1e4, with
-    # pulse_steps 12 by 1.5e-5 and 6e-6 (against dt/16; docs/losses.md). Every run checks it:
+    # stable_dt alone steel's loss depth is off by 1.0 % at eps = 100 and 5.3 % at 1e4, with
+    # pulse_steps 12 by 1.4e-5 and 5.6e-5 (against dt/16: python -m tools.loss_step_accuracy
+    # steel 100 10000 1; docs/losses.md). Every run checks it:
     options: {pulse_steps: 12}
     step_tol: 0.01  # each material run's loss depth, rerun at dt/2 and 2 x pulse_steps, moves by less (or StepTooCoarseError)
   # The loss map (issue 29; granular_column.scenes.loss_map): in the paper's units every bead
