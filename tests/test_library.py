@@ -97,6 +97,24 @@ def test_the_hash_follows_content_not_files(tmp_path):
     )
 
 
+def test_the_module_index_finds_what_the_file_system_finds(tmp_path):
+    # library_closure reads one walk of the package (module_index), not the file system per name
+    import shutil
+
+    copy = tmp_path / "granular_column"
+    shutil.copytree(PACKAGE, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    (copy / "solvers" / "laws.py").write_text("")  # a module beside a package of its name: .py first
+    index = provenance.module_index(copy)
+    names = [
+        ".".join(["granular_column", *p.relative_to(copy).with_suffix("").parts]).removesuffix(".__init__")
+        for p in copy.rglob("*.py")
+    ]
+    assert len(index) == len(set(names)) > 80
+    for name in [*names, "granular_column.solvers.none", "numpy", "granular_column.solvers.kernels.x"]:
+        assert index.get(name) == provenance.module_file(name, copy), name
+    assert index["granular_column.solvers.laws"].name == "laws.py"
+
+
 # The layers, lowest first: a module imports its own layer or lower ones only, so that the rerun
 # tracking, which follows imports, reruns a simulation for the code it runs and no more.
 LAYERS = {

@@ -21,6 +21,7 @@ object) never runs in a job, and is left out.
 
 import ast
 import hashlib
+import os
 from functools import cache
 from pathlib import Path
 
@@ -29,8 +30,11 @@ PACKAGE_DIR = Path(__file__).resolve().parent.parent
 OUTSIDE_JOBS = frozenset({f"{PACKAGE}.pipeline.mock"})  # modules no job runs
 
 
-def module_file(name: str, package_dir: Path = PACKAGE_DIR) -> Path | None:
-    """The source file of module ``name`` of the package in ``package_dir``, or None."""
+def module_file(name: str, package_dir: Path = PACKAGE_DIR, index: dict | None = None) -> Path | None:
+    """The source file of module ``name`` of the package in ``package_dir``, or None
+    (``index``: :func:`module_index` of ``package_dir``, read instead of the file system)."""
+    if index is not None:
+        return index.get(name)
     parts = name.split(".")
     if parts[0] != PACKAGE:
         return None
@@ -41,9 +45,33 @@ def module_file(name: str, package_dir: Path = PACKAGE_DIR) -> Path | None:
     return None
 
 
+def module_index(package_dir: Path = PACKAGE_DIR) -> dict[str, Path]:
+    """{module name: its :func:`module_file`} of every module of the package in
+    ``package_dir``, from one walk of the directory: a closure asks for the file of each name
+    that an import statement names, thousands of times per workflow start."""
+    package_dir, index = Path(package_dir), {}
+    for directory, subdirs, names in os.walk(package_dir):
+        subdirs[:] = sorted(d for d in subdirs if d != "__pycache__")
+        parts = Path(directory).relative_to(package_dir).parts
+        for file in names:
+            if file.endswith(".py"):
+                stem = file[:-3]
+                name = ".".join([PACKAGE, *parts] if stem == "__init__" else [PACKAGE, *parts, stem])
+                # module_file's order: a.py before a/__init__.py
+                if stem != "__init__" or name not in index:
+                    index[name] = Path(directory) / file
+    return index
+
+
 def _lazy_exports(init: Path) -> dict[str, str]:
     """The ``_EXPORTS`` table of a package ``__init__`` (name -> module it is loaded from)."""
-    for node in ast.parse(init.read_text()).body:
+    return _exports_table(init.read_text())
+
+
+@cache
+def _exports_table(source: str) -> dict[str, str]:
+    """_lazy_exports of an ``__init__``'s text (cached by the text, as _imported_names is)."""
+    for node in ast.parse(source).body:
         if isinstance(node, ast.Assign) and any(getattr(t, "id", "") == "_EXPORTS" for t in node.targets):
             return ast.literal_eval(node.value)
     return {}
@@ -69,8 +97,11 @@ def _imported_names(source: str, package: str | None) -> frozenset[str]:
     return frozenset(found)
 
 
-def imported_modules(path: Path, name: str | None = None, package_dir: Path = PACKAGE_DIR) -> set[str]:
-    """Modules of this package that the file at ``path`` (module ``name``, if it is one) imports.
+def imported_modules(
+    path: Path, name: str | None = None, package_dir: Path = PACKAGE_DIR, index: dict | None = None
+) -> set[str]:
+    """Modules of this package that the file at ``path`` (module ``name``, if it is one) imports
+    (``index``: :func:`module_index` of ``package_dir``).
 
     Importing ``a.b.c`` runs ``a`` and ``a.b`` too, so parent packages are included; a name
     taken from a package (``from a import x``) counts as module ``a.x`` when that exists.
@@ -88,27 +119,29 @@ def imported_modules(path: Path, name: str | None = None, package_dir: Path = PA
         parts = module.split(".")
         for i in range(1, len(parts) + 1):
             prefix = ".".join(parts[:i])
-            if module_file(prefix, package_dir) is not None:
+            if module_file(prefix, package_dir, index) is not None:
                 modules.add(prefix)
     for module in list(modules):
-        init = module_file(module, package_dir)
+        init = module_file(module, package_dir, index)
         if init is not None and init.name == "__init__.py":
-            for alias in set(found) & {f"{module}.{n}" for n in _lazy_exports(init)}:
-                modules.add(_lazy_exports(init)[alias.rpartition(".")[2]])
+            exports = _lazy_exports(init)
+            for alias in set(found) & {f"{module}.{n}" for n in exports}:
+                modules.add(exports[alias.rpartition(".")[2]])
     return modules
 
 
 def library_closure(script, package_dir: Path = PACKAGE_DIR) -> list[Path]:
     """Every source file of the package in ``package_dir`` (by default this installed one)
     that running ``script`` can execute, sorted."""
-    todo = list(imported_modules(Path(script), package_dir=package_dir))
+    index = module_index(package_dir)
+    todo = list(imported_modules(Path(script), package_dir=package_dir, index=index))
     seen = {}
     while todo:
         name = todo.pop()
         if name in seen:
             continue
-        seen[name] = module_file(name, package_dir)
-        todo.extend(imported_modules(seen[name], name, package_dir) - set(seen))
+        seen[name] = index[name]
+        todo.extend(imported_modules(seen[name], name, package_dir, index) - set(seen))
     return sorted(set(seen.values()))
 
 
