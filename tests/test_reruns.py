@@ -5,12 +5,18 @@ to a finished state without computing anything: every output of `all` is created
 `snakemake --touch --forceall` records each job's params and code as if it had run. Each
 test then edits one library module or one config key, asks Snakemake for a dry run, and
 asserts the jobs it would run.
+
+The dry runs are independent: each case (``case``: the modules it edits, the config it
+changes) runs in a copy of the finished workflow of its own, the cases of the selected tests
+side by side on the machine's cores before the first test reads its case (``plans``).
 """
 
+import os
 import re
 import shutil
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 
 import pytest
 import yaml
@@ -86,68 +92,126 @@ def workflow(tmp_path_factory):
         (workdir / path).parent.mkdir(parents=True, exist_ok=True)
         (workdir / path).touch()
     snakemake(workdir, "all", "--touch", "--forceall", "--config", "results_dir=results")
-    assert scheduled(workdir, "--config", "results_dir=results") == {}
     return workdir
 
 
-@pytest.fixture
-def edit(workflow):
-    """Append a comment to a library module of the copy for one test, then restore it."""
-    saved = {}
-
-    def append(module):
-        path = workflow / "src" / "granular_column" / module
-        saved.setdefault(path, path.read_text())
-        path.write_text(saved[path] + "\n# an edit\n")
-
-    yield append
-    for path, text in saved.items():
-        path.write_text(text)
+CASES = {}  # name: (library modules edited, config change)
 
 
-def with_config(workflow, tmp_path, change):
-    config = yaml.safe_load((workflow / "config.yaml").read_text())
+def case(name, edits=(), change=None):
+    """A dry run of `all` in a copy of the finished workflow, with a comment appended to each
+    of ``edits`` (modules of src/granular_column) and ``change`` applied to its config."""
+    assert name not in CASES, name
+    CASES[name] = (tuple(edits), change)
+    return name
+
+
+def uses(*names):
+    """The cases a test reads (``plans`` runs those of the selected tests)."""
+
+    def mark(test):
+        test.cases = names
+        return test
+
+    return mark
+
+
+NOTHING = case("nothing")  # the finished workflow as it is
+
+
+def plan(workflow, root, edits, change):
+    """{rule: jobs} of one case, run in ``root``, a copy of ``workflow`` (mtimes and
+    Snakemake's records included)."""
+    shutil.copytree(workflow, root, symlinks=True)
+    for module in edits:
+        path = root / "src" / "granular_column" / module
+        path.write_text(path.read_text() + "\n# an edit\n")
+    if change is None:
+        return scheduled(root, "--config", "results_dir=results")
+    config = yaml.safe_load((root / "config.yaml").read_text())
     config["results_dir"] = "results"
     change(config)
-    path = tmp_path / "override.yaml"
-    path.write_text(yaml.safe_dump(config))
-    return scheduled(workflow, "--configfile", str(path))
+    (root / "override.yaml").write_text(yaml.safe_dump(config))
+    return scheduled(root, "--configfile", "override.yaml")
 
 
-def test_a_kernel_fix_reruns_the_simulations_and_everything_downstream(workflow, edit):
-    edit("solvers/kernels.py")
-    counts = scheduled(workflow, "--config", "results_dir=results")
+@pytest.fixture(scope="module")
+def plans(workflow, request, tmp_path_factory):
+    """{case: {rule: jobs} or the AssertionError of its dry run}, for the cases of the
+    selected tests, each dry run on one core."""
+    selected = {NOTHING}
+    for item in request.session.items:
+        selected.update(getattr(getattr(item, "function", None), "cases", ()))
+    names = [name for name in CASES if name in selected]  # in the module's order
+    base = tmp_path_factory.mktemp("cases")
+
+    def run(name):
+        try:
+            return plan(workflow, base / name, *CASES[name])
+        except AssertionError as error:
+            return error
+
+    with ThreadPoolExecutor(max_workers=max(1, min(4, os.cpu_count() or 1))) as pool:
+        done = dict(zip(names, pool.map(run, names), strict=True))
+    assert done[NOTHING] == {}, done[NOTHING]  # the touched workflow is finished
+    return done
+
+
+def planned(plans, name):
+    """The jobs of case ``name`` (its dry run's failure, if it failed)."""
+    result = plans[name]
+    if isinstance(result, AssertionError):
+        raise result
+    return result
+
+
+KERNEL = case("kernel", ["solvers/kernels.py"])
+
+
+@uses(KERNEL)
+def test_a_kernel_fix_reruns_the_simulations_and_everything_downstream(plans):
+    counts = planned(plans, KERNEL)
     assert counts["simulate"] == 19  # profiles 1, decay 15, collapse 3
     assert {"extract_peaks", "fit_exponents", "make_table", "extract_pulses"} <= set(counts)
     assert PAPER_FIGURES | STUDY_FIGURES <= set(counts)
     assert {"work_precision", "stability_map", "stability_run_length"} <= set(counts)
 
 
-def test_a_plotting_change_reruns_the_figures_only(workflow, edit):
-    edit("plotting/paper.py")
-    assert set(scheduled(workflow, "--config", "results_dir=results")) == PAPER_FIGURES
-    edit("plotting/deep.py")
-    assert set(scheduled(workflow, "--config", "results_dir=results")) == PAPER_FIGURES | DEEP_FIGURES
-    edit("plotting/style.py")
-    assert set(scheduled(workflow, "--config", "results_dir=results")) == (
-        PAPER_FIGURES | STUDY_FIGURES | DEEP_FIGURES | NONLINEAR_FIGURES
-    )
+PLOTS = (
+    case("plot_paper", ["plotting/paper.py"]),
+    case("plot_deep", ["plotting/paper.py", "plotting/deep.py"]),
+    case("plot_style", ["plotting/paper.py", "plotting/deep.py", "plotting/style.py"]),
+)
 
 
-def test_a_peak_change_reruns_the_runs_that_measure_peaks_not_those_that_store_fields(workflow, edit):
+@uses(*PLOTS)
+def test_a_plotting_change_reruns_the_figures_only(plans):
+    paper, deep, style = (set(planned(plans, name)) for name in PLOTS)
+    assert paper == PAPER_FIGURES
+    assert deep == PAPER_FIGURES | DEEP_FIGURES
+    assert style == PAPER_FIGURES | STUDY_FIGURES | DEEP_FIGURES | NONLINEAR_FIGURES
+
+
+PEAKS = case("peaks", ["measure/peaks.py"])
+
+
+@uses(PEAKS)
+def test_a_peak_change_reruns_the_runs_that_measure_peaks_not_those_that_store_fields(plans):
     # the peak track (measure/peaks.py) is measurement: the linear scenes' simulate stores
     # fields and reruns nothing; the runs that track their peaks while they run do rerun
-    edit("measure/peaks.py")
-    counts = scheduled(workflow, "--config", "results_dir=results")
+    counts = planned(plans, PEAKS)
     assert "simulate" not in counts and "stability_map" not in counts
     assert counts["extract_peaks"] == 15 and counts["fit_exponents"] == 15
     # nonlinear_simulate: the 10^4 scene's 15 epsilons and the 11 of the deep scene alone
     assert counts["track_deep"] == 6 and counts["nonlinear_simulate"] == 26
 
 
-def test_a_measurement_change_reruns_the_measurements_not_the_simulations(workflow, edit):
-    edit("measure/exponents.py")
-    counts = scheduled(workflow, "--config", "results_dir=results")
+EXPONENTS = case("exponents", ["measure/exponents.py"])
+
+
+@uses(EXPONENTS)
+def test_a_measurement_change_reruns_the_measurements_not_the_simulations(plans):
+    counts = planned(plans, EXPONENTS)
     assert "simulate" not in counts and "extract_pulses" not in counts
     assert not {"track_deep", "nonlinear_simulate", "nonlinear_deep_simulate"} & set(counts)
     assert counts["fit_exponents"] == 15
@@ -156,9 +220,13 @@ def test_a_measurement_change_reruns_the_measurements_not_the_simulations(workfl
     assert "work_precision" in counts and "stability_map" not in counts
 
 
-def test_an_alpha_of_the_decay_scene_reruns_no_study(workflow, tmp_path):
-    counts = with_config(workflow, tmp_path, lambda c: c["decay"]["alpha"].append(2.6))
-    assert counts == {
+DECAY_ALPHA = case("decay_alpha", change=lambda c: c["decay"]["alpha"].append(2.6))
+FIGURE_ALPHA = case("figure_alpha", change=lambda c: c["decay"].update(figure_alpha=3.0))
+
+
+@uses(DECAY_ALPHA, FIGURE_ALPHA)
+def test_an_alpha_of_the_decay_scene_reruns_no_study(plans):
+    assert planned(plans, DECAY_ALPHA) == {
         "simulate": 1,
         "extract_peaks": 1,
         "fit_exponents": 1,
@@ -167,20 +235,30 @@ def test_an_alpha_of_the_decay_scene_reruns_no_study(workflow, tmp_path):
         "plot_exponents": 2,  # Figs 5-6
         **DEEP_COMPARISONS,
     }
-    assert with_config(workflow, tmp_path, lambda c: c["decay"].update(figure_alpha=3.0)) == {
+    assert planned(plans, FIGURE_ALPHA) == {
         "plot_local_exponents": 2,  # Figs 3-4
     }
 
 
-def test_an_alpha_of_the_deep_scene_runs_only_its_chain(workflow, tmp_path):
-    counts = with_config(workflow, tmp_path, lambda c: c["deep"]["alpha"].append(3.5))
+DEEP_ALPHA = case("deep_alpha", change=lambda c: c["deep"]["alpha"].append(3.5))
+DEEP_Z_MIN = case("deep_z_min", change=lambda c: c["deep"]["fit"].update(z_min=[1000, 10000]))
+
+
+@uses(DEEP_ALPHA, DEEP_Z_MIN)
+def test_an_alpha_of_the_deep_scene_runs_only_its_chain(plans):
+    counts = planned(plans, DEEP_ALPHA)
     assert counts == {"track_deep": 1, "fit_deep": 1, "collect_deep": 1, **DEEP_COMPARISONS}
-    counts = with_config(workflow, tmp_path, lambda c: c["deep"]["fit"].update(z_min=[1000, 10000]))
+    counts = planned(plans, DEEP_Z_MIN)
     assert counts == {"fit_deep": 6, "collect_deep": 1, **DEEP_COMPARISONS}
 
 
-def test_an_alpha_added_to_a_study_runs_only_that_alpha(workflow, tmp_path):
-    counts = with_config(workflow, tmp_path, lambda c: c["studies"]["work_precision"]["alpha"].append(3.0))
+WP_ALPHA = case("wp_alpha", change=lambda c: c["studies"]["work_precision"]["alpha"].append(3.0))
+STABILITY_ALPHA = case("stability_alpha", change=lambda c: c["studies"]["stability"]["alpha"].append(2.0))
+
+
+@uses(WP_ALPHA, STABILITY_ALPHA)
+def test_an_alpha_added_to_a_study_runs_only_that_alpha(plans):
+    counts = planned(plans, WP_ALPHA)
     # plot_stability marks the length of the work-precision task at each of its alphas
     assert counts == {
         "work_precision": 1,
@@ -188,16 +266,21 @@ def test_an_alpha_added_to_a_study_runs_only_that_alpha(workflow, tmp_path):
         "plot_work_precision": 1,
         "plot_stability": 1,
     }
-    counts = with_config(workflow, tmp_path, lambda c: c["studies"]["stability"]["alpha"].append(2.0))
+    counts = planned(plans, STABILITY_ALPHA)
     assert counts == {"stability_map": 1, "collect_stability": 1, "plot_stability": 1}
 
 
-def test_other_beads_rerun_no_nonlinear_simulation(workflow, tmp_path):
+STEEL_E = case("steel_e", change=lambda c: c["restitution"]["steel"].update(value=0.9))
+NL_EPSILON = case("nl_epsilon", change=lambda c: c["nonlinear"]["epsilon"].append(20000.0))
+
+
+@uses(STEEL_E, NL_EPSILON)
+def test_other_beads_rerun_no_nonlinear_simulation(plans):
     # the table for each material's beads comes from `materials` and `restitution`: another
     # restitution reruns that material's damped runs (steel: 9 epsilons), then the tables (and
     # the figures that read them: the loss map draws each material at its tau); the loss map
     # itself and the restitution sweep depend on no material's e
-    counts = with_config(workflow, tmp_path, lambda c: c["restitution"]["steel"].update(value=0.9))
+    counts = planned(plans, STEEL_E)
     assert counts == {
         "nonlinear_damped": 9,
         "nonlinear_validity": 1,
@@ -205,7 +288,7 @@ def test_other_beads_rerun_no_nonlinear_simulation(workflow, tmp_path):
         "plot_fig10": 1,
         "plot_loss_map": 1,
     }
-    counts = with_config(workflow, tmp_path, lambda c: c["nonlinear"]["epsilon"].append(20000.0))
+    counts = planned(plans, NL_EPSILON)
     assert counts == {
         "nonlinear_simulate": 1,
         "nonlinear_validity": 1,
@@ -216,18 +299,23 @@ def test_other_beads_rerun_no_nonlinear_simulation(workflow, tmp_path):
     }
 
 
-def test_other_sensors_rerun_the_sensors_not_the_peaks_downstream(workflow, tmp_path):
+SENSORS = case("sensors", change=lambda c: c["nonlinear"].update(sensors=[10, 300]))
+FIGURE_SENSORS = case("figure_sensors", change=lambda c: c["nonlinear"].update(figure_sensors=[1.0]))
+DEEP_SENSORS = case("deep_sensors", change=lambda c: c["nonlinear_deep"].update(sensors=[10, 1000]))
+
+
+@uses(SENSORS, FIGURE_SENSORS, DEEP_SENSORS)
+def test_other_sensors_rerun_the_sensors_not_the_peaks_downstream(plans):
     # the sensors' run shares its rule with the peak track: every simulation reruns (its peak
     # track comes out byte-identical), and what reads the sensors; 26 runs: the scene's 15 and
     # the 10^4 runs of the deep scene's own 11 epsilons
-    counts = with_config(workflow, tmp_path, lambda c: c["nonlinear"].update(sensors=[10, 300]))
+    counts = planned(plans, SENSORS)
     assert (
         counts["nonlinear_simulate"] == 26 and counts["nonlinear_sensors"] == 1 and counts["plot_fig11"] == 1
     )
-    counts = with_config(workflow, tmp_path, lambda c: c["nonlinear"].update(figure_sensors=[1.0]))
-    assert counts == {"plot_fig11": 1, "plot_fig11_deep": 1}
+    assert planned(plans, FIGURE_SENSORS) == {"plot_fig11": 1, "plot_fig11_deep": 1}
     # the deep scene's sensors: a second run of each epsilon, its peak tracks untouched
-    counts = with_config(workflow, tmp_path, lambda c: c["nonlinear_deep"].update(sensors=[10, 1000]))
+    counts = planned(plans, DEEP_SENSORS)
     assert counts == {"nonlinear_deep_record": 26, "nonlinear_deep_sensors": 1, "plot_fig11_deep": 1}
 
 
@@ -247,44 +335,62 @@ DEEP_CHAIN = {
 }
 
 
-def test_a_deep_runs_own_options_rerun_its_chain_alone(workflow, tmp_path):
-    def change(c):
-        c["nonlinear_deep"]["epsilon_options"][0]["options"]["lag_safety"] = 4.0
-
-    assert with_config(workflow, tmp_path, change) == DEEP_CHAIN
+def lag_safety(c):
+    c["nonlinear_deep"]["epsilon_options"][0]["options"]["lag_safety"] = 4.0
 
 
-def test_a_deep_epsilon_runs_its_chain_and_its_opening_run_alone(workflow, tmp_path):
+DEEP_OPTIONS = case("deep_options", change=lag_safety)
+
+
+@uses(DEEP_OPTIONS)
+def test_a_deep_runs_own_options_rerun_its_chain_alone(plans):
+    assert planned(plans, DEEP_OPTIONS) == DEEP_CHAIN
+
+
+DEEP_EPSILON = case("deep_epsilon", change=lambda c: c["nonlinear_deep"]["epsilon"].append(150.0))
+
+
+@uses(DEEP_EPSILON)
+def test_a_deep_epsilon_runs_its_chain_and_its_opening_run_alone(plans):
     # an epsilon of the deep scene alone: its 10^6 run and record, the 10^4 run that gives its
     # opening contacts, and the deep tables and figures; the 10^4 scene's stay as they are
-    counts = with_config(workflow, tmp_path, lambda c: c["nonlinear_deep"]["epsilon"].append(150.0))
-    assert counts == {"nonlinear_simulate": 1, **DEEP_CHAIN}
+    assert planned(plans, DEEP_EPSILON) == {"nonlinear_simulate": 1, **DEEP_CHAIN}
 
 
-def test_a_speed_run_runs_its_chain_and_its_opening_run_alone(workflow, tmp_path):
+SPEED_RUN = case("speed_run", change=lambda c: c["nonlinear_deep"]["speed_runs"].append(0.1))
+
+
+@uses(SPEED_RUN)
+def test_a_speed_run_runs_its_chain_and_its_opening_run_alone(plans):
     # an impact speed run at its own epsilon (0.1 m/s on steel: epsilon = 147.964) is an
     # epsilon of the deep scene alone
-    counts = with_config(workflow, tmp_path, lambda c: c["nonlinear_deep"]["speed_runs"].append(0.1))
-    assert counts == {"nonlinear_simulate": 1, **DEEP_CHAIN}
+    assert planned(plans, SPEED_RUN) == {"nonlinear_simulate": 1, **DEEP_CHAIN}
 
 
-def test_another_axis_material_reruns_only_the_speed_runs(workflow, tmp_path):
+AXIS_MATERIAL = case("axis_material", change=lambda c: c["nonlinear"].update(axis_material="glass"))
+
+
+@uses(AXIS_MATERIAL)
+def test_another_axis_material_reruns_only_the_speed_runs(plans):
     # axis_material gives Fig 10's speed axis and the material of the deep scene's speed runs:
     # glass at 3 mm/s, 1 and 3 cm/s is three new epsilons (4.47, 14.9, 44.7), each a chain of
     # its own (DEEP_CHAIN) with its 10^4 opening run; the grid's runs stay as they are
-    counts = with_config(workflow, tmp_path, lambda c: c["nonlinear"].update(axis_material="glass"))
+    counts = planned(plans, AXIS_MATERIAL)
     runs = {"nonlinear_simulate": 3, "nonlinear_deep_simulate": 3, "nonlinear_deep_record": 3}
     # and the restitution sweep of the new axis material at each of the 8 impact speeds
     sweep = {"restitution_sweep": 8, "restitution_table": 1}
     assert counts == {"plot_fig10": 1, **DEEP_CHAIN, **runs, **sweep}
 
 
-def test_a_loss_map_epsilon_runs_its_cells_alone(workflow, tmp_path):
+LOSS_MAP_EPSILON = case(
+    "loss_map_epsilon", change=lambda c: c["nonlinear"]["loss_map"]["epsilon"].insert(0, 3.0e-4)
+)
+
+
+@uses(LOSS_MAP_EPSILON)
+def test_a_loss_map_epsilon_runs_its_cells_alone(plans):
     # one epsilon more on the loss map: its cells (every tau, one job), the map and its figure
-    counts = with_config(
-        workflow, tmp_path, lambda c: c["nonlinear"]["loss_map"]["epsilon"].insert(0, 3.0e-4)
-    )
-    assert counts == {"loss_map_cells": 1, "loss_map": 1, "plot_loss_map": 1}
+    assert planned(plans, LOSS_MAP_EPSILON) == {"loss_map_cells": 1, "loss_map": 1, "plot_loss_map": 1}
 
 
 def test_the_first_command_regenerates_every_committed_result(workflow):
