@@ -1,9 +1,11 @@
 """What jobs ask a scheduler for: the work model against the solvers' own counts, and
 every rule of the workflow declaring mem_mb and runtime."""
 
+import os
 import re
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 
 import pandas as pd
 import pytest
@@ -257,26 +259,33 @@ def test_every_rule_that_runs_is_benchmarked():
 def dry_run(tmp_path_factory):
     """``dry_run(attempt)``: every job of ``snakemake -n all`` at that attempt (Snakemake's
     ``--attempt``, which the SLURM plugin passes to a resubmitted job), as rule, output and
-    its printed resources; each attempt planned once."""
+    its printed resources; the attempts 1 to 3 planned once, side by side on the cores (each
+    dry run is one process, most of it the cost models' requests)."""
     results = tmp_path_factory.mktemp("dry_run") / "results"
     runs = {}
 
+    def plan(attempt):
+        out = subprocess.run(
+            [sys.executable, "-m", "snakemake", "-n", "all", "--cores", "2"]
+            + ["--attempt", str(attempt), "--config", f"results_dir={results}"],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout
+        jobs = []
+        for rule, body in re.findall(r"^rule (\w+):\n(.*?)(?=^\[|\Z)", out, flags=re.M | re.S):
+            output = re.search(r"output: (.*)", body)
+            found = re.search(r"resources: (.*)", body)
+            fields = dict(kv.split("=", 1) for kv in found.group(1).split(", ")) if found else {}
+            jobs.append((rule, output.group(1) if output else "", fields))
+        return jobs
+
     def at(attempt):
-        if attempt not in runs:
-            out = subprocess.run(
-                [sys.executable, "-m", "snakemake", "-n", "all", "--cores", "2"]
-                + ["--attempt", str(attempt), "--config", f"results_dir={results}"],
-                cwd=ROOT,
-                capture_output=True,
-                text=True,
-                check=True,
-            ).stdout
-            runs[attempt] = []
-            for rule, body in re.findall(r"^rule (\w+):\n(.*?)(?=^\[|\Z)", out, flags=re.M | re.S):
-                output = re.search(r"output: (.*)", body)
-                found = re.search(r"resources: (.*)", body)
-                fields = dict(kv.split("=", 1) for kv in found.group(1).split(", ")) if found else {}
-                runs[attempt].append((rule, output.group(1) if output else "", fields))
+        if not runs:
+            attempts = (1, 2, 3)
+            with ThreadPoolExecutor(max_workers=max(1, min(3, os.cpu_count() or 1))) as pool:
+                runs.update(zip(attempts, pool.map(plan, attempts), strict=True))
         return runs[attempt]
 
     return at
