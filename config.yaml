@@ -207,12 +207,16 @@ nonlinear:
     interval: 0.02
     growth: 0.002
     method: rk4
-    dt_fraction: 0.9
+    # Half the stable step: at 0.9 x stable_dt glass's loss depth at eps = 1 is off by 1.6 %
+    # (357.5 against 352.0 at dt/16; its step check refused it), at 0.45 by 8e-5
+    # (python -m tools.loss_step_accuracy glass 1). The steps once landed on the outputs
+    # every 0.02, which hid it; the steppers now keep their own grid (solvers.dense).
+    dt_fraction: 0.45
     # ...and shorter while the pulse is short (pulse_steps, as the loss map's columns). The
     # steps no longer land on the outputs (solvers.dense), so the step is this one: at 0.9 x
     # stable_dt alone steel's loss depth is off by 1.0 % at eps = 100 and 5.3 % at 1e4, with
-    # pulse_steps 12 by 1.4e-5 and 5.6e-5 (against dt/16: python -m tools.loss_step_accuracy
-    # steel 100 10000 1; docs/losses.md). Every run checks it:
+    # pulse_steps 12 by 1.4e-5 and 5.6e-5, at half of it by 1.2e-6 and 1.6e-5 (against dt/16:
+    # python -m tools.loss_step_accuracy steel 100 10000 1; docs/losses.md). Every run checks it:
     options: {pulse_steps: 12}
     step_tol: 0.01  # each material run's loss depth, rerun at dt/2 and 2 x pulse_steps, moves by less (or StepTooCoarseError)
   # The loss map (issue 29; granular_column.scenes.loss_map): in the paper's units every bead
