@@ -8,6 +8,7 @@ here. No ``fastmath`` (no reassociation): every result is reproducible bit for b
 
 import numpy as np
 from numba import njit
+from numba.extending import register_jitable
 
 # Kick-drift sweeps advanced together per pass over the column, and the chunk of grains they
 # share: DEPTH sweeps of a chunk (w, v and k: 24 * CHUNK bytes) run while it sits in L1 cache.
@@ -27,11 +28,17 @@ COMPUTE_BLOCK_ABOVE = 2**19
 TINY = 1e-250
 
 
-@njit(cache=True)
-def flush(x):
-    """Set the entries of ``x`` below TINY in magnitude to zero (see TINY)."""
+@register_jitable
+def flush_tiny(x):
+    """Set the entries of ``x`` below TINY in magnitude to zero (see TINY): inlined where it is
+    called. A function that a kernel holds in a cell (laws.stepping) is pickled into the
+    kernel's cache key by value, with the globals it reads: a plain function pickles by
+    name, a jitted one with an id of its process, which would give every job its own key."""
     for i in range(x.shape[0]):
         x[i] = x[i] if abs(x[i]) >= TINY else 0.0
+
+
+flush = njit(cache=True)(flush_tiny)  # the same, compiled once (the exact methods' kernels)
 
 
 @njit(cache=True)

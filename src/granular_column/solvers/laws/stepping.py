@@ -52,7 +52,7 @@ import numpy as np
 from numba import njit
 from numba.extending import register_jitable
 
-from granular_column.solvers.kernels import CHUNK, COMPUTE_BLOCK_ABOVE, COMPUTE_CHUNK, DEPTH, flush
+from granular_column.solvers.kernels import CHUNK, COMPUTE_BLOCK_ABOVE, COMPUTE_CHUNK, DEPTH, flush_tiny
 
 # make_kernels' options for a law whose sweep is compute-bound in cache (the Hertz laws)
 COMPUTE_BOUND = {"block_above": COMPUTE_BLOCK_ABOVE, "chunk": COMPUTE_CHUNK}
@@ -222,8 +222,8 @@ def make_kernels(
                             sweep(w, v, law, lo, m - 1, kick[j], drift[j], carry[j], True)
                     elif hi > lo:
                         carry[j] = sweep(w, v, law, lo, hi, kick[j], drift[j], carry[j], False)
-            flush(w)
-            flush(v)
+            flush_tiny(w)
+            flush_tiny(v)
 
     @own
     def kick_drift_plain(w, v, law, dt, n_steps, kicks, drifts):
@@ -237,11 +237,11 @@ def make_kernels(
                 kick = kicks[stage] + (kicks[stages] if stage == 0 and step > 0 else 0.0)
                 sweep(w, v, law, 0, m - 1, kick * dt, drifts[stage] * dt, 0.0, True)
             if step % DEPTH == 0:
-                flush(w)
-                flush(v)
+                flush_tiny(w)
+                flush_tiny(v)
         sweep(w, v, law, 0, m - 1, kicks[stages] * dt, 0.0, 0.0, True)
-        flush(w)
-        flush(v)
+        flush_tiny(w)
+        flush_tiny(v)
 
     def kick_drift(w, v, law, dt, n_steps, kicks, drifts):
         """``n_steps`` steps of the symmetric splitting kick(kicks[0]) drift(drifts[0])
@@ -273,8 +273,8 @@ def make_kernels(
         h2 = 0.5 * dt
         for step in range(n_steps):
             if step % DEPTH == 0:
-                flush(w)
-                flush(v)
+                flush_tiny(w)
+                flush_tiny(v)
             force(w, v, law, a1)
             for i in range(m):
                 tmp[i] = w[i] + h2 * v[i]
@@ -298,8 +298,8 @@ def make_kernels(
                 # k-stages of w are v + (h/2) a_{j-1}; their weighted sum, written out
                 w[i] += dt * v[i] + dt * dt / 6.0 * (a1[i] + a2[i] + a3[i])
                 v[i] += dt / 6.0 * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i])
-        flush(w)
-        flush(v)
+        flush_tiny(w)
+        flush_tiny(v)
 
     def gear5(r, law, dt, n_steps, corrector):
         """Gear predictor-corrector for x'' = f(x) on the six scaled derivatives.
@@ -324,7 +324,7 @@ def make_kernels(
         for step in range(n_steps):
             if step % DEPTH == 0:
                 for j in range(6):
-                    flush(r[j])
+                    flush_tiny(r[j])
             if velocity:
                 for i in range(m):
                     predicted_v[i] = r1[i] * inv_dt
@@ -333,7 +333,7 @@ def make_kernels(
             for i in range(m):
                 _gear_grain(r0, r1, r2, r3, r4, r5, i, half_dt2 * a[i] - r2[i], corrector, predict)
         for j in range(6):
-            flush(r[j])
+            flush_tiny(r[j])
 
     kernels = {"force": force_kernel, "kick_drift": kick_drift, "rk4": rk4, "gear5": gear5}
     for kernel in kernels.values():
