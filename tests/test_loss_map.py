@@ -46,8 +46,9 @@ def test_shared_twin_gives_each_cell_its_own_twins_answer():
     times = losses.loss_times({**scene, "n_grains": 2000, "stop_depth": 1800})
     for tau, depth in zip(taus, cells["loss_depth"], strict=True):
         column = HertzColumn(1.5, 2000, 10.0, damping=tau)
+        options = {**scene["losses"].get("options", {}), "dt": dt}  # the scene's (pulse_steps)
         track = losses.measure_losses(
-            column, times, "rk4", scene["losses"]["stop_change"], stop_depth=1800, dt=dt
+            column, times, "rk4", scene["losses"]["stop_change"], stop_depth=1800, **options
         )
         assert loss_depth(track["z_v"], track["change"], 0.1) == depth
 

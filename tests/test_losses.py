@@ -306,7 +306,7 @@ def test_a_material_run_without_pulse_steps_is_refused_by_its_step_check(config)
     """At eps = 1e4 the loss depth at 0.9 x stable_dt alone moves by percents at dt / 2."""
     from granular_column.errors import StepTooCoarseError
 
-    column, times, scene, dt = _steel_run(config, 1e4, options={})
+    column, times, scene, dt = _steel_run(config, 1e4, options={}, dt_fraction=0.9)
     with pytest.raises(
         StepTooCoarseError, match=r"loss_depth at the loss depth of 10000 .*above the tolerance 0.01"
     ):
