@@ -18,7 +18,7 @@ import pandas as pd
 IGNORED = ("logs/*", "benchmarks/*", "*timing*", "*.log", "*.tsv")
 
 
-def csv_change(old, new):
+def csv_change(old, new, skip=()):
     """(column, largest |new / old - 1| over matching finite cells, where) of the column that
     moved most, or a sentence where the tables do not line up."""
     a, b = pd.read_csv(old), pd.read_csv(new)
@@ -28,6 +28,8 @@ def csv_change(old, new):
         return None, f"{len(a)} rows against {len(b)}", ""
     worst = (None, 0.0, "")
     for column in a.columns:
+        if any(fnmatch.fnmatch(column, g) for g in skip):
+            continue
         x = pd.to_numeric(a[column], errors="coerce").to_numpy(dtype=float)
         y = pd.to_numeric(b[column], errors="coerce").to_numpy(dtype=float)
         both = np.isfinite(x) & np.isfinite(y)
@@ -42,7 +44,7 @@ def csv_change(old, new):
     return worst
 
 
-def main(old, new, ignore):
+def main(old, new, ignore, skip=()):
     old, new = Path(old), Path(new)
     tracked = subprocess.run(["git", "ls-files", "."], cwd=old, capture_output=True, text=True).stdout.split()
     files = sorted(Path(f) for f in tracked) or sorted(
@@ -56,7 +58,7 @@ def main(old, new, ignore):
         elif filecmp.cmp(old / f, new / f, shallow=False):
             same += 1
         elif f.suffix == ".csv":
-            column, change, where = csv_change(old / f, new / f)
+            column, change, where = csv_change(old / f, new / f, skip)
             rows.append(
                 f"| {f} | {column} | {change if isinstance(change, str) else f'{change:.2e}'} | {where} |"
             )
@@ -75,5 +77,6 @@ if __name__ == "__main__":
     parser.add_argument("old")
     parser.add_argument("new")
     parser.add_argument("--ignore", action="append", default=[], help="a glob of files to leave out")
+    parser.add_argument("--skip", action="append", default=[], help="a glob of CSV columns to leave out")
     args = parser.parse_args()
-    main(args.old, args.new, args.ignore)
+    main(args.old, args.new, args.ignore, args.skip)
