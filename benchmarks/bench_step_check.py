@@ -7,8 +7,12 @@ pulse_steps), N = 10^4 (``--n-grains``), the peaks every 10 time units to depth 
   the estimate of the coarse route (Richardson against r dt, its order checked at dt / 2 on
   the first tenth) and of the doubling route (dt / 2), each per quantity (z_w, w_max, z_v,
   v_max) over the true error (against the run at dt / 8 and 8 times the steps per passage);
-  the least ratio is what the safety factor must cover; the checks' cost over the run's;
-- ``deep``: the deep scene's runs at N = 10^5 (eps = 1e-3, 1, 100, 1e4), both routes;
+  the least ratio is what the safety factor must cover; the checks' cost over the run's; the
+  coarse route's depth bound over the depth's true error, row by row (what
+  ``measure.peaks.tie_jumps`` takes as a peak's distance to a tie), and the rows that took a
+  tie's jump;
+- ``deep``: the deep scene's runs at N = 10^5 (eps = 1e-3, 1, 100, 1e4), both routes, their
+  cost over the run's and the coarse route's tie rows (about 2 min per epsilon on one core);
 - ``linear``: the coarse route on the linear column (N = 600) against chebyshev, rkn4 and rk4;
 - ``embedded``: a lower-order solution carried along (verlet at rkn4's steps), its difference
   to rkn4 over rkn4's true error;
@@ -31,7 +35,7 @@ import yaml
 from granular_column import HertzColumn, stable_dt
 from granular_column.errors import StepTooCoarseError
 from granular_column.measure.observers import PeakTrack
-from granular_column.measure.peaks import MAX_TIES, track_deviation
+from granular_column.measure.peaks import MAX_TIES, tie_jumps, track_deviation
 from granular_column.scenes.grid import interval_times
 from granular_column.solvers import step_check
 from granular_column.solvers.base import observe
@@ -68,7 +72,8 @@ class Case:
     def run(self, options, count=None, method=None):
         head = self.times if count is None else self.times[:count]
         t0 = time.perf_counter()
-        track = observe(self.column, head, [PeakTrack(head)], method or self.method, **options).results[0]
+        observers = [PeakTrack(head, ties=True)]
+        track = observe(self.column, head, observers, method or self.method, **options).results[0]
         self.spent += time.perf_counter() - t0
         return track
 
@@ -85,6 +90,7 @@ class Case:
             max_ties=MAX_TIES,
             route=route,
             order=ORDER[self.method],
+            jumps=tie_jumps,
         )
         return check, self.spent / self.run_s
 
@@ -99,23 +105,47 @@ class Case:
         return np.nan_to_num(deviation, nan=0.0).max(axis=0), reference
 
 
+def depth_cover(check, track, reference, alpha):
+    """The coarse route's depth bound over the depth's true error, row by row, in grains: the
+    least over the rows and both depths (z_w, z_v), of the row's own smooth estimate (its tie
+    jumps taken out) and of its running maximum over the outputs (``measure.peaks.tie_jumps``),
+    where the true error exceeds 1e-8 grains (rounding) and the row is no lobe tie."""
+    smooth = check.estimates - (0.0 if check.jumps is None else check.jumps)
+    n = min(len(smooth), len(reference))
+    lobes = np.isnan(
+        track_deviation(alpha)(track[QUANTITIES].to_numpy()[:n], reference[QUANTITIES].to_numpy()[:n])
+    ).any(axis=1)
+    own, running = [np.inf], [np.inf]
+    for col, q in ((0, "z_w"), (2, "z_v")):
+        z = track[q].to_numpy()[:n]
+        true = np.abs(z - reference[q].to_numpy()[:n])
+        bound = smooth[:n, col] * np.abs(z)
+        seen = (true > 1e-8) & ~lobes
+        if seen.any():
+            own.append(float((bound[seen] / true[seen]).min()))
+            running.append(float((np.maximum.accumulate(bound)[seen] / true[seen]).min()))
+    return min(own), min(running)
+
+
 def reliability_table(record, n=10_000):
     config = scene()
     print(f"## The step check's estimate over the true error, N={n}, peaks to depth {int(0.3 * n)}\n")
     print(
         "| method | dt / stable | K | epsilon | true (max) | coarse / true (min over z_w, w_max, z_v, v_max) "
-        "| order | route | doubling / true (min) | coarse cost | doubling cost | unchecked / true (min) |"
+        "| order | route | doubling / true (min) | coarse cost | doubling cost | unchecked / true (min) "
+        "| depth bound / true (own, running max) | tie rows |"
     )
-    print("|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|")
+    print("|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|")
     ratios = {"coarse": [], "doubling": []}
     costs = {"coarse": [], "doubling": []}
+    covers = []
     for method in ("rkn4", "verlet"):
         Case(method, 0.9, 8, 1.0, n, config["alpha"])  # warm-up: the kernels compile or load
         for fraction in (0.9, 0.45):
             for k in (config["options"]["pulse_steps"], 8):
                 for eps in map(float, config["epsilon"]):
                     case = Case(method, fraction, k, eps, n, config["alpha"])
-                    true, _ = case.true_error()
+                    true, reference = case.true_error()
                     try:
                         coarse, coarse_cost = case.estimate("coarse")
                         double, double_cost = case.estimate("doubling")
@@ -137,7 +167,13 @@ def reliability_table(record, n=10_000):
                     key = f"reliability/{method}/{fraction:g}/K={k}/eps={eps:g}"
                     record.value(f"{key}/true", float(true.max()))
                     record.value(f"{key}/unchecked_ratio", float((raw[seen] / true[seen]).min()))
+                    cover = (np.nan, np.nan)
                     if coarse.route == "coarse":
+                        cover = depth_cover(coarse, case.track, reference, case.column.alpha)
+                        covers.append(cover)
+                        record.value(f"{key}/depth_cover_own", cover[0])
+                        record.value(f"{key}/depth_cover_running", cover[1])
+                        record.value(f"{key}/tie_rows", len(coarse.ties))
                         ratios["coarse"].extend(rc)
                         costs["coarse"].append(coarse_cost)
                         record.value(f"{key}/coarse_ratio", float(rc.min()) if rc.size else np.nan)
@@ -150,10 +186,16 @@ def reliability_table(record, n=10_000):
                         f"| {method} | {fraction:g} | {k} | {eps:g} | {true.max():.2e} | "
                         f"{rc.min() if rc.size else np.nan:.2f} | {order} | {coarse.route} | "
                         f"{rd.min() if rd.size else np.nan:.2f} | {coarse_cost:.2f} | {double_cost:.2f} | "
-                        f"{(raw[seen] / true[seen]).min():.2f} |",
+                        f"{(raw[seen] / true[seen]).min():.2f} | {cover[0]:.2f}, {cover[1]:.2f} | "
+                        f"{list(coarse.ties) if coarse.route == 'coarse' else '-'} |",
                         flush=True,
                     )
     print()
+    if covers:
+        own, running = np.asarray(covers).min(axis=0)
+        record.value("reliability/coarse/depth_cover_own", float(own))
+        record.value("reliability/coarse/depth_cover_running", float(running))
+        print(f"coarse: depth bound / true error: least over rows, own {own:.3g}, running {running:.3g}")
     for route in ("coarse", "doubling"):
         r = np.asarray(ratios[route])
         if r.size:
@@ -176,13 +218,20 @@ def deep_table(record, n=100_000):
 
     deep = deep_scene(yaml.safe_load(_common.CONFIG.read_text()))
     print(f"\n## The deep scene's runs, N={n}, front to 0.9 N\n")
-    print("| epsilon | true | worst row | its z_v | doubling | coarse | coarse order | coarse / true |")
-    print("|---:|---:|---:|---:|---:|---:|---:|---:|")
+    print(
+        "| epsilon | true | worst row | its z_v | doubling | coarse | coarse order | coarse / true "
+        "| doubling / true | tie rows (jump at the worst) | depth bound / true (own, running) "
+        "| doubling cost | coarse cost |"
+    )
+    print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|")
     for eps in (1e-3, 1.0, 100.0, 1e4):
         column = HertzColumn(deep["alpha"], n, eps)
         options = {"dt": scene_step({**deep, "n_grains": n}, eps), **run_options(deep, eps)}
         times = np.arange(10.0, float(theory.front_arrival_time(0.9 * n, deep["alpha"])), 10.0)
+        observe(column, times[:2], [PeakTrack(times[:2], ties=True)], deep["method"], **options)  # warm-up
+        t0 = time.perf_counter()
         track = observe(column, times, [PeakTrack(times, 0.9 * n)], deep["method"], **options).results[0]
+        run_s = time.perf_counter() - t0
         head = track["t"].to_numpy()
         finer = observe(
             column, head, [PeakTrack(head)], deep["method"], **refined_options(options, REFINE, shadow=False)
@@ -190,16 +239,32 @@ def deep_table(record, n=100_000):
         compare = track_deviation(deep["alpha"])
         true = np.nan_to_num(compare(track[QUANTITIES].to_numpy(), finer[QUANTITIES].to_numpy()), nan=0.0)
         row = int(np.unravel_index(np.argmax(true), true.shape)[0])
+        t0 = time.perf_counter()
         double = check_step(column, track, deep["method"], 1.0, route="doubling", **options)
+        t1 = time.perf_counter()
         coarse = check_step(column, track, deep["method"], 1.0, route="coarse", **options)
+        t2 = time.perf_counter()
+        cost = ((t1 - t0) / run_s, (t2 - t1) / run_s)
+        cover = depth_cover(coarse, track, finer, deep["alpha"])
+        jump = 0.0 if coarse.jumps is None else float(coarse.jumps[row].max())
         key = f"deep/eps={eps:g}"
         record.value(f"{key}/true", float(true.max()))
         record.value(f"{key}/doubling", double.estimate)
         record.value(f"{key}/coarse", coarse.estimate)
+        record.value(f"{key}/coarse_ratio", coarse.estimate / true.max())
+        record.value(f"{key}/doubling_ratio", double.estimate / true.max())
+        record.value(f"{key}/tie_rows", len(coarse.ties))
+        record.value(f"{key}/worst_row_jump", jump)
+        record.value(f"{key}/depth_cover_own", cover[0])
+        record.value(f"{key}/depth_cover_running", cover[1])
+        record.value(f"{key}/doubling_cost", cost[0])
+        record.value(f"{key}/coarse_cost", cost[1])
         order = "-" if coarse.order is None else f"{coarse.order:.2f}"
         print(
             f"| {eps:g} | {true.max():.3g} | {row} | {track['z_v'].iloc[row]:.5f} | {double.estimate:.3g} | "
-            f"{coarse.estimate:.3g} | {order} | {coarse.estimate / true.max():.2f} |",
+            f"{coarse.estimate:.3g} | {order} | {coarse.estimate / true.max():.2f} | "
+            f"{double.estimate / true.max():.2f} | {list(coarse.ties)} ({jump:.3g}) | {cover[0]:.2f}, "
+            f"{cover[1]:.2f} | {cost[0]:.2f} | {cost[1]:.2f} |",
             flush=True,
         )
 

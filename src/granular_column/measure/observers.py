@@ -15,7 +15,7 @@ import numpy as np
 import pandas as pd
 
 from granular_column.errors import PulseAtBottomError
-from granular_column.models.peak import TRACK_COLUMNS, field_peaks
+from granular_column.models.peak import TIE_COLUMNS, TRACK_COLUMNS, field_peaks, field_tie_peaks
 
 # Grains at the bottom of the column that a measured run keeps clear of the pulse (BottomAtRest,
 # scenes.nonlinear.max_stop_depth).
@@ -25,22 +25,30 @@ BOTTOM_GUARD = 16
 class PeakTrack:
     """The peaks of w and v (:func:`models.peak.peaks`) at each of ``times``; with ``stop_depth``,
     the run stops at the first of them at which the velocity peak lies deeper.
-    ``result()``: the track as a table, one row per time seen."""
+    ``result()``: the track as a table, one row per time seen; with ``ties``, beside it the
+    peaks read across the nearest grain midpoint (``models.peak.TIE_COLUMNS``: a step check's
+    companion, ``measure.peaks.tie_jumps``; a measured track keeps TRACK_COLUMNS alone)."""
 
-    def __init__(self, times, stop_depth=None):
+    def __init__(self, times, stop_depth=None, ties=False):
         self.times = np.asarray(times, dtype=float).reshape(-1)
         self.stop_depth = stop_depth
-        self.rows = np.empty((len(self.times), len(TRACK_COLUMNS)))
+        self.ties = ties
+        columns = len(TRACK_COLUMNS) + (len(TIE_COLUMNS) if ties else 0)
+        self.rows = np.empty((len(self.times), columns))
         self.count = 0
 
     def observe(self, t, first, w, v):
         z_w, w_max, z_v, v_max = field_peaks(w, v)
-        self.rows[self.count] = (t, z_w + first, w_max, z_v + first, v_max)
+        self.rows[self.count, : len(TRACK_COLUMNS)] = (t, z_w + first, w_max, z_v + first, v_max)
+        if self.ties:
+            tz_w, tw_max, tz_v, tv_max = field_tie_peaks(w, v)
+            self.rows[self.count, len(TRACK_COLUMNS) :] = (tz_w + first, tw_max, tz_v + first, tv_max)
         self.count += 1
         return self.stop_depth is not None and bool(z_v + first > self.stop_depth)
 
     def result(self):
-        return pd.DataFrame(self.rows[: self.count], columns=list(TRACK_COLUMNS))
+        columns = list(TRACK_COLUMNS) + (list(TIE_COLUMNS) if self.ties else [])
+        return pd.DataFrame(self.rows[: self.count], columns=columns)
 
 
 class Snapshots:

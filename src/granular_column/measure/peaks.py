@@ -5,7 +5,7 @@ import numpy as np
 import pandas as pd
 
 from granular_column.models import theory
-from granular_column.models.peak import TRACK_COLUMNS, peaks
+from granular_column.models.peak import TIE_COLUMNS, TRACK_COLUMNS, peaks
 
 
 def peak_track(times, w, v, alpha=None):
@@ -100,3 +100,36 @@ def track_deviation(alpha):
         return deviation
 
     return compare
+
+
+# How many times its estimated error a peak's depth may lie from a grain midpoint and still
+# count as a tie there (tie_jumps): the coarse route's depth estimate (SAFETY included) bounded
+# the depth's true error in every output of the measured cases (docs/solvers.md "Step check");
+# this factor covers a run whose depth error is up to TIE_SAFETY times that bound.
+TIE_SAFETY = 2.0
+
+
+def tie_jumps(values, companion, estimate):
+    """The step check's ``jumps`` for peak tracks (``solvers.step_check``, coarse route): where
+    a peak's depth (z_w, z_v of ``values``, the run's rows x (z_w, w_max, z_v, v_max)) lies
+    within TIE_SAFETY times its estimated error of a grain midpoint (the error: ``estimate``
+    of the depth, relative, times the depth, its running maximum over the outputs, since a
+    depth's error builds up over the run and a row's own estimate may pass through zero), a
+    run at a smaller step may read it across the midpoint, from the other parabola
+    (``models.peak.tie_peak``). The jump between the two readings, relative, of the depth and
+    of the value, as the ``companion`` (a table with ``models.peak.TIE_COLUMNS``, at the same
+    outputs) reads them; 0 elsewhere (rows x 4)."""
+    values, estimate = np.asarray(values, dtype=float), np.asarray(estimate, dtype=float)
+    n = min(len(values), len(companion), len(estimate))
+    read = np.asarray(companion[list(TRACK_COLUMNS[1:])], dtype=float)[:n]
+    other = np.asarray(companion[list(TIE_COLUMNS)], dtype=float)[:n]
+    jump = np.zeros((len(estimate), len(TIE_COLUMNS)))
+    for depth in DEPTH_COLUMNS:
+        z = values[:n, depth]
+        midpoint = np.abs(z - np.floor(z) - 0.5)
+        error = TIE_SAFETY * np.maximum.accumulate(estimate[:n, depth] * np.abs(z))
+        near = midpoint <= error
+        for col in (depth, depth + 1):
+            moved = np.abs(other[:, col] - read[:, col]) / np.maximum(np.abs(read[:, col]), 1e-300)
+            jump[:n, col] = np.where(near, moved, 0.0)
+    return jump

@@ -8,6 +8,8 @@ from numba import njit
 
 # The peak track: one row per time, the depth and value of the peak of w and of v.
 TRACK_COLUMNS = ("t", "z_w", "w_max", "z_v", "v_max")
+# The same peaks read across the nearest grain midpoint (tie_peak), beside a step check's tracks
+TIE_COLUMNS = ("z_w_tie", "w_max_tie", "z_v_tie", "v_max_tie")
 
 
 def peaks(fields):
@@ -36,7 +38,14 @@ def peak(field):
     """:func:`peaks` of one row (a 1-D ``field``) as floats (z, value): the same arithmetic on
     scalars, in numba, for the run loops, which take a few peaks per output (numpy's
     per-call overhead on a few scalars costs more than the argmax)."""
-    i = np.argmax(field)
+    return peak_at(field, np.argmax(field))
+
+
+@njit(cache=True)
+def peak_at(field, i):
+    """The reading (z, value) of :func:`peak` were grain ``i`` (0-based) the largest: the
+    parabola through it and its neighbours, or the sample itself at an end of the field or
+    where the three do not curve down."""
     if 1 <= i <= field.shape[0] - 2:
         left, mid, right = field[i - 1], field[i], field[i + 1]
         curvature = left - 2 * mid + right
@@ -44,6 +53,20 @@ def peak(field):
             shift = 0.5 * (left - right) / curvature
             return i + 1 + shift, mid - 0.25 * (left - right) * shift
     return i + 1.0, field[i]
+
+
+@njit(cache=True)
+def tie_peak(field):
+    """The other reading of :func:`peak` at a tie: :func:`peak_at` the runner-up grain next to
+    the vertex (the neighbour on the vertex's side of the largest grain), which is the largest
+    once the peak crosses the midpoint between the two (and the reading jumps there). A vertex
+    on the largest grain itself, or no neighbour there: the reading of :func:`peak`."""
+    i = np.argmax(field)
+    z, value = peak_at(field, i)
+    j = i + 1 if z > i + 1 else (i - 1 if z < i + 1 else i)
+    if j < 0 or j >= field.shape[0] or j == i:
+        return z, value
+    return peak_at(field, j)
 
 
 # How far the peak of a nonlinear pulse may fall back to a lobe behind it that has grown as
@@ -58,4 +81,13 @@ def field_peaks(w, v):
     takes both at every output)."""
     z_w, w_max = peak(w)
     z_v, v_max = peak(v)
+    return z_w, w_max, z_v, v_max
+
+
+@njit(cache=True)
+def field_tie_peaks(w, v):
+    """(z_w, w_max, z_v, v_max) as :func:`tie_peak` reads them: the readings across the
+    nearest grain midpoint (``measure.peaks.tie_jumps``)."""
+    z_w, w_max = tie_peak(w)
+    z_v, v_max = tie_peak(v)
     return z_w, w_max, z_v, v_max

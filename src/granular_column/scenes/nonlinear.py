@@ -29,7 +29,7 @@ import pandas as pd
 
 from granular_column.errors import ConfigError, RunError
 from granular_column.measure.observers import BOTTOM_GUARD, BottomAtRest, MinOverlap, PeakTrack
-from granular_column.measure.peaks import MAX_TIES, PULSE_MARGIN, check_advancing, track_deviation
+from granular_column.measure.peaks import MAX_TIES, PULSE_MARGIN, check_advancing, tie_jumps, track_deviation
 from granular_column.measure.sensors import Sensors, check_grains
 from granular_column.measure.validity import opening_depth
 from granular_column.models import theory
@@ -270,7 +270,9 @@ def check_step(column, track, method, peak_tol, *, route=STEP_ROUTE, **options):
     """The step check of a fixed-step run's peak ``track`` (``solvers.step_check``): its
     columns z_w, w_max, z_v, v_max, rerun over the track's times (from the kick, no shadow
     window) by ``route``, compared row by row (``measure.peaks.track_deviation``: a peak on
-    another lobe is a tie, at most MAX_TIES of the outputs); StepTooCoarseError above
+    another lobe is a tie, at most MAX_TIES of the outputs; the coarse route adds the jump
+    of a peak read within its error of a grain midpoint, ``measure.peaks.tie_jumps``);
+    StepTooCoarseError above
     ``peak_tol`` (relative). Returns the ``solvers.step_check.StepCheck``.
 
     The whole run is checked: two stretches of 10 % (from t = 0, and restarted at the last
@@ -285,7 +287,7 @@ def check_step(column, track, method, peak_tol, *, route=STEP_ROUTE, **options):
 
     def run(opts, count):
         head = times if count is None else times[:count]
-        return observe(column, head, [PeakTrack(head)], method, **opts).results[0]
+        return observe(column, head, [PeakTrack(head, ties=True)], method, **opts).results[0]
 
     return step_check.check_step(
         run,
@@ -298,6 +300,7 @@ def check_step(column, track, method, peak_tol, *, route=STEP_ROUTE, **options):
         compare=track_deviation(column.alpha),
         max_ties=MAX_TIES,
         route=route,
+        jumps=tie_jumps,
     )
 
 

@@ -19,10 +19,13 @@ its ``options``, the columns to check and the tolerance (relative). Two routes:
 * ``"doubling"``: the run again at dt / 2 (and twice the steps per passage); the estimate is
   |q(dt) - q(dt/2)|, as the scenes checked before (a second run at twice the steps).
 
-The coarse route cannot see a jump of the measurement itself between the run's solution and
-the true one (a peak read at a grain's midpoint changes grain): dt / 2 lies on the true side,
-r dt on the run's. So the scenes take the doubling route (``scenes.nonlinear.STEP_ROUTE``;
-docs/solvers.md "Step check").
+A companion at r dt cannot see a jump of the measurement itself between the run's solution
+and the true one (a peak read at a grain's midpoint changes grain): dt / 2 may lie on the true
+side, r dt lies on the run's. The caller's ``jumps`` adds it: ``jumps(values, companion,
+estimate)`` gets the run's values, the coarse companion's whole table (its readings across
+the tie, ``measure.peaks.tie_jumps``) and the smooth estimate (rows x columns), and returns
+the relative jump to add to each row's and column's estimate (0 where no reading lies within
+its error of a tie). The estimate then covers a reference at any smaller step on either side.
 
 The coarse route falls back to doubling, never passes silently, when the coarse step would be
 unstable or too close to the run's (r < MIN_RATIO), when the coarse run fails (a RunError:
@@ -83,8 +86,10 @@ class StepCheck:
     order: float | None = None
     fallback: str | None = None
     by_quantity: dict | None = None  # the largest estimate of each column
-    estimates: np.ndarray | None = None  # every row's and column's estimate
+    estimates: np.ndarray | None = None  # every row's and column's estimate (jumps included)
     label: str = ""  # the row, as the caller's ``label`` names it
+    jumps: np.ndarray | None = None  # the tie jumps added to ``estimates`` (coarse route, ``jumps``)
+    ties: tuple = ()  # the rows that took a tie's jump
 
 
 def relative_deviation(values, companion):
@@ -125,11 +130,13 @@ def estimate_step_error(
     max_ties=0.0,
     route="coarse",
     label=None,
+    jumps=None,
 ):
     """The step error of the run ``values`` (its table) by ``route`` (module docstring);
     returns a :class:`StepCheck`. ``stable_dt``: the run's stable step (the coarse route needs
     it); ``order``: the method's order on these quantities (default ORDERS[method]);
-    ``label(row)``: a row's name in messages (default "output <row>")."""
+    ``label(row)``: a row's name in messages (default "output <row>"); ``jumps``: the
+    measurement's jumps at ties (module docstring; coarse route)."""
     if "dt" not in options:
         raise ConfigError(f"a step check needs a fixed-step method with a dt option, got method={method!r}")
     if route not in ("coarse", "doubling"):
@@ -144,7 +151,7 @@ def estimate_step_error(
         ratio = min(2.0, STABLE_MARGIN * stable_dt / options["dt"])
         coarser = refined_options(options, factor=1 / ratio, shadow=False)
         try:
-            coarse = _measure(run, coarser, count, quantities)
+            coarse, coarse_table = _measure(run, coarser, count, quantities, table=True)
         except (RunError, ConfigError) as error:  # unstable, or refused as above the bound
             reason = f"the coarse run at {ratio:.4g} dt failed ({type(error).__name__}: {error})"
     if reason is None:
@@ -158,7 +165,12 @@ def estimate_step_error(
         else:
             deviation = _deviations(compare, coarse, main, max_ties, f"{ratio:.4g} dt", options, method)
             estimate = SAFETY * deviation / (ratio ** min(order, p_obs) - 1)
-            return _result("coarse", estimate, quantities, main, coarse, ratio, p_obs, None, label)
+            jump = None
+            if jumps is not None:
+                jump = np.zeros_like(estimate)
+                jump[:] = np.asarray(jumps(main[: len(estimate)], coarse_table, estimate), dtype=float)
+                estimate = estimate + jump
+            return _result("coarse", estimate, quantities, main, coarse, ratio, p_obs, None, label, jump)
     half = _measure(run, refined_options(options, shadow=False), count, quantities)
     deviation = _deviations(compare, main, half, max_ties, "dt / 2", options, method)
     return _result("doubling", deviation, quantities, main, half, 0.5, None, reason, label)
@@ -167,9 +179,13 @@ def estimate_step_error(
 def check_step(run, values, options, tol, quantities, *, method, **kwargs):
     """:func:`estimate_step_error`, and StepTooCoarseError naming the quantity, the values,
     the estimate, the route and the tolerance if the estimate exceeds ``tol``."""
+    quantities = list(quantities)
     check = estimate_step_error(run, values, options, quantities, method=method, **kwargs)
     if check.estimate > tol:
         why = "" if check.fallback is None else "; " + check.fallback
+        if check.row in check.ties:
+            jump = check.jumps[check.row, list(quantities).index(check.quantity)]
+            why += f"; {jump:.3g} of it is the reading's jump across a grain midpoint"
         at = "at dt/2" if check.route == "doubling" else f"at {check.ratio:.4g} dt (order {check.order:.3g})"
         raise StepTooCoarseError(
             f"{method} at dt={options['dt']:g}: {check.quantity} at {check.label} is "
@@ -193,9 +209,12 @@ def _coarse_refusal(route, options, stable_dt, order):
     return None
 
 
-def _measure(run, options, count, quantities):
-    table = run(options, count)
-    return np.asarray(table[quantities], dtype=float)[:count]
+def _measure(run, options, count, quantities, table=False):
+    """The first ``count`` rows of ``quantities`` of ``run(options, count)`` (and, with
+    ``table``, the table itself, cut to them)."""
+    values = run(options, count)
+    measured = np.asarray(values[quantities], dtype=float)[:count]
+    return (measured, values.iloc[: len(measured)]) if table else measured
 
 
 def _deviations(compare, values, companion, max_ties, where, options, method):
@@ -213,7 +232,7 @@ def _deviations(compare, values, companion, max_ties, where, options, method):
     return np.where(np.isnan(deviation), 0.0, deviation)
 
 
-def _result(route, estimate, quantities, main, companion, ratio, order, fallback, label):
+def _result(route, estimate, quantities, main, companion, ratio, order, fallback, label, jump=None):
     row, col = np.unravel_index(np.argmax(estimate), estimate.shape)
     name = f"output {row}" if label is None else label(int(row))
     return StepCheck(
@@ -229,4 +248,6 @@ def _result(route, estimate, quantities, main, companion, ratio, order, fallback
         by_quantity={q: float(e) for q, e in zip(quantities, estimate.max(axis=0), strict=True)},
         estimates=estimate,
         label=name,
+        jumps=jump,
+        ties=() if jump is None else tuple(int(r) for r in np.flatnonzero((jump > 0).any(axis=1))),
     )
