@@ -108,14 +108,15 @@ class Case:
 def depth_cover(check, track, reference, alpha):
     """The coarse route's depth bound over the depth's true error, row by row, in grains: the
     least over the rows and both depths (z_w, z_v), of the row's own smooth estimate (its tie
-    jumps taken out) and of its running maximum over the outputs (``measure.peaks.tie_jumps``),
-    where the true error exceeds 1e-8 grains (rounding) and the row is no lobe tie."""
+    jumps taken out), of its running maximum over the outputs and of its largest over the run
+    (what ``measure.peaks.tie_jumps`` takes), where the true error exceeds 1e-8 grains
+    (rounding) and the row is no lobe tie."""
     smooth = check.estimates - (0.0 if check.jumps is None else check.jumps)
     n = min(len(smooth), len(reference))
     lobes = np.isnan(
         track_deviation(alpha)(track[QUANTITIES].to_numpy()[:n], reference[QUANTITIES].to_numpy()[:n])
     ).any(axis=1)
-    own, running = [np.inf], [np.inf]
+    own, running, whole = [np.inf], [np.inf], [np.inf]
     for col, q in ((0, "z_w"), (2, "z_v")):
         z = track[q].to_numpy()[:n]
         true = np.abs(z - reference[q].to_numpy()[:n])
@@ -124,7 +125,8 @@ def depth_cover(check, track, reference, alpha):
         if seen.any():
             own.append(float((bound[seen] / true[seen]).min()))
             running.append(float((np.maximum.accumulate(bound)[seen] / true[seen]).min()))
-    return min(own), min(running)
+            whole.append(float(bound.max() / true[seen].max()))
+    return min(own), min(running), min(whole)
 
 
 def reliability_table(record, n=10_000):
@@ -133,7 +135,7 @@ def reliability_table(record, n=10_000):
     print(
         "| method | dt / stable | K | epsilon | true (max) | coarse / true (min over z_w, w_max, z_v, v_max) "
         "| order | route | doubling / true (min) | coarse cost | doubling cost | unchecked / true (min) "
-        "| depth bound / true (own, running max) | tie rows |"
+        "| depth bound / true (own, running, whole run) | tie rows |"
     )
     print("|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|")
     ratios = {"coarse": [], "doubling": []}
@@ -167,12 +169,13 @@ def reliability_table(record, n=10_000):
                     key = f"reliability/{method}/{fraction:g}/K={k}/eps={eps:g}"
                     record.value(f"{key}/true", float(true.max()))
                     record.value(f"{key}/unchecked_ratio", float((raw[seen] / true[seen]).min()))
-                    cover = (np.nan, np.nan)
+                    cover = (np.nan, np.nan, np.nan)
                     if coarse.route == "coarse":
                         cover = depth_cover(coarse, case.track, reference, case.column.alpha)
                         covers.append(cover)
                         record.value(f"{key}/depth_cover_own", cover[0])
                         record.value(f"{key}/depth_cover_running", cover[1])
+                        record.value(f"{key}/depth_cover_whole", cover[2])
                         record.value(f"{key}/tie_rows", len(coarse.ties))
                         ratios["coarse"].extend(rc)
                         costs["coarse"].append(coarse_cost)
@@ -186,16 +189,21 @@ def reliability_table(record, n=10_000):
                         f"| {method} | {fraction:g} | {k} | {eps:g} | {true.max():.2e} | "
                         f"{rc.min() if rc.size else np.nan:.2f} | {order} | {coarse.route} | "
                         f"{rd.min() if rd.size else np.nan:.2f} | {coarse_cost:.2f} | {double_cost:.2f} | "
-                        f"{(raw[seen] / true[seen]).min():.2f} | {cover[0]:.2f}, {cover[1]:.2f} | "
+                        f"{(raw[seen] / true[seen]).min():.2f} | "
+                        f"{cover[0]:.2f}, {cover[1]:.2f}, {cover[2]:.2f} | "
                         f"{list(coarse.ties) if coarse.route == 'coarse' else '-'} |",
                         flush=True,
                     )
     print()
     if covers:
-        own, running = np.asarray(covers).min(axis=0)
+        own, running, whole = np.asarray(covers).min(axis=0)
         record.value("reliability/coarse/depth_cover_own", float(own))
         record.value("reliability/coarse/depth_cover_running", float(running))
-        print(f"coarse: depth bound / true error: least over rows, own {own:.3g}, running {running:.3g}")
+        record.value("reliability/coarse/depth_cover_whole", float(whole))
+        print(
+            f"coarse: depth bound / true error, least: own {own:.3g}, running {running:.3g}, "
+            f"whole run {whole:.3g}"
+        )
     for route in ("coarse", "doubling"):
         r = np.asarray(ratios[route])
         if r.size:
@@ -220,7 +228,7 @@ def deep_table(record, n=100_000):
     print(f"\n## The deep scene's runs, N={n}, front to 0.9 N\n")
     print(
         "| epsilon | true | worst row | its z_v | doubling | coarse | coarse order | coarse / true "
-        "| doubling / true | tie rows (jump at the worst) | depth bound / true (own, running) "
+        "| doubling / true | tie rows (jump at the worst) | depth bound / true (own, running, whole) "
         "| doubling cost | coarse cost |"
     )
     print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|")
@@ -257,6 +265,7 @@ def deep_table(record, n=100_000):
         record.value(f"{key}/worst_row_jump", jump)
         record.value(f"{key}/depth_cover_own", cover[0])
         record.value(f"{key}/depth_cover_running", cover[1])
+        record.value(f"{key}/depth_cover_whole", cover[2])
         record.value(f"{key}/doubling_cost", cost[0])
         record.value(f"{key}/coarse_cost", cost[1])
         order = "-" if coarse.order is None else f"{coarse.order:.2f}"
@@ -264,7 +273,7 @@ def deep_table(record, n=100_000):
             f"| {eps:g} | {true.max():.3g} | {row} | {track['z_v'].iloc[row]:.5f} | {double.estimate:.3g} | "
             f"{coarse.estimate:.3g} | {order} | {coarse.estimate / true.max():.2f} | "
             f"{double.estimate / true.max():.2f} | {list(coarse.ties)} ({jump:.3g}) | {cover[0]:.2f}, "
-            f"{cover[1]:.2f} | {cost[0]:.2f} | {cost[1]:.2f} |",
+            f"{cover[1]:.2f}, {cover[2]:.2f} | {cost[0]:.2f} | {cost[1]:.2f} |",
             flush=True,
         )
 

@@ -9,7 +9,7 @@ import pytest
 
 from granular_column import Column, HertzColumn, stable_dt
 from granular_column.errors import StepTooCoarseError, UnstableIntegrationError
-from granular_column.measure.observers import PeakTrack
+from granular_column.measure.observers import PeakTrack, Snapshots
 from granular_column.measure.peaks import track_deviation
 from granular_column.solvers import step_check
 from granular_column.solvers.base import observe
@@ -170,3 +170,117 @@ def test_the_scenes_checks_go_through_the_generic_one(monkeypatch):
         measure_peaks(column, times, "rkn4", dt=dt, peak_tol=1e-4)
     with pytest.raises(StepTooCoarseError, match="forced by the test"):
         loss_map.measure_cells(small(), 1.0, [3e-2], 300, 250, {}, [0.1], step_tol=0.02)
+
+
+def vertex(field, j):
+    """The closed-form vertex of the parabola through grains j - 1, j, j + 1 (0-based) of
+    ``field``, in 1-based depth: a x^2 + b x + c fitted exactly (numpy.polyfit), -b / 2a."""
+    x = np.arange(j - 1, j + 2) + 1.0
+    a, b, c = np.polyfit(x, field[j - 1 : j + 2], 2)
+    return -b / (2 * a), c - b * b / (4 * a)
+
+
+AHEAD, BEHIND = 2.0, 4.0
+
+
+def skewed(x, centre):
+    """A pulse steeper ahead than behind (a Hertz pulse's asymmetry): a split Gaussian, its
+    widths AHEAD and BEHIND; grains i and i + 1 are as high at centre i + BEHIND / (AHEAD + BEHIND)."""
+    s = np.where(x > centre, AHEAD, BEHIND)
+    return np.exp(-(((x - centre) / s) ** 2))
+
+
+@pytest.mark.parametrize("offset", [0.45, 0.1, -0.2, -0.28])
+def test_the_tie_reading_is_the_runner_up_grains_parabola(offset):
+    from granular_column.models.peak import peak, tie_peak
+
+    grains = np.arange(1.0, 41.0)
+    field = skewed(grains, 20.0 + offset)  # the largest grain: 20 (1-based), index 19
+    z, _ = peak(field)
+    assert int(np.argmax(field)) == 19 and z != 20.0
+    runner_up = 19 + (1 if z > 20.0 else -1)  # the neighbour on the vertex's side
+    tz, tv = tie_peak(field)
+    ez, ev = vertex(field, runner_up)
+    assert tz == pytest.approx(ez, abs=1e-9) and tv == pytest.approx(ev, rel=1e-9)
+    assert vertex(field, 19) == pytest.approx(peak(field), rel=1e-12)  # the reading itself
+    # at an end of the field there is no other parabola: the reading itself
+    edge = np.linspace(1.0, 0.0, 10)
+    assert tie_peak(edge) == peak(edge)
+
+
+def tie_run(calls, tie_row=7, delta=5e-4, k=10.0):
+    """A run of 10 outputs whose w and v are the skewed pulse centred at c + k dt^4: its
+    depth's step error is exactly k dt^4. Output ``tie_row`` is centred at a grain midpoint
+    less ``delta`` (the true solution left of it), the others 0.2 grains off a grain: at
+    dt = 0.1 the run reads the tie row right of the midpoint, from the other parabola."""
+    import pandas as pd
+
+    from granular_column.models.peak import TIE_COLUMNS, TRACK_COLUMNS, field_peaks, field_tie_peaks
+
+    grains = np.arange(1.0, 81.0)
+
+    def run(options, count=None):
+        calls.append(options["dt"])
+        rows = []
+        for out in range(10 if count is None else count):
+            tie = BEHIND / (AHEAD + BEHIND) - delta  # the true centre, just before the tie
+            centre = 20.0 + 4 * out + (tie if out == tie_row else 0.2) + k * options["dt"] ** 4
+            field = skewed(grains, centre)
+            rows.append((float(out), *field_peaks(field, field), *field_tie_peaks(field, field)))
+        return pd.DataFrame(rows, columns=list(TRACK_COLUMNS) + list(TIE_COLUMNS))
+
+    return run
+
+
+def test_the_coarse_route_counts_the_jump_of_a_peak_read_at_a_tie():
+    from granular_column.measure.peaks import tie_jumps
+
+    run = tie_run([])
+    options = {"dt": 0.1}
+    values = run(options)
+    true = step_check.relative_deviation(values[COLUMNS].to_numpy(), run({"dt": 1e-4})[COLUMNS].to_numpy())
+    z = values["z_v"].to_numpy()
+    assert abs(z[7] - 48.5) < 1e-3 and z[7] > 48.5  # the run right of the midpoint, within its error
+    kwargs = dict(method="rkn4", stable_dt=1.0)  # r = 2
+    old = step_check.estimate_step_error(run, values, options, COLUMNS, **kwargs)
+    new = step_check.estimate_step_error(run, values, options, COLUMNS, jumps=tie_jumps, **kwargs)
+    assert old.route == new.route == "coarse" and new.order == pytest.approx(4.0, rel=0.05)
+    assert old.estimates[7, 3] < 0.5 * true[7, 3]  # the smooth estimate misses the jump of v_max
+    assert np.all(new.estimates >= true)  # the tie's jump added: every row and column bounded
+    assert new.ties == (7,) and new.jumps[7, 3] > 0.5 * true[7, 3]
+    with pytest.raises(
+        StepTooCoarseError, match=r"(w_max|v_max) at output 7 .* of it is the reading's jump across"
+    ):
+        step_check.check_step(run, values, options, 0.5 * new.estimate, COLUMNS, jumps=tie_jumps, **kwargs)
+
+
+def test_far_from_any_midpoint_the_estimate_is_as_before():
+    from granular_column.measure.peaks import tie_jumps
+
+    run = tie_run([], tie_row=None)  # every output 0.2 grains off a grain
+    options = {"dt": 0.1}
+    values = run(options)
+    kwargs = dict(method="rkn4", stable_dt=1.0)
+    old = step_check.estimate_step_error(run, values, options, COLUMNS, **kwargs)
+    new = step_check.estimate_step_error(run, values, options, COLUMNS, jumps=tie_jumps, **kwargs)
+    assert new.ties == () and np.array_equal(new.estimates, old.estimates) and new.estimate == old.estimate
+
+
+def test_a_measured_track_keeps_its_columns_and_a_check_track_reads_the_ties():
+    from granular_column.models.peak import TIE_COLUMNS, TRACK_COLUMNS, tie_peak
+
+    column = HertzColumn(1.5, 400, 1.0)
+    times = np.arange(10.0, 60.0, 10.0)
+    dt = 0.9 * stable_dt(column, "rkn4")
+    plain = observe(column, times, [PeakTrack(times)], "rkn4", dt=dt).results[0]
+    ties, snaps = observe(
+        column, times, [PeakTrack(times, ties=True), Snapshots(times)], "rkn4", dt=dt
+    ).results
+    assert list(plain.columns) == list(TRACK_COLUMNS)
+    assert list(ties.columns) == list(TRACK_COLUMNS) + list(TIE_COLUMNS)
+    assert np.array_equal(plain.to_numpy(), ties[list(TRACK_COLUMNS)].to_numpy())  # the run is the same
+    for row, (_, first, w, v) in enumerate(snaps):
+        assert (
+            ties["z_v_tie"].iloc[row] == tie_peak(v)[0] + first
+            and ties["w_max_tie"].iloc[row] == tie_peak(w)[1]
+        )

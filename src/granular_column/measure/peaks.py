@@ -103,9 +103,10 @@ def track_deviation(alpha):
 
 
 # How many times its estimated error a peak's depth may lie from a grain midpoint and still
-# count as a tie there (tie_jumps): the coarse route's depth estimate (SAFETY included) bounded
-# the depth's true error in every output of the measured cases (docs/solvers.md "Step check");
-# this factor covers a run whose depth error is up to TIE_SAFETY times that bound.
+# count as a tie there (tie_jumps): the largest of the coarse route's depth estimates over the
+# run (SAFETY included) bounded the depth's true error at every output of the measured cases
+# (a row's own estimate did not, nor their running maximum at the first output: docs/solvers.md
+# "Step check"); this factor covers a run whose depth error is up to TIE_SAFETY times that.
 TIE_SAFETY = 2.0
 
 
@@ -113,12 +114,14 @@ def tie_jumps(values, companion, estimate):
     """The step check's ``jumps`` for peak tracks (``solvers.step_check``, coarse route): where
     a peak's depth (z_w, z_v of ``values``, the run's rows x (z_w, w_max, z_v, v_max)) lies
     within TIE_SAFETY times its estimated error of a grain midpoint (the error: ``estimate``
-    of the depth, relative, times the depth, its running maximum over the outputs, since a
-    depth's error builds up over the run and a row's own estimate may pass through zero), a
+    of the depth, relative, times the depth, its largest over the run's outputs, since a
+    row's own estimate may pass through zero where its error does not), a
     run at a smaller step may read it across the midpoint, from the other parabola
-    (``models.peak.tie_peak``). The jump between the two readings, relative, of the depth and
-    of the value, as the ``companion`` (a table with ``models.peak.TIE_COLUMNS``, at the same
-    outputs) reads them; 0 elsewhere (rows x 4)."""
+    (``models.peak.tie_peak``). The jump between the two readings, relative to the smaller
+    (a reference may read either), of the depth and of the value, as the ``companion`` (a
+    table with ``models.peak.TIE_COLUMNS``, at the same outputs) reads them; 0 elsewhere
+    (rows x 4). The step check adds it to the smooth estimate: the reference's reading across
+    the tie differs from the run's by the jump plus the other reading's own step error."""
     values, estimate = np.asarray(values, dtype=float), np.asarray(estimate, dtype=float)
     n = min(len(values), len(companion), len(estimate))
     read = np.asarray(companion[list(TRACK_COLUMNS[1:])], dtype=float)[:n]
@@ -127,9 +130,10 @@ def tie_jumps(values, companion, estimate):
     for depth in DEPTH_COLUMNS:
         z = values[:n, depth]
         midpoint = np.abs(z - np.floor(z) - 0.5)
-        error = TIE_SAFETY * np.maximum.accumulate(estimate[:n, depth] * np.abs(z))
+        error = TIE_SAFETY * np.max(estimate[:n, depth] * np.abs(z), initial=0.0)
         near = midpoint <= error
         for col in (depth, depth + 1):
-            moved = np.abs(other[:, col] - read[:, col]) / np.maximum(np.abs(read[:, col]), 1e-300)
+            smaller = np.minimum(np.abs(read[:, col]), np.abs(other[:, col]))  # a reference reads either
+            moved = np.abs(other[:, col] - read[:, col]) / np.maximum(smaller, 1e-300)
             jump[:n, col] = np.where(near, moved, 0.0)
     return jump
