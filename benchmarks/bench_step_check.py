@@ -35,7 +35,7 @@ import yaml
 from granular_column import HertzColumn, stable_dt
 from granular_column.errors import StepTooCoarseError
 from granular_column.measure.observers import PeakTrack
-from granular_column.measure.peaks import MAX_TIES, tie_jumps, track_deviation
+from granular_column.measure.peaks import MAX_TIES, depth_error, tie_jumps, track_deviation
 from granular_column.scenes.grid import interval_times
 from granular_column.solvers import step_check
 from granular_column.solvers.base import observe
@@ -108,15 +108,16 @@ class Case:
 def depth_cover(check, track, reference, alpha):
     """The coarse route's depth bound over the depth's true error, row by row, in grains: the
     least over the rows and both depths (z_w, z_v), of the row's own smooth estimate (its tie
-    jumps taken out), of its running maximum over the outputs and of its largest over the run
-    (what ``measure.peaks.tie_jumps`` takes), where the true error exceeds 1e-8 grains
-    (rounding) and the row is no lobe tie."""
+    jumps taken out), of their running maximum over the outputs, of their largest within
+    TIE_WINDOW outputs (``measure.peaks.depth_error``, what ``tie_jumps`` takes) and of the
+    run's largest, where the true error exceeds 1e-8 grains (rounding) and the row is no lobe
+    tie."""
     smooth = check.estimates - (0.0 if check.jumps is None else check.jumps)
     n = min(len(smooth), len(reference))
     lobes = np.isnan(
         track_deviation(alpha)(track[QUANTITIES].to_numpy()[:n], reference[QUANTITIES].to_numpy()[:n])
     ).any(axis=1)
-    own, running, whole = [np.inf], [np.inf], [np.inf]
+    own, running, window, whole = [np.inf], [np.inf], [np.inf], [np.inf]
     for col, q in ((0, "z_w"), (2, "z_v")):
         z = track[q].to_numpy()[:n]
         true = np.abs(z - reference[q].to_numpy()[:n])
@@ -125,8 +126,9 @@ def depth_cover(check, track, reference, alpha):
         if seen.any():
             own.append(float((bound[seen] / true[seen]).min()))
             running.append(float((np.maximum.accumulate(bound)[seen] / true[seen]).min()))
+            window.append(float((depth_error(smooth[:n, col], z)[seen] / true[seen]).min()))
             whole.append(float(bound.max() / true[seen].max()))
-    return min(own), min(running), min(whole)
+    return min(own), min(running), min(window), min(whole)
 
 
 def reliability_table(record, n=10_000):
@@ -135,7 +137,7 @@ def reliability_table(record, n=10_000):
     print(
         "| method | dt / stable | K | epsilon | true (max) | coarse / true (min over z_w, w_max, z_v, v_max) "
         "| order | route | doubling / true (min) | coarse cost | doubling cost | unchecked / true (min) "
-        "| depth bound / true (own, running, whole run) | tie rows |"
+        "| depth bound / true (own, running, window, whole run) | tie rows |"
     )
     print("|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|")
     ratios = {"coarse": [], "doubling": []}
@@ -169,13 +171,14 @@ def reliability_table(record, n=10_000):
                     key = f"reliability/{method}/{fraction:g}/K={k}/eps={eps:g}"
                     record.value(f"{key}/true", float(true.max()))
                     record.value(f"{key}/unchecked_ratio", float((raw[seen] / true[seen]).min()))
-                    cover = (np.nan, np.nan, np.nan)
+                    cover = (np.nan,) * 4
                     if coarse.route == "coarse":
                         cover = depth_cover(coarse, case.track, reference, case.column.alpha)
                         covers.append(cover)
                         record.value(f"{key}/depth_cover_own", cover[0])
                         record.value(f"{key}/depth_cover_running", cover[1])
-                        record.value(f"{key}/depth_cover_whole", cover[2])
+                        record.value(f"{key}/depth_cover_window", cover[2])
+                        record.value(f"{key}/depth_cover_whole", cover[3])
                         record.value(f"{key}/tie_rows", len(coarse.ties))
                         ratios["coarse"].extend(rc)
                         costs["coarse"].append(coarse_cost)
@@ -190,19 +193,20 @@ def reliability_table(record, n=10_000):
                         f"{rc.min() if rc.size else np.nan:.2f} | {order} | {coarse.route} | "
                         f"{rd.min() if rd.size else np.nan:.2f} | {coarse_cost:.2f} | {double_cost:.2f} | "
                         f"{(raw[seen] / true[seen]).min():.2f} | "
-                        f"{cover[0]:.2f}, {cover[1]:.2f}, {cover[2]:.2f} | "
+                        f"{', '.join(f'{c:.2f}' for c in cover)} | "
                         f"{list(coarse.ties) if coarse.route == 'coarse' else '-'} |",
                         flush=True,
                     )
     print()
     if covers:
-        own, running, whole = np.asarray(covers).min(axis=0)
+        own, running, window, whole = np.asarray(covers).min(axis=0)
         record.value("reliability/coarse/depth_cover_own", float(own))
         record.value("reliability/coarse/depth_cover_running", float(running))
+        record.value("reliability/coarse/depth_cover_window", float(window))
         record.value("reliability/coarse/depth_cover_whole", float(whole))
         print(
             f"coarse: depth bound / true error, least: own {own:.3g}, running {running:.3g}, "
-            f"whole run {whole:.3g}"
+            f"window {window:.3g}, whole run {whole:.3g}"
         )
     for route in ("coarse", "doubling"):
         r = np.asarray(ratios[route])
@@ -228,7 +232,7 @@ def deep_table(record, n=100_000):
     print(f"\n## The deep scene's runs, N={n}, front to 0.9 N\n")
     print(
         "| epsilon | true | worst row | its z_v | doubling | coarse | coarse order | coarse / true "
-        "| doubling / true | tie rows (jump at the worst) | depth bound / true (own, running, whole) "
+        "| doubling / true | tie rows (jump at the worst) | depth bound / true (own, running, window, whole) "
         "| doubling cost | coarse cost |"
     )
     print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|")
@@ -265,15 +269,16 @@ def deep_table(record, n=100_000):
         record.value(f"{key}/worst_row_jump", jump)
         record.value(f"{key}/depth_cover_own", cover[0])
         record.value(f"{key}/depth_cover_running", cover[1])
-        record.value(f"{key}/depth_cover_whole", cover[2])
+        record.value(f"{key}/depth_cover_window", cover[2])
+        record.value(f"{key}/depth_cover_whole", cover[3])
         record.value(f"{key}/doubling_cost", cost[0])
         record.value(f"{key}/coarse_cost", cost[1])
         order = "-" if coarse.order is None else f"{coarse.order:.2f}"
         print(
             f"| {eps:g} | {true.max():.3g} | {row} | {track['z_v'].iloc[row]:.5f} | {double.estimate:.3g} | "
             f"{coarse.estimate:.3g} | {order} | {coarse.estimate / true.max():.2f} | "
-            f"{double.estimate / true.max():.2f} | {list(coarse.ties)} ({jump:.3g}) | {cover[0]:.2f}, "
-            f"{cover[1]:.2f}, {cover[2]:.2f} | {cost[0]:.2f} | {cost[1]:.2f} |",
+            f"{double.estimate / true.max():.2f} | {list(coarse.ties)} ({jump:.3g}) | "
+            f"{', '.join(f'{c:.2f}' for c in cover)} | {cost[0]:.2f} | {cost[1]:.2f} |",
             flush=True,
         )
 

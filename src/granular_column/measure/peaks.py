@@ -103,19 +103,28 @@ def track_deviation(alpha):
 
 
 # How many times its estimated error a peak's depth may lie from a grain midpoint and still
-# count as a tie there (tie_jumps): the largest of the coarse route's depth estimates over the
-# run (SAFETY included) bounded the depth's true error at every output of the measured cases
-# (a row's own estimate did not, nor their running maximum at the first output: docs/solvers.md
-# "Step check"); this factor covers a run whose depth error is up to TIE_SAFETY times that.
+# count as a tie there (tie_jumps), the error being the coarse route's depth estimate (SAFETY
+# included) at most TIE_WINDOW outputs away (depth_error). A row's own estimate passes through
+# zero where its error does not, and their running maximum missed the first outputs' errors;
+# the run's largest, late in the run, marks early rows as ties, where a short pulse's two
+# readings differ most (docs/solvers.md "Step check": what each bounded and what it cost).
 TIE_SAFETY = 2.0
+TIE_WINDOW = 10
+
+
+def depth_error(estimate, z):
+    """A depth's error at each output, in grains: its ``estimate`` (relative) times the depth
+    ``z``, the largest within TIE_WINDOW outputs either side."""
+    error = np.abs(np.asarray(estimate, dtype=float) * np.asarray(z, dtype=float))
+    padded = np.pad(error, TIE_WINDOW)
+    return np.lib.stride_tricks.sliding_window_view(padded, 2 * TIE_WINDOW + 1).max(axis=1)
 
 
 def tie_jumps(values, companion, estimate):
     """The step check's ``jumps`` for peak tracks (``solvers.step_check``, coarse route): where
     a peak's depth (z_w, z_v of ``values``, the run's rows x (z_w, w_max, z_v, v_max)) lies
-    within TIE_SAFETY times its estimated error of a grain midpoint (the error: ``estimate``
-    of the depth, relative, times the depth, its largest over the run's outputs, since a
-    row's own estimate may pass through zero where its error does not), a
+    within TIE_SAFETY times its estimated error of a grain midpoint (:func:`depth_error` of
+    the depth's ``estimate``), a
     run at a smaller step may read it across the midpoint, from the other parabola
     (``models.peak.tie_peak``). The jump between the two readings, relative to the smaller
     (a reference may read either), of the depth and of the value, as the ``companion`` (a
@@ -130,7 +139,7 @@ def tie_jumps(values, companion, estimate):
     for depth in DEPTH_COLUMNS:
         z = values[:n, depth]
         midpoint = np.abs(z - np.floor(z) - 0.5)
-        error = TIE_SAFETY * np.max(estimate[:n, depth] * np.abs(z), initial=0.0)
+        error = TIE_SAFETY * depth_error(estimate[:n, depth], z)
         near = midpoint <= error
         for col in (depth, depth + 1):
             smaller = np.minimum(np.abs(read[:, col]), np.abs(other[:, col]))  # a reference reads either
