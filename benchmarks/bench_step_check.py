@@ -13,6 +13,9 @@ pulse_steps), N = 10^4 (``--n-grains``), the peaks every 10 time units to depth 
   tie's jump;
 - ``deep``: the deep scene's runs at N = 10^5 (eps = 1e-3, 1, 100, 1e4), both routes, their
   cost over the run's and the coarse route's tie rows (about 2 min per epsilon on one core);
+- ``deep-checks``: the deep scene's runs at its N = 10^6 (``--n-grains``), both routes'
+  estimates, the coarse route's tie rows and their largest jump, no true error (about 1.5 min
+  per epsilon on one core);
 - ``linear``: the coarse route on the linear column (N = 600) against chebyshev, rkn4 and rk4;
 - ``embedded``: a lower-order solution carried along (verlet at rkn4's steps), its difference
   to rkn4 over rkn4's true error;
@@ -21,7 +24,7 @@ pulse_steps), N = 10^4 (``--n-grains``), the peaks every 10 time units to depth 
 
 Pinned to one core; each run appends a record (benchmarks/results/step_check/).
 
-    python -m benchmarks.bench_step_check [--tables reliability,deep,linear,embedded,higher-order]
+    python -m benchmarks.bench_step_check [--tables reliability,deep,deep-checks,linear,embedded,higher-order]
         [--n-grains N]
 """
 
@@ -103,6 +106,12 @@ class Case:
             values[QUANTITIES].to_numpy()[:n], reference[QUANTITIES].to_numpy()[:n]
         )
         return np.nan_to_num(deviation, nan=0.0).max(axis=0), reference
+
+
+def tie_rows(check, shown=6):
+    """The rows that took a tie's jump: how many, and the first ``shown``."""
+    ties = list(check.ties)
+    return f"{len(ties)}: {ties[:shown]}{' ...' if len(ties) > shown else ''}"
 
 
 def depth_cover(check, track, reference, alpha):
@@ -194,7 +203,7 @@ def reliability_table(record, n=10_000):
                         f"{rd.min() if rd.size else np.nan:.2f} | {coarse_cost:.2f} | {double_cost:.2f} | "
                         f"{(raw[seen] / true[seen]).min():.2f} | "
                         f"{', '.join(f'{c:.2f}' for c in cover)} | "
-                        f"{list(coarse.ties) if coarse.route == 'coarse' else '-'} |",
+                        f"{tie_rows(coarse) if coarse.route == 'coarse' else '-'} |",
                         flush=True,
                     )
     print()
@@ -277,8 +286,44 @@ def deep_table(record, n=100_000):
         print(
             f"| {eps:g} | {true.max():.3g} | {row} | {track['z_v'].iloc[row]:.5f} | {double.estimate:.3g} | "
             f"{coarse.estimate:.3g} | {order} | {coarse.estimate / true.max():.2f} | "
-            f"{double.estimate / true.max():.2f} | {list(coarse.ties)} ({jump:.3g}) | "
+            f"{double.estimate / true.max():.2f} | {tie_rows(coarse)} ({jump:.3g}) | "
             f"{', '.join(f'{c:.2f}' for c in cover)} | {cost[0]:.2f} | {cost[1]:.2f} |",
+            flush=True,
+        )
+
+
+def deep_checks_table(record, n=1_000_000):
+    """The deep scene's runs at N (its 10^6) by both routes, against the scene's peak_tol:
+    each route's estimate, the coarse route's tie rows and their largest jump (no reference:
+    at dt / 8 it would cost 8 runs)."""
+    from granular_column.models import theory
+    from granular_column.scenes.nonlinear import check_step, scene_step
+    from granular_column.scenes.nonlinear_deep import deep_scene, run_options
+
+    deep = deep_scene(yaml.safe_load(_common.CONFIG.read_text()))
+    print(f"\n## The deep scene's step checks, N={n}, front to 0.9 N, peak_tol {deep['peak_tol']:g}\n")
+    print(
+        "| epsilon | outputs | doubling | coarse (p_obs) | tie rows | largest jump | the coarse worst row |"
+    )
+    print("|---:|---:|---:|---:|---:|---:|---|")
+    for eps in (1e-3, 1.0, 100.0, 1e4):
+        column = HertzColumn(deep["alpha"], n, eps)
+        options = {"dt": scene_step({**deep, "n_grains": n}, eps), **run_options(deep, eps)}
+        times = np.arange(10.0, float(theory.front_arrival_time(0.9 * n, deep["alpha"])), 10.0)
+        track = observe(column, times, [PeakTrack(times, 0.9 * n)], deep["method"], **options).results[0]
+        double = check_step(column, track, deep["method"], 1.0, route="doubling", **options)
+        coarse = check_step(column, track, deep["method"], 1.0, route="coarse", **options)
+        jump = 0.0 if coarse.jumps is None else float(coarse.jumps.max())
+        tied = "a tie" if coarse.row in coarse.ties else "smooth"
+        key = f"deep-checks/n={n}/eps={eps:g}"
+        record.value(f"{key}/doubling", double.estimate)
+        record.value(f"{key}/coarse", coarse.estimate)
+        record.value(f"{key}/tie_rows", len(coarse.ties))
+        record.value(f"{key}/largest_jump", jump)
+        order = "-" if coarse.order is None else f"{coarse.order:.2f}"
+        print(
+            f"| {eps:g} | {len(track)} | {double.estimate:.3g} | {coarse.estimate:.3g} ({order}) | "
+            f"{len(coarse.ties)} | {jump:.3g} | row {coarse.row}, {coarse.quantity}, {tied} |",
             flush=True,
         )
 
@@ -371,6 +416,7 @@ def higher_order_table(record, n=10_000):
 TABLES = {
     "reliability": (reliability_table, True),
     "deep": (deep_table, False),
+    "deep-checks": (deep_checks_table, True),
     "linear": (linear_table, False),
     "embedded": (embedded_table, True),
     "higher-order": (higher_order_table, True),
