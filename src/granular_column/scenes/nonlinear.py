@@ -258,12 +258,12 @@ def run_summary(track, min_overlap, epsilon, method, dt, peak_tol):
     )
 
 
-# The route of the scenes' step checks (solvers.step_check): step doubling. The coarse route
-# (Richardson against 1.11 dt) bounds the smooth step error, but a peak measured at a grain's
-# midpoint jumps (the parabola through the largest grain and its neighbours changes grain):
-# dt / 2 sees the jump where the true solution lies across the midpoint, 1.11 dt does not (the
-# deep run at eps = 1e-3: docs/solvers.md "Step check").
-STEP_ROUTE = "doubling"
+# The route of the scenes' step checks (solvers.step_check): Richardson against 1.11 dt, its
+# order checked at dt / 2 on the first tenth, plus the jump of a peak read within its error of
+# a grain midpoint (measure.peaks.tie_jumps), which 1.11 dt cannot see (the deep run at eps =
+# 1e-3, output 304). 0.3-0.8 of a run against step doubling's 0.4-1.4 (docs/solvers.md "Step
+# check"); rkn4 only (step_check.ORDERS): the other methods fall back to doubling.
+STEP_ROUTE = "coarse"
 
 
 def check_step(column, track, method, peak_tol, *, route=STEP_ROUTE, **options):
