@@ -303,9 +303,10 @@ def deep_checks_table(record, n=1_000_000):
     deep = deep_scene(yaml.safe_load(_common.CONFIG.read_text()))
     print(f"\n## The deep scene's step checks, N={n}, front to 0.9 N, peak_tol {deep['peak_tol']:g}\n")
     print(
-        "| epsilon | outputs | doubling | coarse (p_obs) | tie rows | largest jump | the coarse worst row |"
+        "| epsilon | outputs | doubling | coarse (p_obs) | tie rows | largest jump | coarse worst row "
+        "| fallback |"
     )
-    print("|---:|---:|---:|---:|---:|---:|---|")
+    print("|---:|---:|---:|---:|---:|---:|---|---|")
     for eps in (1e-3, 1.0, 100.0, 1e4):
         column = HertzColumn(deep["alpha"], n, eps)
         options = {"dt": scene_step({**deep, "n_grains": n}, eps), **run_options(deep, eps)}
@@ -323,7 +324,8 @@ def deep_checks_table(record, n=1_000_000):
         order = "-" if coarse.order is None else f"{coarse.order:.2f}"
         print(
             f"| {eps:g} | {len(track)} | {double.estimate:.3g} | {coarse.estimate:.3g} ({order}) | "
-            f"{len(coarse.ties)} | {jump:.3g} | row {coarse.row}, {coarse.quantity}, {tied} |",
+            f"{len(coarse.ties)} | {jump:.3g} | row {coarse.row}, {coarse.quantity}, {tied} | "
+            f"{coarse.fallback or '-'} |",
             flush=True,
         )
 

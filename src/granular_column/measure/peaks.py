@@ -104,13 +104,14 @@ def track_deviation(alpha):
 
 # How many times its estimated error a peak's depth may lie from a grain midpoint and still
 # count as a tie there (tie_jumps), the error being the coarse route's depth estimate (SAFETY
-# included) at most TIE_WINDOW outputs away (depth_error). That bound fell to 0.41 of a row's
-# true depth error (rkn4, N = 10^4, 0.9 stable_dt, pulse_steps 8, eps = 1e4), so 4 leaves a
-# margin of 1.6. A row's own estimate passes through zero where its error does not (it fell
-# to 0), their running maximum missed the first outputs' errors (0.10); the run's largest,
-# reached late, marks early rows as ties, where a short pulse's two readings differ most
-# (the deep run at eps = 1e-3: an estimate of 2.7e-3). docs/solvers.md "Step check".
-TIE_SAFETY = 4.0
+# included) at most TIE_WINDOW outputs away (depth_error). Step doubling sees a tie within
+# about the row's true depth error (where dt / 2 crosses it); that bound stayed above 0.72 of
+# it at the scenes' steps (docs/solvers.md "Step check"), so 2 covers them. Larger factors
+# mark more rows whose jump no smaller step would see: the deep run at N = 1e5, eps = 1e4
+# took 1.2e-4 at 4, against a true error of 8.2e-6. A row's own estimate passes through zero
+# where its error does not, their running maximum missed the first outputs' errors; the run's
+# largest, reached late, marks early rows as ties, where a short pulse's readings differ most.
+TIE_SAFETY = 2.0
 TIE_WINDOW = 10
 
 
