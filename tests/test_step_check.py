@@ -284,3 +284,29 @@ def test_a_measured_track_keeps_its_columns_and_a_check_track_reads_the_ties():
             ties["z_v_tie"].iloc[row] == tie_peak(v)[0] + first
             and ties["w_max_tie"].iloc[row] == tie_peak(w)[1]
         )
+
+
+def test_the_coarse_route_refuses_a_narrow_pulses_tie_that_no_smaller_step_crosses():
+    """Why the scenes keep step doubling (scenes.nonlinear.STEP_ROUTE): at eps = 1e4 the
+    displacement peak of output 29 lies 5.7e-5 grains from a grain midpoint, within twice the
+    depth error of the outputs beside it, and the coarse route adds the jump between its two
+    readings (above peak_tol), while the run at a tenth of the step reads it on the run's side."""
+    from granular_column.scenes.nonlinear import check_step, measure_peaks
+
+    column = HertzColumn(1.5, 2000, 1e4)
+    times = np.arange(1.0, 110.001, 1.0)
+    dt = 0.9 * stable_dt(column, "rkn4")
+    track, _ = measure_peaks(column, times, "rkn4", dt=dt, pulse_steps=16, peak_tol=1e-4)  # doubling
+    coarse = check_step(column, track, "rkn4", 1.0, route="coarse", dt=dt, pulse_steps=16)
+    finer, _ = measure_peaks(column, times, "rkn4", dt=dt / 10, pulse_steps=160)
+    true = true_error(track, finer, 1.5)
+    row = coarse.row
+    moved = abs(track["z_w"].iloc[row] - finer["z_w"].iloc[row])
+    print(
+        f"coarse {coarse.estimate:.3g} at output {row} (jump {coarse.jumps[row].max():.3g}), doubling "
+        f"{track.attrs['step_check']:.3g}, true {true.max():.3g}; z_w {track['z_w'].iloc[row]:.7f}, "
+        f"moved {moved:.2g} at dt / 10"
+    )
+    assert max(true.max(), track.attrs["step_check"]) < 1e-4 < coarse.estimate
+    assert row in coarse.ties and coarse.jumps[row].max() > 1e-4
+    assert moved < 0.1 * abs(track["z_w"].iloc[row] % 1 - 0.5)  # far from crossing the midpoint

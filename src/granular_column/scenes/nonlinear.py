@@ -258,12 +258,14 @@ def run_summary(track, min_overlap, epsilon, method, dt, peak_tol):
     )
 
 
-# The route of the scenes' step checks (solvers.step_check): Richardson against 1.11 dt, its
-# order checked at dt / 2 on the first tenth, plus the jump of a peak read within its error of
-# a grain midpoint (measure.peaks.tie_jumps), which 1.11 dt cannot see (the deep run at eps =
-# 1e-3, output 304). 0.3-0.8 of a run against step doubling's 0.4-1.4 (docs/solvers.md "Step
-# check"); rkn4 only (step_check.ORDERS): the other methods fall back to doubling.
-STEP_ROUTE = "coarse"
+# The route of the scenes' step checks (solvers.step_check): step doubling. The coarse route
+# (Richardson against 1.11 dt) cannot see a peak's jump where it is read at a grain's midpoint
+# (the parabola through the largest grain and its neighbours changes grain); with the jump
+# added at such ties (measure.peaks.tie_jumps) it bounds what doubling bounds, deep run at
+# eps = 1e-3 included, but it also refuses runs whose peak sits near a midpoint where no
+# smaller step crosses it, and a narrow pulse's jump is above peak_tol (docs/solvers.md
+# "Step check"). So the scenes keep doubling; the coarse route is the caller's choice.
+STEP_ROUTE = "doubling"
 
 
 def check_step(column, track, method, peak_tol, *, route=STEP_ROUTE, **options):
