@@ -229,15 +229,33 @@ def reliability_table(record, n=10_000):
             )
 
 
+def deep_config():
+    """The deep scene (config.yaml ``nonlinear_deep``, completed by ``deep_scene``)."""
+    from granular_column.scenes.nonlinear_deep import deep_scene
+
+    return deep_scene(yaml.safe_load(_common.CONFIG.read_text()))
+
+
+def deep_case(deep, n, eps):
+    """The deep scene's run at N = ``n`` and ``eps``: its column, options (the scene's step and
+    run options) and output times (every 10 until the front reaches 0.9 N)."""
+    from granular_column.models import theory
+    from granular_column.scenes.nonlinear import scene_step
+    from granular_column.scenes.nonlinear_deep import run_options
+
+    column = HertzColumn(deep["alpha"], n, eps)
+    options = {"dt": scene_step({**deep, "n_grains": n}, eps), **run_options(deep, eps)}
+    times = np.arange(10.0, float(theory.front_arrival_time(0.9 * n, deep["alpha"])), 10.0)
+    return column, options, times
+
+
 def deep_table(record, n=100_000):
     """The deep scene's runs (config.yaml ``nonlinear_deep``: the moving window, window_step,
     pulse_steps 16, forming_steps 128) at N = 10^5, the front to 0.9 N: the estimate of each
     route against the true error (dt / 8), and where the true error is largest (row, depth)."""
-    from granular_column.models import theory
-    from granular_column.scenes.nonlinear import check_step, scene_step
-    from granular_column.scenes.nonlinear_deep import deep_scene, run_options
+    from granular_column.scenes.nonlinear import check_step
 
-    deep = deep_scene(yaml.safe_load(_common.CONFIG.read_text()))
+    deep = deep_config()
     print(f"\n## The deep scene's runs, N={n}, front to 0.9 N\n")
     print(
         "| epsilon | true | worst row | its z_v | doubling | coarse | coarse order | coarse / true "
@@ -246,9 +264,7 @@ def deep_table(record, n=100_000):
     )
     print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|")
     for eps in (1e-3, 1.0, 100.0, 1e4):
-        column = HertzColumn(deep["alpha"], n, eps)
-        options = {"dt": scene_step({**deep, "n_grains": n}, eps), **run_options(deep, eps)}
-        times = np.arange(10.0, float(theory.front_arrival_time(0.9 * n, deep["alpha"])), 10.0)
+        column, options, times = deep_case(deep, n, eps)
         observe(column, times[:2], [PeakTrack(times[:2], ties=True)], deep["method"], **options)  # warm-up
         t0 = time.perf_counter()
         track = observe(column, times, [PeakTrack(times, 0.9 * n)], deep["method"], **options).results[0]
@@ -296,11 +312,9 @@ def deep_checks_table(record, n=1_000_000):
     """The deep scene's runs at N (its 10^6) by both routes, against the scene's peak_tol:
     each route's estimate, the coarse route's tie rows and their largest jump (no reference:
     at dt / 8 it would cost 8 runs)."""
-    from granular_column.models import theory
-    from granular_column.scenes.nonlinear import check_step, scene_step
-    from granular_column.scenes.nonlinear_deep import deep_scene, run_options
+    from granular_column.scenes.nonlinear import check_step
 
-    deep = deep_scene(yaml.safe_load(_common.CONFIG.read_text()))
+    deep = deep_config()
     print(f"\n## The deep scene's step checks, N={n}, front to 0.9 N, peak_tol {deep['peak_tol']:g}\n")
     print(
         "| epsilon | outputs | doubling | coarse (p_obs) | tie rows | largest jump | coarse worst row "
@@ -308,9 +322,7 @@ def deep_checks_table(record, n=1_000_000):
     )
     print("|---:|---:|---:|---:|---:|---:|---|---|")
     for eps in (1e-3, 1.0, 100.0, 1e4):
-        column = HertzColumn(deep["alpha"], n, eps)
-        options = {"dt": scene_step({**deep, "n_grains": n}, eps), **run_options(deep, eps)}
-        times = np.arange(10.0, float(theory.front_arrival_time(0.9 * n, deep["alpha"])), 10.0)
+        column, options, times = deep_case(deep, n, eps)
         track = observe(column, times, [PeakTrack(times, 0.9 * n)], deep["method"], **options).results[0]
         double = check_step(column, track, deep["method"], 1.0, route="doubling", **options)
         coarse = check_step(column, track, deep["method"], 1.0, route="coarse", **options)

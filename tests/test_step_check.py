@@ -286,6 +286,7 @@ def test_a_measured_track_keeps_its_columns_and_a_check_track_reads_the_ties():
         )
 
 
+@pytest.mark.slow  # three runs of 2000 grains to t = 110, one at a tenth of the step
 def test_the_coarse_route_refuses_a_narrow_pulses_tie_that_no_smaller_step_crosses():
     """Why the scenes keep step doubling (scenes.nonlinear.STEP_ROUTE): at eps = 1e4 the
     displacement peak of output 29 lies 5.7e-5 grains from a grain midpoint, within twice the
