@@ -25,7 +25,9 @@ side, r dt lies on the run's. The caller's ``jumps`` adds it: ``jumps(values, co
 estimate)`` gets the run's values, the coarse companion's whole table (its readings across
 the tie, ``measure.peaks.tie_jumps``) and the smooth estimate (rows x columns), and returns
 the relative jump to add to each row's and column's estimate (0 where no reading lies within
-its error of a tie). The estimate then covers a reference at any smaller step on either side.
+its error of a tie). The estimate then covers a reference at any smaller step on either side,
+and refuses some runs whose ties no smaller step crosses; so the scenes take the doubling
+route (``scenes.nonlinear.STEP_ROUTE``; docs/solvers.md "Step check").
 
 The coarse route falls back to doubling, never passes silently, when the coarse step would be
 unstable or too close to the run's (r < MIN_RATIO), when the coarse run fails (a RunError:
