@@ -5,7 +5,7 @@ import numpy as np
 import pandas as pd
 
 from granular_column.models import theory
-from granular_column.models.peak import TRACK_COLUMNS, peaks
+from granular_column.models.peak import TIE_COLUMNS, TRACK_COLUMNS, peaks
 
 
 def peak_track(times, w, v, alpha=None):
@@ -100,3 +100,52 @@ def track_deviation(alpha):
         return deviation
 
     return compare
+
+
+# How many times its estimated error a peak's depth may lie from a grain midpoint and still
+# count as a tie there (tie_jumps), the error being the coarse route's depth estimate (SAFETY
+# included) at most TIE_WINDOW outputs away (depth_error). Step doubling sees a tie within
+# about the row's true depth error (where dt / 2 crosses it); that bound stayed above 0.72 of
+# it at the scenes' steps (docs/solvers.md "Step check"), so 2 covers them. Larger factors
+# mark more rows whose jump no smaller step would see: the deep run at N = 1e5, eps = 1e4
+# took 1.2e-4 at 4, against a true error of 8.2e-6. A row's own estimate passes through zero
+# where its error does not, their running maximum missed the first outputs' errors; the run's
+# largest, reached late, marks early rows as ties, where a short pulse's readings differ most.
+TIE_SAFETY = 2.0
+TIE_WINDOW = 10
+
+
+def depth_error(estimate, z):
+    """A depth's error at each output, in grains: its ``estimate`` (relative) times the depth
+    ``z``, the largest within TIE_WINDOW outputs either side."""
+    error = np.abs(np.asarray(estimate, dtype=float) * np.asarray(z, dtype=float))
+    padded = np.pad(error, TIE_WINDOW)
+    return np.lib.stride_tricks.sliding_window_view(padded, 2 * TIE_WINDOW + 1).max(axis=1)
+
+
+def tie_jumps(values, companion, estimate):
+    """The step check's ``jumps`` for peak tracks (``solvers.step_check``, coarse route): where
+    a peak's depth (z_w, z_v of ``values``, the run's rows x (z_w, w_max, z_v, v_max)) lies
+    within TIE_SAFETY times its estimated error of a grain midpoint (:func:`depth_error` of
+    the depth's ``estimate``), a
+    run at a smaller step may read it across the midpoint, from the other parabola
+    (``models.peak.tie_peak``). The jump between the two readings, relative to the smaller
+    (a reference may read either), of the depth and of the value, as the ``companion`` (a
+    table with ``models.peak.TIE_COLUMNS``, at the same outputs) reads them; 0 elsewhere
+    (rows x 4). The step check adds it to the smooth estimate: the reference's reading across
+    the tie differs from the run's by the jump plus the other reading's own step error."""
+    values, estimate = np.asarray(values, dtype=float), np.asarray(estimate, dtype=float)
+    n = min(len(values), len(companion), len(estimate))
+    read = np.asarray(companion[list(TRACK_COLUMNS[1:])], dtype=float)[:n]
+    other = np.asarray(companion[list(TIE_COLUMNS)], dtype=float)[:n]
+    jump = np.zeros((len(estimate), len(TIE_COLUMNS)))
+    for depth in DEPTH_COLUMNS:
+        z = values[:n, depth]
+        midpoint = np.abs(z - np.floor(z) - 0.5)
+        error = TIE_SAFETY * depth_error(estimate[:n, depth], z)
+        near = midpoint <= error
+        for col in (depth, depth + 1):
+            smaller = np.minimum(np.abs(read[:, col]), np.abs(other[:, col]))  # a reference reads either
+            moved = np.abs(other[:, col] - read[:, col]) / np.maximum(smaller, 1e-300)
+            jump[:n, col] = np.where(near, moved, 0.0)
+    return jump
