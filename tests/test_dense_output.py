@@ -119,3 +119,35 @@ def test_the_step_grid_does_not_depend_on_the_outputs(method, extra):
 def test_control_every_is_checked():
     with pytest.raises(ValueError, match="control_every=0"):
         simulate(Column(2.0, 50), [1.0], "rkn4", dt=0.1, control_every=0)
+
+
+@pytest.mark.parametrize("method", ["rkn4", "rk4", "verlet"])
+def test_an_output_inside_the_last_step_is_on_the_grown_window(method):
+    """Outputs 0.3 dt apart: most fall inside the step of the one before, taken before the
+    window grew (resize leaves the step's ends on their grains, the interpolation pads them:
+    test_interpolate_pads_the_ends_of_a_resized_state). The window never shrinks, and every
+    output agrees with the run on the whole column."""
+    column = HertzColumn(1.5, 400, 10.0)
+    dt = 0.5 * stable_dt(column, method)
+    times = np.arange(1, 200) * 0.3 * dt
+    windowed = simulate(column, times, method, dt=dt)
+    full = simulate(column, times, method, dt=dt, window=False)
+    assert np.all(np.diff(windowed.active) >= 0) and windowed.active[-1] > windowed.active[0]
+    np.testing.assert_allclose(windowed.w, full.w, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(windowed.v, full.v, rtol=0, atol=1e-12)
+
+
+def test_interpolate_pads_the_ends_of_a_resized_state():
+    """resize pads the grid alone; an output inside the step before (its ends on the grains it
+    had) is interpolated on the padded ends: on every grain of the grid, the same bits as
+    padding the ends first."""
+    column = HertzColumn(1.5, 50, 10.0)
+    solver = METHODS["rkn4"](column, dt=0.1)
+    rng = np.random.default_rng(1)
+    ends = (*rng.standard_normal((6, 30)), 0.1)
+    grid = (np.zeros(38), np.zeros(38))
+    state = dense.DenseState(grid, 0.0, 0.1, 1, np.inf, np.inf, 0.05, (ends[0], ends[1]), ends)
+    w, v = solver.interpolate(state, 0.03)
+    padded_ends = (*(np.concatenate([x, np.zeros(8)]) for x in ends[:6]), 0.1)
+    w_ref, v_ref = dense.hermite5(padded_ends, 0.07)
+    assert len(w) == 38 and np.array_equal(w, w_ref) and np.array_equal(v, v_ref)

@@ -170,7 +170,15 @@ class DenseStepping:
         return state.out
 
     def resize(self, state, m):
-        return state.with_arrays(self.grid_resize(state.grid, m), lambda x: padded(x, m))
+        """The state to advance on ``m`` grains: its grid padded (a copy: the grid steps in
+        place), its fields and ends shared, never written in place: ``advance`` replaces the
+        fields, and ``interpolate`` pads the ends it reads (the same arithmetic as padding them
+        here, without the copies of the many intervals whose ends are replaced)."""
+        grid = self.grid_resize(state.grid, m)
+        return DenseState(
+            grid, state.anchor, state.dt, state.k, state.passage, state.next_control, state.t_out, state.out,
+            state.ends,
+        )  # fmt: skip
 
     def copy(self, state):
         return state.with_arrays(self.grid_copy(state.grid), np.copy)
@@ -205,8 +213,12 @@ class DenseStepping:
         self.check(*self.grid_fields(state.grid), t, law)
 
     def interpolate(self, state, back):
-        """The fields ``back`` before the grid point (inside the last step): ``interpolant``."""
-        return self.interpolant(state.ends, state.ends[6] - back)
+        """The fields ``back`` before the grid point (inside the last step): ``interpolant``, on
+        the ends padded to the grid's grains (``resize`` leaves them on theirs)."""
+        ends, m = state.ends, len(self.grid_fields(state.grid)[0])
+        if len(ends[0]) != m:
+            ends = (*(padded(x, m) for x in ends[:6]), ends[6])
+        return self.interpolant(ends, ends[6] - back)
 
     def advance(self, state, span, law=None):
         """Step the grid on until it passes t_out + ``span`` (the step control's step, set at
