@@ -28,7 +28,8 @@ from numba import njit
 
 from granular_column.models.hertz import bregman_series
 from granular_column.solvers.laws import register_law
-from granular_column.solvers.laws.stepping import COMPUTE_BOUND, ForceLaw, make_kernels
+from granular_column.solvers.laws.force_law import ForceLaw
+from granular_column.solvers.laws.stepping import COMPUTE_BOUND, make_kernels
 
 
 def contact_three_halves(law, i, upper, lower):
