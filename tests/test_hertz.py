@@ -13,7 +13,7 @@ from scipy.optimize import brentq
 from conftest import STEPPERS, ids, rel_error
 from granular_column import Column, HertzColumn, UnstableIntegrationError, simulate, stable_dt
 from granular_column.models.beads import STEEL_10MM, bead_units
-from granular_column.models.hertz import bregman, excursion_bound
+from granular_column.models.bregman import bregman, excursion_bound
 
 
 def equations_of_motion(alpha, epsilon, w, gravity=True):

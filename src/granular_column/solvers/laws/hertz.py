@@ -26,7 +26,7 @@ The law refuses the exact methods, which propagate w'' = -A w.
 import numpy as np
 from numba import njit
 
-from granular_column.models.hertz import bregman_series
+from granular_column.models.bregman import bregman_series
 from granular_column.solvers.laws import register_law
 from granular_column.solvers.laws.force_law import ForceLaw
 from granular_column.solvers.laws.stepping import COMPUTE_BOUND, make_kernels
