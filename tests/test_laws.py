@@ -26,7 +26,7 @@ from granular_column.errors import ConfigError
 from granular_column.pipeline import provenance
 from granular_column.solvers import laws
 from granular_column.solvers.laws import LAWS, register_law
-from granular_column.solvers.laws.force_law import ForceLaw
+from granular_column.solvers.laws.base import ForceLaw
 from granular_column.solvers.laws.stepping import make_kernels
 from granular_column.solvers.steppers import STEPPER_VARIANTS
 
@@ -163,11 +163,11 @@ def test_an_unknown_law_is_a_config_error_naming_it():
 # --- the built-in laws ---------------------------------------------------------------------
 def test_every_law_module_registers_its_law_and_is_imported_statically():
     """A module found at run time would be invisible to the provenance hash (it reads imports).
-    Every module but the kernels' (stepping) and the laws' base (force_law) is a law's."""
+    Every module but the kernels' (stepping) and the laws' base (base) is a law's."""
     package = Path(laws.__file__).parent
     modules = {f"{laws.__name__}.{m.name}" for m in pkgutil.iter_modules([str(package)])} - {
         f"{laws.__name__}.stepping",
-        f"{laws.__name__}.force_law",
+        f"{laws.__name__}.base",
     }
     assert {cls.__module__ for cls in LAWS.values()} == modules
     assert modules <= provenance.imported_modules(package / "__init__.py", laws.__name__)

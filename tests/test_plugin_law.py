@@ -13,7 +13,7 @@ from granular_column.measure.observers import PeakTrack
 from granular_column.models import theory
 from granular_column.solvers.base import observe
 from granular_column.solvers.laws import LAWS, register_law
-from granular_column.solvers.laws.force_law import ForceLaw
+from granular_column.solvers.laws.base import ForceLaw
 from granular_column.solvers.laws.stepping import make_kernels
 
 

@@ -23,7 +23,7 @@ Adding a law is one module in this package that defines
 2. its kernels, ``make_kernels("<name>", contact, scale)`` from :mod:`.stepping` (with
    ``velocity=True`` for the second form), at import (compiled at their first call, then
    loaded from numba's on-disk cache);
-3. a subclass of :class:`.force_law.ForceLaw` decorated with :func:`register_law`: ``name``
+3. a subclass of :class:`.base.ForceLaw` decorated with :func:`register_law`: ``name``
    (the columns' ``force_law``), ``linear``, ``kernels``, ``arguments(m)``, ``energy(w, v)``
    and ``derivatives(w, v)`` (and ``damping``, for a velocity-dependent law; and
    ``window_energy(w, v, lo)``, a pass over a moving window's own contacts, where the default
@@ -39,7 +39,7 @@ from typing import Protocol
 import numpy as np
 
 from granular_column.errors import ConfigError
-from granular_column.solvers.laws.force_law import ForceLaw
+from granular_column.solvers.laws.base import ForceLaw
 
 
 class ColumnModel(Protocol):

@@ -28,7 +28,7 @@ from numba import njit
 
 from granular_column.models.bregman import bregman_series
 from granular_column.solvers.laws import register_law
-from granular_column.solvers.laws.force_law import ForceLaw
+from granular_column.solvers.laws.base import ForceLaw
 from granular_column.solvers.laws.stepping import COMPUTE_BOUND, make_kernels
 
 

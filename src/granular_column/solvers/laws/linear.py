@@ -8,7 +8,7 @@ grain i is g_{i-1} - g_i, which is -A w. It is the law the exact methods propaga
 import numpy as np
 
 from granular_column.solvers.laws import register_law
-from granular_column.solvers.laws.force_law import ForceLaw
+from granular_column.solvers.laws.base import ForceLaw
 from granular_column.solvers.laws.stepping import make_kernels
 
 
