@@ -151,3 +151,16 @@ def test_interpolate_pads_the_ends_of_a_resized_state():
     padded_ends = (*(np.concatenate([x, np.zeros(8)]) for x in ends[:6]), 0.1)
     w_ref, v_ref = dense.hermite5(padded_ends, 0.07)
     assert len(w) == 38 and np.array_equal(w, w_ref) and np.array_equal(v, v_ref)
+
+
+def test_combine_is_numpys_sum_bit_for_bit():
+    """combine's one pass is numpy's expression, a's three terms plus b's, bit for bit."""
+    rng = np.random.default_rng(2)
+    ends = (*rng.standard_normal((6, 1001)), 0.1)
+    to_w, to_v = rng.standard_normal(6), rng.standard_normal(6)
+    w, v = dense.combine(ends, tuple(to_w), tuple(to_v))
+    for got, c in ((w, to_w), (v, to_v)):
+        expected = (c[0] * ends[0] + c[1] * ends[1] + c[2] * ends[2]) + (
+            c[3] * ends[3] + c[4] * ends[4] + c[5] * ends[5]
+        )
+        assert np.array_equal(got, expected)
