@@ -103,16 +103,13 @@ def combine(ends, to_w, to_v):
 
 @njit(cache=True)
 def _combine(w_a, v_a, a_a, w_b, v_b, a_b, to_w, to_v):
-    # the coefficients in locals and each sum stored once: LLVM then vectorises the loop (the
-    # stores into w and v no longer may alias the coefficients); the same operations in the
-    # same order (each field the sum over a's three terms plus that over b's), the same bits
-    n = w_a.shape[0]
-    w, v = np.empty(n), np.empty(n)
-    p0, p1, p2, p3, p4, p5 = to_w[0], to_w[1], to_w[2], to_w[3], to_w[4], to_w[5]
-    q0, q1, q2, q3, q4, q5 = to_v[0], to_v[1], to_v[2], to_v[3], to_v[4], to_v[5]
-    for i in range(n):
-        w[i] = (p0 * w_a[i] + p1 * v_a[i] + p2 * a_a[i]) + (p3 * w_b[i] + p4 * v_b[i] + p5 * a_b[i])
-        v[i] = (q0 * w_a[i] + q1 * v_a[i] + q2 * a_a[i]) + (q3 * w_b[i] + q4 * v_b[i] + q5 * a_b[i])
+    w = np.empty(w_a.shape[0])
+    v = np.empty(w_a.shape[0])
+    for i in range(w_a.shape[0]):
+        w[i] = to_w[0] * w_a[i] + to_w[1] * v_a[i] + to_w[2] * a_a[i]
+        w[i] += to_w[3] * w_b[i] + to_w[4] * v_b[i] + to_w[5] * a_b[i]
+        v[i] = to_v[0] * w_a[i] + to_v[1] * v_a[i] + to_v[2] * a_a[i]
+        v[i] += to_v[3] * w_b[i] + to_v[4] * v_b[i] + to_v[5] * a_b[i]
     return w, v
 
 
