@@ -184,8 +184,9 @@ class DenseStepping:
         return state.with_arrays(self.grid_copy(state.grid), np.copy)
 
     def drop(self, state, k):
-        """``state`` without its first ``k`` grains (behind a moving window)."""
-        return state.with_arrays(self.grid_drop(state.grid, k), lambda x: x[k:].copy())
+        """``state`` without its first ``k`` grains (behind a moving window): the grid copied,
+        the fields and ends as views (never written in place, as in ``resize``)."""
+        return state.with_arrays(self.grid_drop(state.grid, k), lambda x: x[k:])
 
     # the method's own state at a grid point; the default is the plain pair (w, v)
     own_extension: ClassVar[bool] = False  # interpolates from its grid state alone (gear5)
