@@ -5,8 +5,9 @@ what the per-interval state operations cost.
   ``nonlinear_deep``, rkn4, the moving window with its shadow and window_step, the front to 0.9 N)
   with the time spent in the kernels (``ForceLaw.kick_drift``), in the cone check's carry of the
   fronts (``cone_tables.Tables.carry``) and in the cut rule (``Tables.back_edge``), each summed
-  over its calls, and the rest (the run less those three: the Python of the driver, the dense
-  output, the step control and the checks). The timers wrap the three methods for this run only.
+  over its calls (and the live fronts the carry takes), and the rest (the run less those three:
+  the Python of the driver, the dense output, the step control and the checks). The timers
+  wrap the three methods for this run only.
 - ``state``: a stepper's ``resize`` (before each interval) and ``drop`` (at each cut) of a run
   state on 1500 grains (the deep run's window at 10^6 grains), microseconds a call.
 
@@ -15,6 +16,7 @@ what the per-interval state operations cost.
 
 from benchmarks import _common  # noqa: I001  (first: it sets the thread counts)
 
+import hashlib
 import time
 from contextlib import contextmanager
 
@@ -31,16 +33,19 @@ CALLS = 2000  # calls per timing of a state operation
 
 
 @contextmanager
-def summed_time(spent, owner, name):
+def summed_time(spent, owner, name, sizes=None):
     """While open, ``spent[name]`` sums the wall time of every call of method ``name`` of class
-    ``owner`` (restored on exit)."""
+    ``owner`` (restored on exit); ``sizes`` (a list), if given, gets the length of each call's
+    first argument."""
     method = getattr(owner, name)
     spent[name] = 0.0
 
-    def timed(*args, **kwargs):
+    def timed(self, *args, **kwargs):
+        if sizes is not None:
+            sizes.append(len(args[0]))
         start = time.perf_counter()
         try:
-            return method(*args, **kwargs)
+            return method(self, *args, **kwargs)
         finally:
             spent[name] += time.perf_counter() - start
 
@@ -65,26 +70,32 @@ def split(record, n=100_000, epsilon=100.0):
     dt = scene_step({**scene, "n_grains": n}, epsilon)
     times = np.arange(10.0, float(theory.front_arrival_time(0.9 * n, scene["alpha"])), 10.0)
     observe(column, times[:2], [PeakTrack(times[:2])], method, dt=dt, **options)  # warm-up
-    spent = {}
+    spent, fronts = {}, []
     with (
         summed_time(spent, ForceLaw, "kick_drift"),
-        summed_time(spent, Tables, "carry"),
+        summed_time(spent, Tables, "carry", fronts),
         summed_time(spent, Tables, "back_edge"),
     ):
         start = time.perf_counter()
         run = observe(column, times, [PeakTrack(times, 0.9 * n)], method, dt=dt, **options)
         wall = time.perf_counter() - start
     rest = wall - sum(spent.values())
+    track = np.ascontiguousarray(run.results[0].to_numpy())  # as tools/run_fingerprint.py hashes it
+    print(f"peak track sha256 {hashlib.sha256(track.tobytes()).hexdigest()[:16]}")
     grain_steps = run.work["grain_steps"]
     for key, value in (("run", wall), *spent.items(), ("rest", rest)):
         record.value(f"split/{key}_s", value)
     record.value("split/grain_steps", grain_steps)
     record.value("split/outputs", len(times))
+    record.value("split/carried_fronts", int(np.sum(fronts)))
+    record.value("split/live_fronts_max", int(np.max(fronts)))
     print(
         f"deep run N={n}, eps={epsilon:g}: {wall:.2f} s, {len(times)} outputs, "
         f"{grain_steps:.3e} grain-steps; kernels {spent['kick_drift']:.2f} s "
         f"({spent['kick_drift'] / grain_steps * 1e9:.2f} ns a grain-step), "
-        f"carry {spent['carry']:.2f} s, back_edge {spent['back_edge']:.2f} s, rest {rest:.2f} s "
+        f"carry {spent['carry']:.2f} s ({len(fronts)} calls, {np.mean(fronts):.0f} live fronts on average, "
+        f"{np.max(fronts)} at most, {spent['carry'] / np.sum(fronts) * 1e9:.0f} ns a front), "
+        f"back_edge {spent['back_edge']:.2f} s, rest {rest:.2f} s "
         f"({rest / len(times) * 1e6:.0f} us an output)",
         flush=True,
     )
