@@ -19,10 +19,11 @@ from granular_column.errors import ConfigError
 from granular_column.models.beads import STEEL_10MM, bead_units, material_units
 from granular_column.models.restitution import restitution, scaled_restitution
 from granular_column.solvers.base import METHODS
+from granular_column.solvers.gear import GEAR_CORRECTORS
 from granular_column.solvers.laws import LAWS, force_law, register_law
 from granular_column.solvers.laws.base import ForceLaw
 from granular_column.solvers.laws.stepping import make_kernels
-from granular_column.solvers.steppers import GEAR_CORRECTORS, MU_CHECKED
+from granular_column.solvers.steppers import MU_CHECKED
 
 CASES = [*STEPPERS, ("dop853", {"rtol": 1e-10, "atol": 1e-12})]
 

@@ -15,7 +15,7 @@ from scipy.linalg import eigh_tridiagonal
 
 from conftest import STEPPERS, ids, rel_error
 from granular_column import Column, UnstableIntegrationError, simulate, stable_dt
-from granular_column.solvers import METHODS, kernels, steppers
+from granular_column.solvers import METHODS, gear, kernels, steppers
 from granular_column.solvers.base import SimulationResult, observe
 from granular_column.solvers.laws import linear
 
@@ -166,8 +166,8 @@ def test_stability_intervals():
     assert steppers.Verlet.stability_interval() == pytest.approx(2.0, rel=1e-9)
     assert steppers.RK4.stability_interval() == pytest.approx(2 * np.sqrt(2), rel=1e-6)
     assert steppers.RKN4.stability_interval() == pytest.approx(3.1635, abs=1e-4)
-    assert steppers.Gear5.stability_interval(corrector="3/16") == pytest.approx(0.3274, abs=1e-4)
-    assert steppers.Gear5.stability_interval(corrector="3/20") == pytest.approx(0.2483, abs=1e-4)
+    assert gear.Gear5.stability_interval(corrector="3/16") == pytest.approx(0.3274, abs=1e-4)
+    assert gear.Gear5.stability_interval(corrector="3/20") == pytest.approx(0.2483, abs=1e-4)
     for method, options in STEPPERS:
         cls = METHODS[method]
         h_max = cls.stability_interval(**options)
@@ -229,7 +229,7 @@ def test_gear_top_mode_growth_matches_the_bound(corrector):
         )
         log_energy = np.log(column.energy(result.w, result.v))
         growth[factor] = np.polyfit(times[10:] / dt, log_energy[10:], 1)[0] / 2
-        predicted = steppers.Gear5.spectral_radius(column.omega_max * dt, corrector=corrector) - 1
+        predicted = gear.Gear5.spectral_radius(column.omega_max * dt, corrector=corrector) - 1
         assert growth[factor] == pytest.approx(predicted, rel=1e-2)
     assert 0 < growth[0.98] <= steppers.STEP_GROWTH < growth[1.05]
 
@@ -264,7 +264,7 @@ def run_kernel(method, options, state, h, n_steps):
     cls = METHODS[method]
     if method == "gear5":
         r = state.reshape(6, 1).copy()
-        linear.KERNELS.gear5(r, law, h, n_steps, steppers.GEAR_CORRECTORS[options["corrector"]])
+        linear.KERNELS.gear5(r, law, h, n_steps, gear.GEAR_CORRECTORS[options["corrector"]])
         return r.ravel()
     w, v = state[:1].copy(), state[1:].copy()
     if method == "rk4":

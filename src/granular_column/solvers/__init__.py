@@ -2,7 +2,7 @@
 given times) and :func:`observe` (one run, measured by observers while it goes)."""
 
 from granular_column.errors import MovingWindowError, UnstableIntegrationError
-from granular_column.solvers import exact, ivp, steppers  # noqa: F401  (registers the methods)
+from granular_column.solvers import exact, gear, ivp, steppers  # noqa: F401  (registers the methods)
 from granular_column.solvers.base import (
     METHODS,
     ObservedRun,
