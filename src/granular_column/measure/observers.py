@@ -39,6 +39,10 @@ class PeakTrack:
         self.count += 1
         return self.stop_depth is not None and bool(z_v + first > self.stop_depth)
 
+    def recent(self, k):
+        """The last ``k`` rows seen (fewer at the start), as an array of TRACK_COLUMNS."""
+        return self.rows[max(0, self.count - k) : self.count]
+
     def result(self):
         return pd.DataFrame(self.rows[: self.count], columns=list(TRACK_COLUMNS))
 

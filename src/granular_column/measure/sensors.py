@@ -126,24 +126,32 @@ class Sensors:
     def result(self):
         if self.count < 3:
             raise ConfigError(f"Sensors: the run reached {self.count} of its times; it needs 3")
-        seen = self.samples[..., : self.count]
-        position, value = peaks(seen.reshape(-1, self.count))  # 1-based sample numbers
-        spacing = (self.times[-1] - self.times[0]) / (len(self.times) - 1)
-        when = (self.times[0] + (position - 1) * spacing).reshape(2, -1)
-        value = value.reshape(2, -1)
-        columns = (self.grains, value[0], when[0], value[1], when[1])
-        maxima = pd.DataFrame(dict(zip(SENSOR_COLUMNS, columns, strict=True)))
-        if not self.trace:
-            return maxima, None
-        trace = pd.DataFrame(
-            {
-                "t": np.repeat(self.times[: self.count], len(self.grains)),
-                "n": np.tile(self.grains, self.count),
-                "force": seen[0].T.ravel(),
-                "v": seen[1].T.ravel(),
-            }
-        )
-        return maxima, trace
+        return record_result(self.grains, self.times, self.samples[..., : self.count], self.trace)
+
+
+def record_result(grains, times, seen, trace=False):
+    """(maxima, trace) of the records ``seen`` (force, v; shape (2, grains, samples)) of
+    ``grains`` taken at the first of the evenly spaced ``times``: the table SENSOR_COLUMNS
+    (the parabola through each largest sample and its neighbours) and, with ``trace``, every
+    sample as a table (t, n, force, v), else None."""
+    count = seen.shape[-1]
+    position, value = peaks(seen.reshape(-1, count))  # 1-based sample numbers
+    spacing = (times[-1] - times[0]) / (len(times) - 1)
+    when = (times[0] + (position - 1) * spacing).reshape(2, -1)
+    value = value.reshape(2, -1)
+    columns = (grains, value[0], when[0], value[1], when[1])
+    maxima = pd.DataFrame(dict(zip(SENSOR_COLUMNS, columns, strict=True)))
+    if not trace:
+        return maxima, None
+    table = pd.DataFrame(
+        {
+            "t": np.repeat(times[:count], len(grains)),
+            "n": np.tile(grains, count),
+            "force": seen[0].T.ravel(),
+            "v": seen[1].T.ravel(),
+        }
+    )
+    return maxima, table
 
 
 def passage(trace, maxima, before=2.0, after=4.0, level=0.01, points=200):

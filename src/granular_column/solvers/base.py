@@ -11,6 +11,7 @@ import numpy as np
 
 from granular_column.errors import ConfigError, UnstableIntegrationError
 from granular_column.models.column import NUMBER, Column
+from granular_column.solvers import sub_samples
 from granular_column.solvers.kernels import at_rest, moving_extent, padded, padded_pair
 from granular_column.solvers.laws import ColumnModel, force_law
 from granular_column.solvers.window import WINDOW_GUARD, window_size
@@ -177,6 +178,9 @@ class Solver:
         n = self.column.n_grains
         self._start_run(w0, v0)
         windowed = self.options["window"]
+        sampling = sub_samples.samplers(observers)  # observers that sample inside the intervals
+        if sampling:
+            sub_samples.check_support(self)
         # a margin below the moving grains: a state may hold more than (w, v) (Gear's higher
         # derivatives of the kick reach two grains further down)
         m = min(n, self.edge(w0, v0) + WINDOW_GUARD) if windowed else n
@@ -185,7 +189,13 @@ class Solver:
         for t in times:
             span = t - t_now
             if span > 0:
-                state = self._advance_windowed(state, span) if windowed else self.advance(state, span)
+                request = sub_samples.Request.collect(sampling, t_now, t) if sampling else None
+                if windowed:
+                    state = self._advance_windowed(state, span, request)
+                else:
+                    state = self.advance(state, span, **sub_samples.keyword(request))
+                if request is not None:
+                    request.deliver(*self.sampled(state))
                 t_now = t
             self.check_state(state, t)
             w, v = self.fields(state)
@@ -212,12 +222,12 @@ class Solver:
         """Whether the last WINDOW_GUARD grains stay at the rest level."""
         return at_rest(w, v, max(0, len(w) - WINDOW_GUARD), self._rest)
 
-    def _advance_windowed(self, state, span):
+    def _advance_windowed(self, state, span, request=None):
         n = self.column.n_grains
         edge = self.edge(*self.fields(state))
         m = max(int(window_size(self.column, edge, span, self.initial_energy)), len(self.fields(state)[0]))
         while True:
-            new = self.advance(self.resize(state, m), span)
+            new = self.advance(self.resize(state, m), span, **sub_samples.keyword(request))
             if m == n or self.quiet(*self.fields(new)):
                 return new
             m = min(n, 2 * m)
@@ -349,7 +359,9 @@ class Observer(Protocol):
     returns True, the run stops once every observer has seen that time (an observer that
     finds the run invalid raises instead). ``result()`` gives what it measured. An observer
     may also declare ``protected(times)``: the shallowest grain (1-based) it needs at each
-    time, which a moving window keeps."""
+    time, which a moving window keeps (read once, or before each interval where it declares
+    ``protection_moves`` True); and ``sub_samples``, samples inside the intervals
+    (:mod:`granular_column.solvers.sub_samples`)."""
 
     times: object  # None, or the times it observes
 

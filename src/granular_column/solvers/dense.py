@@ -32,6 +32,7 @@ import numpy as np
 from numba import njit
 
 from granular_column.solvers.kernels import padded, padded_pair
+from granular_column.solvers.sub_samples import Taps
 
 # An output within GRID_TOL steps of a grid point is that point (roundoff of anchor + k dt)
 GRID_TOL = 1e-9
@@ -43,7 +44,8 @@ class DenseState:
     ``passage`` the step control's step from the last control point, ``next_control`` the next
     control time; ``t_out`` and ``out`` the output time and the fields there; ``ends``
     (w_a, v_a, a_a, w_b, v_b, a_b, h): the step [t_grid - h, t_grid] that holds t_out (None
-    where the method interpolates from ``grid`` alone or t_out is t_grid)."""
+    where the method interpolates from ``grid`` alone or t_out is t_grid); ``sampled`` the
+    sub-samples the last ``advance`` was asked for (a copy has none)."""
 
     grid: object
     anchor: float
@@ -54,6 +56,7 @@ class DenseState:
     t_out: float
     out: tuple
     ends: tuple | None = None
+    sampled: tuple | None = None  # (w, v) at the last advance's sub-samples (solvers.sub_samples)
 
     @property
     def t_grid(self) -> float:
@@ -208,11 +211,18 @@ class DenseStepping:
         """The fields ``back`` before the grid point (inside the last step): ``interpolant``."""
         return self.interpolant(state.ends, state.ends[6] - back)
 
-    def advance(self, state, span, law=None):
+    def advance(self, state, span, law=None, samples=None):
         """Step the grid on until it passes t_out + ``span`` (the step control's step, set at
-        its control points; dense), and interpolate the fields there."""
+        its control points; dense), and interpolate the fields there; with ``samples`` (a
+        ``sub_samples.Request``) also its grains at its times (``state.sampled``), the steps
+        and their kernel calls the same."""
         law = self.law if law is None else law
         t_out = state.t_out + span
+        taps = None
+        if samples is not None:
+            taps = Taps(samples, law.lo, len(self.grid_fields(state.grid)[0]))
+            if state.ends is not None and state.t_grid > state.t_out:
+                taps.add_ends(state.ends, state.t_grid - state.ends[6])
         dt = self.controller.step(state.passage)
         if dt != state.dt:  # the window's cap moved the step: the grid re-anchors here
             state.anchor, state.k, state.dt = state.t_grid, 0, dt
@@ -223,8 +233,9 @@ class DenseStepping:
             target = min(t_out, state.next_control)
             n = max(1, math.ceil((target - state.t_grid) / state.dt - GRID_TOL))
             ends = state.anchor + (state.k + n) * state.dt > t_out + GRID_TOL * state.dt
-            self._steps(state, n, law, ends and not self.own_extension)
+            self._steps(state, n, law, ends and not self.own_extension, taps)
         state.t_out = t_out
+        state.sampled = None if taps is None else taps.interpolate(self.interpolant, GRID_TOL)
         back = state.t_grid - t_out
         if back <= GRID_TOL * state.dt:
             state.out = self.grid_fields(state.grid)
@@ -232,28 +243,40 @@ class DenseStepping:
             state.out = self.interpolate(state, back)
         return state
 
-    def _steps(self, state, n, law, ends):
-        """``n`` steps of the grid; ``ends``: keep (w, v, a) at both ends of the last."""
+    def _steps(self, state, n, law, ends, taps=None):
+        """``n`` steps of the grid; ``ends``: keep (w, v, a) at both ends of the last; ``taps``
+        (``sub_samples.Taps``): record its grains at every step end."""
         m = self.grid_fields(state.grid)[0].shape[-1]
         matvecs = 0
         if ends:
             if n > 1:
-                state.grid, forces = self.step(state.grid, state.dt, n - 1, law)
+                state.grid, forces = self._step(state, 0, n - 1, law, taps)
                 matvecs += forces
             w_a, v_a = (x.copy() for x in self.grid_fields(state.grid))
-            state.grid, forces = self.step(state.grid, state.dt, 1, law)
+            state.grid, forces = self._step(state, n - 1, 1, law, taps)
             w_b, v_b = (x.copy() for x in self.grid_fields(state.grid))
             a_a, a_b = acceleration(law, w_a, v_a), acceleration(law, w_b, v_b)
             state.ends = (w_a, v_a, a_a, w_b, v_b, a_b, state.dt)
             matvecs += forces + 2
         else:
-            state.grid, forces = self.step(state.grid, state.dt, n, law)
+            state.grid, forces = self._step(state, 0, n, law, taps)
             state.ends = None
             matvecs += forces
         state.k += n
         self.work["steps"] += n
         self.work["grain_steps"] += m * n
         self.count(m, matvecs)
+
+    def _step(self, state, offset, n, law, taps):
+        """``self.step`` of ``n`` steps from grid point k + ``offset``; with ``taps``, recording them."""
+        if taps is None:
+            return self.step(state.grid, state.dt, n, law)
+        t0 = state.anchor + (state.k + offset) * state.dt
+        return self.step(state.grid, state.dt, n, law, taps.call(t0, state.dt, n))
+
+    def sampled(self, state):
+        """The sub-samples of the last :meth:`advance` (``state.sampled``: None if none asked)."""
+        return state.sampled
 
     def _control(self, state, law):
         """A control point of the grid: the pulse's passage step from the grid's own fields

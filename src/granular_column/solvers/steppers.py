@@ -287,8 +287,14 @@ class _KickDrift(Stepper):
     kicks: ClassVar[np.ndarray]
     drifts: ClassVar[np.ndarray]
 
-    def step(self, state, dt, n_steps, law):
-        law.kick_drift(*state, dt, n_steps, self.kicks, self.drifts)
+    samples_inside_steps: ClassVar[bool] = True  # its kernel records grains in a call (solvers.sub_samples)
+
+    def step(self, state, dt, n_steps, law, taps=None):
+        """``n_steps`` steps; ``taps`` (index, tw, tv, ta): record those grains at each step end."""
+        if taps is None:
+            law.kick_drift(*state, dt, n_steps, self.kicks, self.drifts)
+        else:
+            law.kick_drift_taps(*state, dt, n_steps, self.kicks, self.drifts, *taps)
         return state, n_steps * len(self.drifts) + 1
 
     @classmethod

@@ -52,7 +52,9 @@ import numpy as np
 from numba import njit
 from numba.extending import register_jitable
 
+from granular_column.errors import ConfigError
 from granular_column.solvers.kernels import CHUNK, COMPUTE_BLOCK_ABOVE, COMPUTE_CHUNK, DEPTH, flush_tiny
+from granular_column.solvers.laws.taps import tap_kernel
 
 # make_kernels' options for a law whose sweep is compute-bound in cache (the Hertz laws)
 COMPUTE_BOUND = {"block_above": COMPUTE_BLOCK_ABOVE, "chunk": COMPUTE_CHUNK}
@@ -65,6 +67,7 @@ class Kernels(NamedTuple):
     kick_drift: Callable  # kick_drift(w, v, law, dt, n_steps, kicks, drifts)
     rk4: Callable  # rk4(w, v, law, dt, n_steps)
     gear5: Callable  # gear5(r, law, dt, n_steps, corrector)
+    kick_drift_taps: Callable  # kick_drift_plain, recording a few grains each step (laws.taps)
 
 
 @register_jitable
@@ -336,6 +339,17 @@ def make_kernels(
             flush_tiny(r[j])
 
     kernels = {"force": force_kernel, "kick_drift": kick_drift, "rk4": rk4, "gear5": gear5}
+    taps_plain = own(tap_kernel(pair, scale, sweep, own))
+
+    def kick_drift_taps(w, v, law, dt, n_steps, kicks, drifts, taps, tw, tv, ta):
+        """``kick_drift_plain``'s steps, recording the grains ``taps`` (:mod:`.taps`); False,
+        doing nothing, where ``kick_drift`` runs the blocked loop (its flush is another)."""
+        if blocked and w.shape[0] > block_above:
+            return False
+        taps_plain(w, v, law, dt, n_steps, kicks, drifts, taps, tw, tv, ta)
+        return True
+
+    kernels["kick_drift_taps"] = kick_drift_taps
     for kernel in kernels.values():
         kernel.__qualname__ = f"{name}.{kernel.__name__}"  # its own cache files
     return Kernels(**{key: njit(cache=True)(kernel) for key, kernel in kernels.items()})
@@ -400,6 +414,16 @@ class ForceLaw:
 
     def kick_drift(self, w, v, dt, n_steps, kicks, drifts):
         self.kernels.kick_drift(w, v, self.arguments(len(w)), dt, n_steps, kicks, drifts)
+
+    def kick_drift_taps(self, w, v, dt, n_steps, kicks, drifts, taps, tw, tv, ta):
+        """:meth:`kick_drift`, recording the grains ``taps`` at each step end (``laws.taps``);
+        ConfigError where the window is one that kick_drift steps by its blocked loop."""
+        law = self.arguments(len(w))
+        if not self.kernels.kick_drift_taps(w, v, law, dt, n_steps, kicks, drifts, taps, tw, tv, ta):
+            raise ConfigError(
+                f"sub-samples: the {self.name!r} law steps {len(w)} grains by its blocked kick-drift loop, "
+                "which the recording loop (laws.taps) does not reproduce bit for bit"
+            )
 
     def rk4(self, w, v, dt, n_steps):
         self.kernels.rk4(w, v, self.arguments(len(w)), dt, n_steps)

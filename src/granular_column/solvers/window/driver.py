@@ -29,6 +29,7 @@ from typing import Protocol
 import numpy as np
 
 from granular_column.errors import ConfigError, MovingWindowError
+from granular_column.solvers import sub_samples
 from granular_column.solvers.window import PEAK_SPAN, WINDOW_GUARD
 from granular_column.solvers.window.check import (
     finish_report,
@@ -59,6 +60,9 @@ class Propagator(Protocol):
     def quiet(self, w, v) -> bool: ...  # the last WINDOW_GUARD grains at rest
     def check_state(self, state, t, law): ...  # the run's check of the window's state (its energy)
 
+    # with sub-samples (solvers.sub_samples, the kick-drift steppers): advance(..., samples=request)
+    # and sampled(state), the (w, v) it sampled
+
     # with the option window_step (the steppers): follow_window(depth), the step of the window
 
 
@@ -80,6 +84,7 @@ class CutRule(Protocol):
     def measure(self, lo, w, needed): ...  # what the rule learns from an output (or None)
     def observe(self, j, z_peak, seen): ...
     def check(self): ...  # the check of its cuts: cut(z_b, t_c), step(...), report()
+    def reprotect(self, protect): ...  # the observers' protection, read again (a sampler's)
     def advice(self) -> str: ...  # what to raise when the check fails
 
 
@@ -120,6 +125,12 @@ class WindowRun:
         self.window_step = opts.get("window_step", False)
         if self.window_step and solver.law.linear:
             raise ConfigError("window_step needs a nonlinear column (its frequency bound by depth)")
+        self.observers = observers
+        self.sampling = sub_samples.samplers(observers)
+        if self.sampling:
+            sub_samples.check_support(solver)
+        # an observer whose protection changes as the run goes (a sampler's ends with its record)
+        self.refresh = any(getattr(obs, "protection_moves", False) for obs in observers)
         protect = observer_protection(observers, self.times)
         self.cone = rule.for_run(solver, self.times, opts, protect)
         self.shadow_cone = rule.for_run(solver, self.times, opts, protect, stretch=2.0)
@@ -127,10 +138,11 @@ class WindowRun:
         self.fork = fork_output(opts["check_fraction"], len(self.times))
         self.report = self_check_report(opts.get("back_bc", "free"), opts, self.times, self.fork)
 
-    def advance(self, win, span, cone, end=None):
+    def advance(self, win, span, cone, end=None, request=None):
         """Advance ``win`` over ``span``; it ends where ``cone.ahead`` says, or first at ``end``
         where given (the shadow takes the main window's), redone with twice the span ahead
-        until its guard stays at rest. Returns where it ended."""
+        until its guard stays at rest; ``request``: the sub-samples (``sub_samples.Request``)
+        of the interval. Returns where it ended."""
         solver, n = self.solver, self.column.n_grains
         w, v = solver.fields(win.state)
         law = win.law(solver.law)
@@ -141,12 +153,20 @@ class WindowRun:
             m = max(int(end) - win.lo, len(w))
             if self.window_step:  # the step of the window's deepest contact (a shadow: the same)
                 solver.follow_window(win.lo + m)
-            new = solver.advance(solver.resize(win.state, m), span, law)  # resize copies
+            new = solver.advance(solver.resize(win.state, m), span, law, **sub_samples.keyword(request))
             if win.lo + m >= n or solver.quiet(*solver.fields(new)):
                 break
             widen, end = 2 * widen, None
         win.state = new
         return win.lo + m
+
+    def reprotect(self):
+        """The observers' protection read again before each interval, where one declares
+        ``protection_moves`` (a sampler's ends with its record, which the run decides as it
+        goes): both rules protect it from now on."""
+        protect = observer_protection(self.observers, self.times)
+        self.cone.reprotect(protect)
+        self.shadow_cone.reprotect(protect)
 
     def cut(self, win, cone, i, t_c):
         """Drop the grains above the rule's back edge; the new first grain (1-based), or None."""
@@ -171,13 +191,18 @@ class WindowRun:
             if i == self.fork + 1 and self.fork < len(times) - 1:
                 shadow = Window(win.lo, solver.copy(win.state))
             if span > 0:
+                request = sub_samples.Request.collect(self.sampling, t_now, t) if self.sampling else None
+                if self.refresh:  # what the observers protect from now on
+                    self.reprotect()
                 if self.cone.due(i, span):  # both windows' rules, while the tables are in cache
                     z_b = self.cut(win, self.cone, i, t_now)
                     if z_b is not None:
                         self.cuts.cut(z_b, t_now)
                     if shadow is not None:
                         self.cut(shadow, self.shadow_cone, i, t_now)
-                end = self.advance(win, span, self.cone)
+                end = self.advance(win, span, self.cone, request=request)
+                if request is not None:
+                    request.deliver(*solver.sampled(win.state))
                 if shadow is not None:
                     self.advance(shadow, span, self.shadow_cone, end)
                 t_now = t

@@ -153,11 +153,7 @@ class WakeCone:
         self.stretch = stretch
         self.z0 = np.maximum(theory.front_position(times, column.alpha), 1.0)
         self.length = theory.pulse_length(self.z0, column.alpha)
-        self.protect = protect  # observers' shallowest grain at each output (inf: none)
-        # the last output of each protected span (the protection rises after it): where its
-        # constraint binds, the reach growing with time
-        with np.errstate(invalid="ignore"):  # inf - inf: no end
-            self.span_ends = np.flatnonzero(np.diff(protect) > 0)
+        self.reprotect(protect)
         self.lag_ratio = WAKE_FIRST_LAG
         self.peak, self.t_peak = None, None  # the measured span's start at the last output
         self.wake = None  # the wake of the last output (None: the energy bound alone)
@@ -169,6 +165,14 @@ class WakeCone:
         self.forces_per_time = forces_per_time
         self.last_cut, self.waste = 0, 0.0  # the output at which the rule was last evaluated, since then
         self.shadow_note = "twice the margin"
+
+    def reprotect(self, protect):
+        """The observers' shallowest grain at each output (inf: none), and the last output of
+        each protected span (the protection rises after it): where its constraint binds, the
+        reach growing with time."""
+        self.protect = protect
+        with np.errstate(invalid="ignore"):  # inf - inf: no end
+            self.span_ends = np.flatnonzero(np.diff(protect) > 0)
 
     @classmethod
     def check_options(cls, options, n_grains):

@@ -1,0 +1,174 @@
+"""Sensors that record only the pulse's passage, deciding while the run goes when it passes:
+:class:`PassageSensors`, the deep nonlinear scene's (``scenes.nonlinear_deep``).
+
+At 10^6 grains a record every 0.02 throughout (``Sensors`` on the run's outputs) would be
+6e5 outputs of the moving window, ~1 ms each. These sensors ask the stepper for samples
+inside the output intervals instead (``solvers.sub_samples``: the steps unchanged, O(grains)
+per sample), and only around each passage. Before each interval a sensor predicts from the
+run's own peak track (a :class:`~.observers.PeakTrack` observed before it) when the velocity
+peak passes its grain: the last peak depth and the speed over the last TRACK_ROWS outputs;
+before the track has two rows, the linear front. Its duration is the pulse's length over
+that speed. It starts recording once the predicted passage is within ``lead`` (an output
+interval: the track's resolution) + ``span`` durations of the interval's end, on the fixed
+grid ``fine`` (evenly spaced, so its parabola holds), and stops ``span`` durations after the
+later of its force and velocity maxima.
+
+A moving window keeps each sensor's grain while it may still record (:meth:`protected`, read
+again before each interval): until the predicted passage plus twice its record's half-width,
+stretched by PROTECT_SAFETY, or once recording until its end so estimated from its own maxima.
+A record that begins at its maximum, or whose velocity maximum lies below MISSED times the
+peak track's at its depth (it started late and saw the wake), or a run that ends before a
+record does, is a RunError naming the grain; a grain dropped behind the window all the same is a
+MovingWindowError (``sub_samples.Taps``).
+"""
+
+import numpy as np
+import pandas as pd
+
+from granular_column.errors import RunError
+from granular_column.measure.sensors import check_grains, contact_force, record_result
+from granular_column.models import theory
+
+# A record: the predicted passage +- lead + PASSAGE_SPAN durations of the pulse
+PASSAGE_SPAN = 4.0
+# The peak track's last rows that give the pulse's speed
+TRACK_ROWS = 4
+# The protection's end over its estimate (the estimate from a track far above is rough)
+PROTECT_SAFETY = 1.25
+WAITING, RECORDING, DONE = 0, 1, 2
+# A record whose velocity maximum lies below MISSED times the peak track's there missed the
+# pulse (it saw the wake behind it)
+MISSED = 0.5
+
+
+class PassageSensors:
+    """Observer (sampling inside the intervals: ``solvers.sub_samples``): force beyond the
+    static load and velocity at ``grains`` (1-based) of ``column`` while the pulse passes each,
+    on the evenly spaced times ``fine``, predicted from ``track`` (a PeakTrack of the same
+    run, listed before this observer). ``result()``: (maxima, trace) as ``Sensors.result()``
+    with ``trace=True``, each grain's record its own times."""
+
+    times = ()  # no output: every sample is a sub-sample
+    protection_moves = True  # the moving window reads protected() again before each interval
+
+    def __init__(self, column, grains, track, fine, lead, span=PASSAGE_SPAN):
+        self.column, self.track = column, track
+        self.grains = check_grains(grains, column.n_grains - 1, "PassageSensors: grains")
+        self.fine = np.asarray(fine, dtype=float)
+        self.lead, self.span = float(lead), float(span)
+        k = len(self.grains)
+        self.status = np.full(k, WAITING)
+        self.start = np.full(k, np.inf)  # the first time each records
+        self.duration = np.zeros(k)
+        self.until = np.zeros(k)  # the protection's end
+        self.best = np.full((2, k), -np.inf)  # the largest force, v sample so far, and its time
+        self.t_best = np.zeros((2, k))
+        self.records = [[] for _ in range(k)]  # chunks (t, force, v)
+        self._predict(0.0)
+
+    def _predict(self, t_end):
+        """Each waiting sensor's predicted passage and duration; those that start before
+        ``t_end`` (their record's start) begin recording."""
+        rows = self.track.recent(TRACK_ROWS)
+        waiting = self.status == WAITING
+        n = self.grains[waiting].astype(float)
+        if len(rows) >= 2:
+            t, z = rows[:, 0], np.maximum.accumulate(rows[:, 3])
+            speed = max((z[-1] - z[0]) / (t[-1] - t[0]), 1e-300)
+            passage = t[-1] + (n - z[-1]) / speed
+        else:  # the linear front
+            passage = theory.front_arrival_time(n, self.column.alpha)
+            speed = 0.01 * n / (theory.front_arrival_time(1.01 * n, self.column.alpha) - passage)
+        duration = theory.pulse_length(n, self.column.alpha) / speed
+        half = self.lead + self.span * duration
+        self.duration[waiting] = duration
+        self.until[waiting] = PROTECT_SAFETY * (passage + 2 * half)
+        starting = passage - half <= t_end
+        index = np.flatnonzero(waiting)[starting]
+        self.status[index] = RECORDING
+        self.start[index] = (passage - half)[starting]
+
+    def sub_samples(self, t0, t1):
+        """The fine times in (t0, t1] of the recording sensors, and their grains n, n + 1."""
+        self._predict(t1)
+        # a fine time within roundoff of an output is that output's (the interval before it)
+        lo, hi = np.searchsorted(self.fine, [t0 * (1 + 1e-12), t1 * (1 + 1e-12)], side="right")
+        block = np.minimum(self.fine[lo:hi], t1)
+        recording = np.flatnonzero(self.status == RECORDING)
+        if not len(recording) or not len(block):
+            return (), ()
+        grains = np.concatenate([self.grains[recording] - 1, self.grains[recording]])
+        return block[block >= self.start[recording].min()], np.unique(grains)
+
+    def observe_sub_samples(self, times, grains, w, v):
+        for k in np.flatnonzero(self.status == RECORDING):
+            n = self.grains[k]
+            rows = times >= self.start[k]
+            if not rows.any():
+                continue
+            at, below = np.searchsorted(grains, [n - 1, n])
+            force = contact_force(self.column, np.full(rows.sum(), n), w[rows, at], w[rows, below])
+            chunk = (times[rows], force, v[rows, at])
+            self.records[k].append(chunk)
+            self._done(k, *chunk)
+
+    def _done(self, k, t, force, v):
+        """Keep sensor k's largest samples; it is done ``span`` durations after the later."""
+        for field, values in enumerate((force, v)):
+            j = int(np.argmax(values))
+            if values[j] > self.best[field, k]:
+                self.best[field, k], self.t_best[field, k] = values[j], t[j]
+        end = self.t_best[:, k].max() + self.span * self.duration[k]
+        self.until[k] = max(self.until[k], end + self.lead)
+        past = self.best[:, k] > np.array([force[-1], v[-1]])
+        if t[-1] >= end and past.all():
+            self.status[k] = DONE
+
+    def _check_amplitude(self, n, v_max, t):
+        """RunError if grain n's velocity maximum lies below MISSED times the peak track's
+        where the peak passed it: the record saw the wake, not the pulse."""
+        rows = self.track.recent(len(self.track.rows))
+        z = np.maximum.accumulate(rows[:, 3])
+        if len(rows) < 2 or n > z[-1]:
+            return
+        expected = float(np.interp(n, z, rows[:, 4]))
+        if v_max < MISSED * expected:
+            raise RunError(
+                f"sensor at grain {n}: its velocity maximum {v_max:.3g} (record from t={t[0]:g} to "
+                f"{t[-1]:g}) is below {MISSED:g} times the peak's {expected:.3g} at that depth: the record "
+                f"missed the passage (PASSAGE_SPAN={self.span:g})"
+            )
+
+    def protected(self, times):
+        """The shallowest grain (1-based) of the sensors not done at each of ``times``, up to
+        each one's protection's end (inf where none)."""
+        times = np.asarray(times, dtype=float)
+        protect = np.full(len(times), np.inf)
+        for k in np.flatnonzero(self.status != DONE)[::-1]:
+            protect = np.where(times <= self.until[k], float(self.grains[k]), protect)
+        return protect
+
+    def result(self):
+        """(maxima, trace); RunError naming the grain if a record began at its maximum or did
+        not reach its end."""
+        maxima, traces = [], []
+        for k, n in enumerate(self.grains):
+            if self.status[k] != DONE or not self.records[k]:
+                raise RunError(
+                    f"sensor at grain {n}: the run ended before its record did (status "
+                    f"{['waiting', 'recording'][min(self.status[k], 1)]}); the pulse has not passed it"
+                )
+            t, force, v = (np.concatenate(parts) for parts in zip(*self.records[k], strict=True))
+            seen = np.stack([force, v])[:, None, :]
+            late = seen[:, 0, 0] >= seen[:, 0, :].max(axis=-1)
+            if late.any() or len(t) < 3:
+                raise RunError(
+                    f"sensor at grain {n}: its {' and '.join(np.array(['force', 'velocity'])[late])} record "
+                    f"from t={t[0]:g} to {t[-1]:g} begins at its maximum; the pulse passed before the "
+                    f"record its peak track predicted (PASSAGE_SPAN={self.span:g})"
+                )
+            m, tr = record_result(np.array([n]), t, seen, trace=True)
+            self._check_amplitude(n, m["v_max"].iloc[0], t)
+            maxima.append(m)
+            traces.append(tr)
+        return pd.concat(maxima, ignore_index=True), pd.concat(traces, ignore_index=True)
