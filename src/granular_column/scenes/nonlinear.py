@@ -29,6 +29,7 @@ import pandas as pd
 
 from granular_column.errors import ConfigError, RunError
 from granular_column.measure.observers import BOTTOM_GUARD, BottomAtRest, MinOverlap, PeakTrack
+from granular_column.measure.passages import PassageSensors
 from granular_column.measure.peaks import MAX_TIES, PULSE_MARGIN, check_advancing, track_deviation
 from granular_column.measure.sensors import Sensors, check_grains
 from granular_column.measure.validity import opening_depth
@@ -201,14 +202,17 @@ def measure_scene(
     progress=None,
     peak_tol=None,
     sensors=None,
+    passages=False,
     **options,
 ):
     """:func:`measure_peaks`, and in the same run what the sensors record: ``sensors`` = None
     or (grains, interval, sensor_interval), sampled as :func:`measure_sensors` samples them
     (every sensor_interval until the linear front passes :func:`sensor_stop_depth`; the
-    steppers' dense output keeps the steps where they are, solvers.dense). Returns (track,
-    min_overlap, (maxima, trace) or None), as ``Sensors.result()``; RunError as
-    :func:`measure_sensors`."""
+    steppers' dense output keeps the steps where they are, solvers.dense), or with
+    ``passages`` only around each passage, inside the output intervals
+    (``measure.passages.PassageSensors``: the deep scene's, a kick-drift stepper). Returns
+    (track, min_overlap, (maxima, trace) or None), as ``Sensors.result()``; RunError as
+    :func:`measure_sensors` (or PassageSensors)."""
     times = np.asarray(times, dtype=float)
     samples_at = sample_times(times, samples)
     observers = [
@@ -217,7 +221,11 @@ def measure_scene(
         BottomAtRest(column, rest, times=samples_at),
     ]
     run_times = samples_at
-    if sensors is not None:
+    if sensors is not None and passages:
+        grains, interval, sensor_interval = sensors
+        fine = sample_times(times, sensor_samples(interval, sensor_interval))
+        observers.append(PassageSensors(column, grains, observers[0], fine, interval))
+    elif sensors is not None:
         fine = _sensor_times(column, *sensors)
         observers.append(Sensors(column, sensors[0], fine, trace=True))
         run_times = np.union1d(samples_at, fine)
@@ -232,7 +240,9 @@ def measure_scene(
     if peak_tol is not None:
         check = check_step(column, track, method, peak_tol, **options)
         track.attrs.update(step_check=check.estimate, step_route=check.route)
-    return track, min_overlap, None if sensors is None else _passed(observers[3])
+    if sensors is None:
+        return track, min_overlap, None
+    return track, min_overlap, run.results[3] if passages else _passed(observers[3])
 
 
 def run_summary(track, min_overlap, epsilon, method, dt, peak_tol):

@@ -38,8 +38,10 @@ from granular_column.measure.sensors import Sensors, check_grains, passage
 from granular_column.models import theory
 from granular_column.models.beads import elastic_units
 from granular_column.reads import Keys
+from granular_column.scenes.grid import interval_times
 from granular_column.scenes.nonlinear import (
     max_stop_depth,
+    measure_scene,
     sample_times,
     sensor_samples,
     sensor_stop_depth,
@@ -211,6 +213,29 @@ def check_deep(config):
             f"{where}['sensors']={scene['sensors']}: the deepest must lie above stop_depth="
             f"{scene['stop_depth']} by the sensors' margin (scenes.nonlinear.sensor_stop_depth)"
         )
+
+
+def measure_deep(scene, column, dt, *, progress=None):
+    """One run of the deep scene at ``column``'s epsilon, step ``dt``: the peak track to
+    stop_depth with its step check (``peak_tol``; the check reruns the track alone) and, in the
+    same run, the sensors' records around each passage (``scenes.nonlinear.measure_scene``
+    with ``passages``: ``measure.passages.PassageSensors``, sampled inside the output
+    intervals). Returns (track, maxima, trace): the track as ``measure_peaks`` gives it, the
+    sensors' maxima, and their trace thinned to each passage (``measure.sensors.passage``)."""
+    times = interval_times(scene["interval"], scene["stop_depth"], scene["alpha"])
+    track, _, (maxima, trace) = measure_scene(
+        column,
+        times,
+        scene["method"],
+        stop_depth=scene["stop_depth"],
+        progress=progress,
+        peak_tol=scene.get("peak_tol"),
+        sensors=(scene["sensors"], scene["interval"], scene["sensor_interval"]),
+        passages=True,
+        dt=dt,
+        **scene["options"],
+    )
+    return track, maxima, passage(trace, maxima)
 
 
 def passage_windows(passages, halves, interval, sensor_interval):
