@@ -1,9 +1,14 @@
-"""One deep epsilon's CPU time with its sensors: the two runs it took before (the peak track
-with its step check, ``scenes.nonlinear.measure_peaks``; then a second run through the
-sensors' records, ``scenes.nonlinear_deep.measure_passages``) against the one run that
-records them inside its output intervals (``scenes.nonlinear_deep.measure_deep``), on the
-deep scene's config (``nonlinear_deep``: its options, sensors and step) at N = ``--n-grains``
-(default 10^5; stop_depth 0.899 N, the sensors above it), interleaved ``--repeats`` times.
+"""One deep epsilon's CPU time with its sensors, and what a sensor's sample inside an output
+interval costs (``hertz.sub_sample_s`` of cost/constants.json):
+
+- ``one_run``: ``scenes.nonlinear_deep.measure_deep`` (the peak track with its step check,
+  and the sensors recorded inside its output intervals) on the deep scene's config
+  (``nonlinear_deep``: its options, sensors and step) at N = ``--n-grains`` (default 10^5;
+  stop_depth 0.899 N, the sensors above N / 2), ``--repeats`` times. The route it replaced
+  (a second run through the sensors' records, ``measure_passages``) was timed beside it,
+  interleaved, by this benchmark at commit 5e53403 (its records: ``two_runs_cpu``);
+- ``sub_sample``: the growing window's run (N = 3000, the deep scene's step) with the
+  PassageSensors at 10, 100, 1000 and without them, interleaved: the difference per sample.
 
 Pinned to one core; each run appends a record (benchmarks/results/deep_sensors/).
 
@@ -18,8 +23,11 @@ import numpy as np
 import yaml
 
 from granular_column import HertzColumn
+from granular_column.measure.observers import PeakTrack
+from granular_column.measure.passages import PassageSensors
 from granular_column.scenes import nonlinear, nonlinear_deep
 from granular_column.scenes.grid import interval_times
+from granular_column.solvers.base import observe
 
 
 def scene(n):
@@ -29,22 +37,17 @@ def scene(n):
     return deep
 
 
-def two_runs(deep, column, dt):
+def sampled_run(deep, column, dt, sensors):
+    """The growing window's peak track to stop_depth, with or without the PassageSensors;
+    returns the samples they took."""
     times = interval_times(deep["interval"], deep["stop_depth"], deep["alpha"])
-    track, _ = nonlinear.measure_peaks(
-        column, times, deep["method"], stop_depth=deep["stop_depth"], peak_tol=deep.get("peak_tol"),
-        dt=dt, **deep["options"],
-    )  # fmt: skip
-    maxima, _ = nonlinear_deep.measure_passages(
-        column, deep["sensors"], track, deep["interval"], deep["sensor_interval"], deep["method"], dt=dt,
-        **deep["options"],
-    )  # fmt: skip
-    return track, maxima
-
-
-def one_run(deep, column, dt):
-    track, maxima, _ = nonlinear_deep.measure_deep(deep, column, dt)
-    return track, maxima
+    track = PeakTrack(times, deep["stop_depth"])
+    fine = nonlinear.sample_times(times, nonlinear.sensor_samples(deep["interval"], deep["sensor_interval"]))
+    extra = [PassageSensors(column, deep["sensors"], track, fine, deep["interval"])] if sensors else []
+    run = observe(
+        column, times, [track, *extra], deep["method"], dt=dt, pulse_steps=deep["options"]["pulse_steps"]
+    )
+    return len(run.results[1][1]) if sensors else 0
 
 
 def main():
@@ -54,30 +57,27 @@ def main():
     parser.add_argument("--repeats", type=int, default=3)
     args = parser.parse_args()
     record = _common.start("deep_sensors", args)
-    deep = scene(args.n_grains)
-    column = HertzColumn(deep["alpha"], deep["n_grains"], args.epsilon)
+    deep, small = scene(args.n_grains), scene(3000)
+    column, small_column = (HertzColumn(s["alpha"], s["n_grains"], args.epsilon) for s in (deep, small))
     dt = nonlinear.scene_step(deep, args.epsilon)
-    routes = {"two_runs": two_runs, "one_run": one_run}
-    cpu = {name: [] for name in routes}
-    results = {}
-    small = scene(3000)
-    for route in routes.values():  # warm-up: loads (or compiles) the kernels
-        route(small, HertzColumn(small["alpha"], 3000, args.epsilon), nonlinear.scene_step(small, args.epsilon))
+    nonlinear_deep.measure_deep(small, small_column, nonlinear.scene_step(small, args.epsilon))  # warm-up
+    cpu = {"one_run": [], "with_sensors": [], "without": []}
+    samples = 0
     for _ in range(args.repeats):
-        for name, route in routes.items():
+        start = time.process_time()
+        _, maxima, _ = nonlinear_deep.measure_deep(deep, column, dt)
+        cpu["one_run"].append(time.process_time() - start)
+        print(f"one run: {cpu['one_run'][-1]:.2f} s CPU", flush=True)
+        for key in ("with_sensors", "without"):
             start = time.process_time()
-            results[name] = route(deep, column, dt)
-            cpu[name].append(time.process_time() - start)
-            print(f"{name}: {cpu[name][-1]:.2f} s CPU", flush=True)
-    for name in routes:
-        record.time(f"{name}_cpu", cpu[name])
-    ratio = np.median(cpu["one_run"]) / np.median(cpu["two_runs"])
-    record.value("one_over_two", float(ratio))
-    old, new = results["two_runs"][1], results["one_run"][1]
-    change = float((new[["force_max", "v_max"]] - old[["force_max", "v_max"]]).abs().max().max())
-    record.value("maxima_change", change)
-    print(f"median one run / two runs: {ratio:.3f}; sensors at {deep['sensors']}; maxima change {change:.3g}")
-    print(new.to_string(index=False))
+            samples = max(samples, sampled_run(small, small_column, dt, key == "with_sensors"))
+            cpu[key].append(time.process_time() - start)
+    for key, values in cpu.items():
+        record.time(f"{key}_cpu", values)
+    per_sample = (np.median(cpu["with_sensors"]) - np.median(cpu["without"])) / samples
+    record.value("sub_sample_s", float(per_sample), "s")
+    print(f"sensors at {deep['sensors']}:\n{maxima.to_string(index=False)}")
+    print(f"a sub-sample: {per_sample * 1e6:.1f} us ({samples} samples at N = 3000)")
     _common.finish(record, args)
 
 

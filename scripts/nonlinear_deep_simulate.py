@@ -1,5 +1,6 @@
 """Rule nonlinear_deep_simulate: the peak track of the Hertz column of 10^6 grains at one
-epsilon, measured while simulating under the moving window, and its step check."""
+epsilon, measured while simulating under the moving window, its step check, and in the same
+run what the sensors record as the pulse passes them."""
 
 import time
 
@@ -7,8 +8,8 @@ import pandas as pd
 
 from granular_column.models.hertz import HertzColumn
 from granular_column.pipeline.io import logger_to, progress_logger, write_csv
-from granular_column.scenes import nonlinear
 from granular_column.scenes.grid import interval_times
+from granular_column.scenes.nonlinear_deep import measure_deep
 
 
 def main(params, outputs, log_path):
@@ -29,20 +30,12 @@ def main(params, outputs, log_path):
         times[-1],
     )
     start = time.perf_counter()
-    track, _ = nonlinear.measure_peaks(
-        column,
-        times,
-        scene["method"],
-        stop_depth=scene["stop_depth"],
-        progress=progress_logger(log, every_s=10.0),
-        peak_tol=scene.get("peak_tol"),
-        dt=params.dt,
-        **scene["options"],
-    )
+    track, maxima, trace = measure_deep(scene, column, params.dt, progress=progress_logger(log, every_s=10.0))
     attrs = track.attrs
     log.info(
         "done in %.1f s with its step check: %d peaks to t=%g, deepest z_v=%.1f; %d steps (the shortest "
-        "%.4g), window up to %d grains, self-check %.3g, step check %.3g (peak_tol %s)",
+        "%.4g), window up to %d grains, self-check %.3g, step check %.3g (peak_tol %s); sensors at %s "
+        "every %g:\n%s",
         time.perf_counter() - start,
         len(track),
         track["t"].iloc[-1],
@@ -53,6 +46,9 @@ def main(params, outputs, log_path):
         attrs["self_check"],
         attrs["step_check"],
         scene.get("peak_tol"),
+        scene["sensors"],
+        scene["sensor_interval"],
+        maxima.to_string(index=False),
     )
     write_csv(track, outputs.peaks)
     summary = {
@@ -63,6 +59,8 @@ def main(params, outputs, log_path):
     }
     summary.update({key: attrs[key] for key in ("steps", "dt_min", "window_max", "self_check", "step_check")})
     write_csv(pd.DataFrame([summary]), outputs.summary)
+    write_csv(maxima.assign(epsilon=params.epsilon)[["epsilon", *maxima.columns]], outputs.sensors)
+    write_csv(trace, outputs.trace)
 
 
 if __name__ == "__main__":

@@ -11,7 +11,7 @@ import pytest
 
 from granular_column import Column, HertzColumn, stable_dt
 from granular_column.cost.hertz import moving_grain_steps
-from granular_column.errors import ConfigError, RunError
+from granular_column.errors import ConfigError
 from granular_column.measure.observers import PeakTrack
 from granular_column.models.beads import bead_units
 from granular_column.pipeline.config import check_config
@@ -22,7 +22,7 @@ from granular_column.scenes.grid import interval_times
 from granular_column.scenes.nonlinear_deep import (
     deep_scene,
     linked,
-    measure_passages,
+    measure_deep,
     run_options,
     speed_epsilons,
     unlinked_reason,
@@ -195,44 +195,32 @@ def test_small_epsilon_follows_the_exact_linear_deep_track_to_first_order(config
         assert 0.01 < large < 0.05 and 0.8 < small / large < 1.25, (key, small, large)
 
 
-# --- sensors recorded as the pulse passes (measure_passages) ------------------------------
+# --- sensors recorded in the run itself (measure_deep) -------------------------------------
 SENSOR_GRAINS = [10, 100, 1000]
-
-
-def peak_track(column, dt, depth=1500):
-    times = interval_times(10.0, depth, 1.5)
-    return observe(column, times, [PeakTrack(times)], "rkn4", dt=dt, window="moving").results[0]
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("epsilon", [1.0, 100.0])
-def test_passage_records_match_sensors_sampled_from_the_kick(epsilon):
-    """Sampled only around each passage, under the moving window, the maxima agree with the
-    10^4 scene's sensors (a full column sampled every 0.02 from the start). Both at one step,
-    0.02, which every sample interval of the reference takes too (at the scene's 0.9 stable_dt
-    between the records, the step error shows: 1.5e-5 at n = 1000)."""
+def test_the_deep_run_records_sensors_as_sensors_sampled_from_the_kick(epsilon):
+    """The deep scene's one run (the moving window, the sensors sampled around each passage
+    inside its output intervals) against the 10^4 scene's sensors (a full column sampled
+    every 0.02 from the start as outputs), both at one step, 0.02, without window_step (which
+    lengthens the step where the window is shallow)."""
     column = HertzColumn(1.5, 2000, epsilon)
     dt = 0.02
     reference, _ = nonlinear.measure_sensors(column, SENSOR_GRAINS, 10.0, 0.02, "rkn4", dt=dt)
-    maxima, trace = measure_passages(
-        column, SENSOR_GRAINS, peak_track(column, dt), 10.0, 0.02, "rkn4", dt=dt, window="moving"
-    )
+    scene = {
+        "alpha": 1.5, "interval": 10.0, "stop_depth": 1500, "method": "rkn4", "sensors": SENSOR_GRAINS,
+        "sensor_interval": 0.02, "options": {"window": "moving"},
+    }  # fmt: skip
+    track, maxima, trace = measure_deep(scene, column, dt)
     np.testing.assert_array_equal(maxima["n"], SENSOR_GRAINS)
-    for key in ("force_max", "v_max", "t_force", "t_v"):  # measured: 1.1e-10 at most
+    for key in ("force_max", "v_max", "t_force", "t_v"):
         np.testing.assert_allclose(maxima[key], reference[key], rtol=1e-9, err_msg=key)
     for row in maxima.itertuples():  # the thinned trace holds each passage
         near = trace[trace["n"] == row.n]
         assert near["t"].min() < row.t_force < near["t"].max()
-
-
-def test_a_record_that_misses_the_passage_is_refused():
-    column = HertzColumn(1.5, 2000, 1.0)
-    dt = 0.9 * stable_dt(column, "rkn4")
-    late = peak_track(column, dt).assign(t=lambda d: d["t"] + 40.0)  # predicts passages 40 T late
-    with pytest.raises(
-        RunError, match=r"sensor at grain 10: its .*record from t=\S+ to \S+ begins or ends at its maximum"
-    ):
-        measure_passages(column, SENSOR_GRAINS, late, 10.0, 0.02, "rkn4", dt=dt, window="moving")
+    assert track["z_v"].iloc[-1] > 1500
 
 
 def test_the_cut_rule_honours_the_end_of_every_protected_span():

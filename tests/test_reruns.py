@@ -314,17 +314,17 @@ def test_other_sensors_rerun_the_sensors_not_the_peaks_downstream(plans):
         counts["nonlinear_simulate"] == 26 and counts["nonlinear_sensors"] == 1 and counts["plot_fig11"] == 1
     )
     assert planned(plans, FIGURE_SENSORS) == {"plot_fig11": 1, "plot_fig11_deep": 1}
-    # the deep scene's sensors: a second run of each epsilon, its peak tracks untouched
+    # the deep scene's sensors are recorded in its one run of each epsilon: every deep run
+    # reruns, and what reads it (DEEP_CHAIN)
     counts = planned(plans, DEEP_SENSORS)
-    assert counts == {"nonlinear_deep_record": 26, "nonlinear_deep_sensors": 1, "plot_fig11_deep": 1}
+    assert counts == {**DEEP_CHAIN, "nonlinear_deep_simulate": 26}
 
 
-# One epsilon's chain in the deep scene: its 10^6 run and record, the deep tables and figures,
+# One epsilon's chain in the deep scene: its 10^6 run (peaks and sensors), the deep tables and figures,
 # and what reads the deep decay-law depths beside the losses (the loss map's figure, the
 # restitution table)
 DEEP_CHAIN = {
     "nonlinear_deep_simulate": 1,
-    "nonlinear_deep_record": 1,
     "nonlinear_deep_sensors": 1,
     "nonlinear_deep_validity": 1,
     "plot_fig9_deep": 1,
@@ -352,7 +352,7 @@ DEEP_EPSILON = case("deep_epsilon", change=lambda c: c["nonlinear_deep"]["epsilo
 
 @uses(DEEP_EPSILON)
 def test_a_deep_epsilon_runs_its_chain_and_its_opening_run_alone(plans):
-    # an epsilon of the deep scene alone: its 10^6 run and record, the 10^4 run that gives its
+    # an epsilon of the deep scene alone: its 10^6 run (with its sensors), the 10^4 run that gives its
     # opening contacts, and the deep tables and figures; the 10^4 scene's stay as they are
     assert planned(plans, DEEP_EPSILON) == {"nonlinear_simulate": 1, **DEEP_CHAIN}
 
@@ -376,7 +376,7 @@ def test_another_axis_material_reruns_only_the_speed_runs(plans):
     # glass at 3 mm/s, 1 and 3 cm/s is three new epsilons (4.47, 14.9, 44.7), each a chain of
     # its own (DEEP_CHAIN) with its 10^4 opening run; the grid's runs stay as they are
     counts = planned(plans, AXIS_MATERIAL)
-    runs = {"nonlinear_simulate": 3, "nonlinear_deep_simulate": 3, "nonlinear_deep_record": 3}
+    runs = {"nonlinear_simulate": 3, "nonlinear_deep_simulate": 3}
     # and the restitution sweep of the new axis material at each of the 8 impact speeds
     sweep = {"restitution_sweep": 8, "restitution_table": 1}
     assert counts == {"plot_fig10": 1, **DEEP_CHAIN, **runs, **sweep}

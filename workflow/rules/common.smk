@@ -55,9 +55,8 @@ NL_DEEP_LINKED = nonlinear_deep.linked(config)
 if not NL_DEEP_LINKED:
     logger.warning(f"nonlinear_deep left out: {nonlinear_deep.unlinked_reason(config)}")
 DEEP_EPSILONS = [nonlinear.epsilon_label(e) for e in NL_DEEP["epsilon"]]
-# what a deep run and a deep sensors run read of the scene (their options: deep_run)
+# what a deep run (its peaks and sensors) reads of the scene (its options: deep_run)
 DEEP_RUN = nonlinear_deep.RUN.of(NL_DEEP)
-DEEP_SENSORS = nonlinear_deep.SENSORS_RUN.of(NL_DEEP)
 
 
 wildcard_constraints:
@@ -221,32 +220,13 @@ def deep_run(epsilon):
     }
 
 
-def deep_sensors(epsilon):
-    """What the deep sensors run at one epsilon (label) depends on."""
-    return {**DEEP_SENSORS, "options": deep_run(epsilon)["options"]}
-
-
 @cache
-def deep_jobs(epsilon):
-    """The two requests of one deep epsilon, the run's and its sensors' run's, together: one
-    10^6-grain column's energy bound serves both (Snakemake asks for them far apart)."""
-    run = hertz_cost.deep_job(
+def deep_nonlinear_job(epsilon):
+    """A nonlinear_deep_simulate job: the replayed moving window at the scene's step, and
+    the sensors' samples inside its intervals."""
+    return hertz_cost.deep_job(
         deep_run(epsilon), NL_EPSILON[epsilon], deep_step(epsilon)
     )
-    sensors = hertz_cost.passage_job(
-        deep_sensors(epsilon), NL_EPSILON[epsilon], deep_step(epsilon)
-    )
-    return run, sensors
-
-
-def deep_nonlinear_job(epsilon):
-    """A nonlinear_deep_simulate job: the replayed moving window at the scene's step."""
-    return deep_jobs(epsilon)[0]
-
-
-def deep_sensors_job(epsilon):
-    """A nonlinear_deep_record job: the replayed moving window through the sensors' records."""
-    return deep_jobs(epsilon)[1]
 
 
 # --- the damped runs of the nonlinear scene (rules in nonlinear.smk) ---

@@ -7,10 +7,13 @@ JOB = job("nonlinear_deep_simulate", "eps_{epsilon}")
 
 rule nonlinear_deep_simulate:
     """The peak track of the Hertz column of 10^6 grains at one epsilon, under the moving
-    window, with its step check."""
+    window, with its step check, and in the same run what the sensors record as the pulse
+    passes them (sampled inside the output intervals around each passage)."""
     output:
         peaks=f"{RESULTS}/nonlinear_deep/peaks/eps_{{epsilon}}.csv",
         summary=f"{RESULTS}/nonlinear_deep/runs/eps_{{epsilon}}.csv",
+        sensors=f"{RESULTS}/nonlinear_deep/sensors/eps_{{epsilon}}.csv",
+        trace=f"{RESULTS}/nonlinear_deep/sensors/trace_eps_{{epsilon}}.csv",
     log:
         JOB.log,
     benchmark:
@@ -24,32 +27,6 @@ rule nonlinear_deep_simulate:
         dt=lambda w: deep_step(w.epsilon),
     script:
         "../../scripts/nonlinear_deep_simulate.py"
-
-
-JOB = job("nonlinear_deep_record", "eps_{epsilon}")
-
-
-rule nonlinear_deep_record:
-    """What the sensors record as the pulse passes them: a second run at one epsilon, sampled
-    finely around the passages its peak track predicts."""
-    input:
-        peaks=f"{RESULTS}/nonlinear_deep/peaks/eps_{{epsilon}}.csv",
-    output:
-        sensors=f"{RESULTS}/nonlinear_deep/sensors/eps_{{epsilon}}.csv",
-        trace=f"{RESULTS}/nonlinear_deep/sensors/trace_eps_{{epsilon}}.csv",
-    log:
-        JOB.log,
-    benchmark:
-        JOB.benchmark
-    resources:
-        **per_job(deep_sensors_job, "epsilon"),
-    params:
-        code=JOB.code,
-        scene=lambda w: deep_sensors(w.epsilon),
-        epsilon=lambda w: float(NL_EPSILON[w.epsilon]),
-        dt=lambda w: deep_step(w.epsilon),
-    script:
-        "../../scripts/nonlinear_deep_record.py"
 
 
 JOB = job("nonlinear_deep_sensors", script="nonlinear_sensors")

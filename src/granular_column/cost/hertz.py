@@ -45,6 +45,8 @@ DOP853_RHS_PER_TIME = 500.0
 ALPHA_PENALTY = 20.0  # pow instead of d sqrt(d)
 # the driver's and the observers' Python work per output, which dominates a run sampled finely
 OUTPUT_S = section("hertz")["output_s"]
+# a sensor's sample inside an output interval (solvers.sub_samples: interpolated, few grains)
+SUB_SAMPLE_S = section("hertz")["sub_sample_s"]
 STATE_ARRAYS = 24  # arrays of N doubles a run holds besides its outputs: the state, its copies
 
 
@@ -239,14 +241,29 @@ def moving_grain_steps(
 def _column(alpha, n_grains, epsilon) -> HertzColumn:
     """One column per (alpha, N, epsilon) across the requests of a workflow, so that the
     energy bound its window replay needs (``max_overlap``) is computed once for a deep run
-    and its sensors' run."""
+    and its step check."""
     return HertzColumn(alpha, n_grains, epsilon)
+
+
+def passage_samples(scene) -> float:
+    """How many sub-samples the deep scene's sensors take (``measure.passages``): each records
+    its passage +- (interval + PASSAGE_SPAN durations) every sensor_interval, the duration the
+    pulse's length over the linear front's speed there (a nonlinear pulse is faster: shorter)."""
+    from granular_column.measure.passages import PASSAGE_SPAN
+
+    grains = np.asarray(scene["sensors"], dtype=float)
+    alpha = scene["alpha"]
+    arrival = theory.front_arrival_time(grains, alpha)
+    speed = 0.01 * grains / (theory.front_arrival_time(1.01 * grains, alpha) - arrival)
+    halves = scene["interval"] + PASSAGE_SPAN * theory.pulse_length(grains, alpha) / speed
+    return float(np.sum(2 * halves) / scene["sensor_interval"])
 
 
 def deep_job(scene, epsilon, dt) -> dict:
     """``{"mem_mb", "runtime"}`` of one run of the deep nonlinear scene
-    (``scenes.nonlinear_deep.deep_scene``): the moving-window run with its shadow, and with
-    ``peak_tol`` its step check (the run at dt / 2 and 2 pulse_steps, without a shadow)."""
+    (``scenes.nonlinear_deep.deep_scene``): the moving-window run with its shadow, its
+    sensors' samples inside the intervals (:func:`passage_samples`, SUB_SAMPLE_S each), and
+    with ``peak_tol`` its step check (the run at dt / 2 and 2 pulse_steps, without a shadow)."""
     column = _column(scene["alpha"], scene["n_grains"], float(epsilon))
     times = interval_times(scene["interval"], scene["stop_depth"], scene["alpha"])
     k = scene.get("options", {}).get("pulse_steps", 0)
@@ -254,20 +271,5 @@ def deep_job(scene, epsilon, dt) -> dict:
     if scene.get("peak_tol") is not None:
         work += moving_grain_steps(column, times, 2.0 / dt, 2 * k, shadow=False)
     seconds = work * NS_PER_GRAIN_STEP[scene["method"]] * 1e-9 + 2 * len(times) * OUTPUT_S
-    return request(seconds, STATE_ARRAYS * scene["n_grains"] * 8 / 1e6)
-
-
-def passage_job(scene, epsilon, dt) -> dict:
-    """``{"mem_mb", "runtime"}`` of the deep scene's sensors run
-    (``scenes.nonlinear_deep.measure_passages``): the moving window, with its shadow, through
-    the records placed where the linear front predicts the passages (a nonlinear pulse passes
-    sooner; the run follows its own peak track, so it stops sooner too)."""
-    from granular_column.scenes.nonlinear_deep import PASSAGE_SPAN, passage_windows, predicted_passages
-
-    column = _column(scene["alpha"], scene["n_grains"], float(epsilon))
-    passages, durations = predicted_passages(scene["sensors"], column.alpha)
-    halves = scene["interval"] + PASSAGE_SPAN * durations
-    times, _ = passage_windows(passages, halves, scene["interval"], scene["sensor_interval"])
-    work = moving_grain_steps(column, times, 1.0 / dt, scene.get("options", {}).get("pulse_steps", 0))
-    seconds = work * NS_PER_GRAIN_STEP[scene["method"]] * 1e-9 + len(times) * OUTPUT_S
+    seconds += passage_samples(scene) * SUB_SAMPLE_S
     return request(seconds, STATE_ARRAYS * scene["n_grains"] * 8 / 1e6)

@@ -17,7 +17,7 @@ Grains below the computed window are at rest (zero). A moving window keeps the s
 grains until the observer's last time (:meth:`Sensors.protected`: the record must go on past
 the maximum, to show the pulse has passed); a grain dropped behind one all the same is an
 error (``MovingWindowError``). A record may cover only the pulse's passage (one observer
-per grain, each with its own times: ``scenes.nonlinear_deep.measure_passages``).
+per grain, each with its own times; or ``measure.passages.PassageSensors``, deciding them as the run goes).
 
 Sampling. The parabola's error falls as h^4 in the sample interval h over the time the pulse
 takes to pass a grain: 2-5 time units in the linear column (n = 10 .. 1000, alpha = 3/2),

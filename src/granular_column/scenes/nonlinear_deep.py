@@ -18,44 +18,41 @@ Its linear prediction is the deep scene's exact run of the same column (``deep``
 linear Column at alpha, N = deep.n_grains, peaks every deep.interval to deep.stop_depth, one
 home for that run); its opening contacts are those of the ``nonlinear`` scene's column's run
 at the same epsilon (contacts open only within the top ten grains, long before either
-column's bottom matters; the workflow makes that run for an epsilon of this scene alone). The runs measure
-the peak track only (``scenes.nonlinear.measure_peaks``, one sample per output).
+column's bottom matters; the workflow makes that run for an epsilon of this scene alone).
 
-Sensors (:func:`measure_passages`): a second run of each epsilon records the sensor grains
-only while the pulse passes them, every ``sensor_interval`` within a window around each
-passage that the first run's peak track predicts, and every ``interval`` between (sampling
-finely throughout would cost 500 outputs per interval over ~10^4 time units). A record that
-begins or ends at its maximum (the window missed the passage) is an error.
+One run of each epsilon (:func:`measure_deep`) measures everything: the peak track (one
+sample per output, as ``scenes.nonlinear.measure_peaks``), and the sensors, each recorded
+every ``sensor_interval`` only while the pulse passes it, as the run's own peak track
+predicts (``measure.passages.PassageSensors``), from samples inside the output intervals
+(``solvers.sub_samples``: sampling finely as outputs would cost 500 outputs per interval
+over ~10^4 time units, ~1 ms each). A record that begins at its maximum, or misses the
+passage, is an error. The step check reruns the peak track alone.
 """
 
 from functools import lru_cache
 
 import numpy as np
-import pandas as pd
 
-from granular_column.errors import ConfigError, RunError
-from granular_column.measure.sensors import Sensors, check_grains, passage
-from granular_column.models import theory
+from granular_column.errors import ConfigError
+from granular_column.measure.sensors import check_grains, passage
 from granular_column.models.beads import elastic_units
 from granular_column.reads import Keys
 from granular_column.scenes.grid import interval_times
 from granular_column.scenes.nonlinear import (
     max_stop_depth,
     measure_scene,
-    sample_times,
-    sensor_samples,
     sensor_stop_depth,
 )
 from granular_column.scenes.options import check_method_options
-from granular_column.solvers.base import observe
 
-# What the deep scene's scripts read of it (granular_column.reads), its options those of the
-# epsilon (run_options): the run (nonlinear_deep_simulate; another epsilon, tolerance or axis
-# material reruns none) and the sensors' run (nonlinear_deep_record, the run's track its input)
+# What the deep scene's script reads of it (granular_column.reads), its options those of the
+# epsilon (run_options): the run with its sensors (nonlinear_deep_simulate; another epsilon,
+# tolerance or axis material reruns none)
 RUN = Keys(
-    ("alpha", "n_grains", "interval", "stop_depth", "method", "dt_fraction", "options"), {"peak_tol": None}
+    ("alpha", "n_grains", "interval", "stop_depth", "method", "dt_fraction", "options")
+    + ("sensors", "sensor_interval"),
+    {"peak_tol": None},
 )
-SENSORS_RUN = RUN.minus("peak_tol").plus("sensors", "sensor_interval")
 
 # What the deep scene takes from the ``nonlinear`` block
 SHARED = (
@@ -70,9 +67,6 @@ SHARED = (
     "sensor_interval",
     "figure_sensors",
 )
-# A sensor's record: its passage predicted from the peak track, +- one output interval (the
-# track's resolution) and PASSAGE_SPAN durations of the pulse (its length over its speed)
-PASSAGE_SPAN = 4.0
 # The kicks the schema allows (config.schema.yaml: nonlinear_deep.epsilon)
 MIN_EPSILON, MAX_EPSILON = 1.0e-4, 1.0e5
 # The significant digits of a speed run's epsilon (its file label); the impact-speed table
@@ -236,60 +230,3 @@ def measure_deep(scene, column, dt, *, progress=None):
         **scene["options"],
     )
     return track, maxima, passage(trace, maxima)
-
-
-def passage_windows(passages, halves, interval, sensor_interval):
-    """The run's output times and each sensor's record: every ``interval`` up to the last
-    record's end, and every ``sensor_interval`` within passage +- half of each sensor
-    (``passages``, ``halves``: arrays over the sensors). Returns (times, [each one's times])."""
-    passages, halves = np.asarray(passages, dtype=float), np.asarray(halves, dtype=float)
-    coarse = interval * np.arange(1, int(np.ceil((passages + halves).max() / interval)) + 2)
-    samples = sensor_samples(interval, sensor_interval)
-    fine = sample_times(coarse, samples)
-    inside = [(fine >= p - h) & (fine <= p + h) for p, h in zip(passages, halves, strict=True)]
-    kept = np.logical_or.reduce(inside)
-    kept[samples - 1 :: samples] = True  # the coarse outputs
-    return fine[kept], [fine[k] for k in inside]
-
-
-def predicted_passages(grains, alpha, track=None):
-    """When the velocity peak passes each of ``grains`` and the half-width of its record
-    (:data:`PASSAGE_SPAN`): from a peak ``track`` (t, z_v; its first run), or without one
-    from the linear front (the requests' estimate: the pulse lags the front, and a nonlinear
-    pulse outruns it). Returns (passages, durations): the pulse's length over its speed."""
-    grains = np.asarray(grains, dtype=float)
-    if track is None:
-        t = theory.front_arrival_time(np.concatenate([[1.0], grains]), alpha)
-        z = np.concatenate([[1.0], grains])
-    else:
-        t = np.concatenate([[0.0], track["t"].to_numpy(dtype=float)])
-        z = np.maximum.accumulate(np.concatenate([[1.0], track["z_v"].to_numpy(dtype=float)]))
-    passages = np.interp(grains, z, t)
-    speed = np.interp(grains, z, np.gradient(z, t))
-    return passages, theory.pulse_length(grains, alpha) / np.maximum(speed, 1e-300)
-
-
-def measure_passages(column, grains, track, interval, sensor_interval, method, *, progress=None, **options):
-    """What sensors at ``grains`` (1-based) record as the pulse passes them: one run of
-    ``column`` from the kick, one :class:`Sensors` per grain sampled every
-    ``sensor_interval`` around the passage its first run's peak ``track`` predicts
-    (:func:`passage_windows`). Returns (maxima, trace) as ``Sensors.result()``, the trace
-    thinned to each passage (``measure.sensors.passage``); RunError naming the grain if a
-    record begins or ends at its maximum. ``options`` are the method's."""
-    grains = check_grains(grains, column.n_grains, "sensors")
-    passages, durations = predicted_passages(grains, column.alpha, track)
-    times, records = passage_windows(passages, interval + PASSAGE_SPAN * durations, interval, sensor_interval)
-    sensors = [Sensors(column, [n], record, trace=True) for n, record in zip(grains, records, strict=True)]
-    observe(column, times, sensors, method, progress=progress, **options)
-    for n, record, sensor in zip(grains, records, sensors, strict=True):
-        missed = ~(sensor.passed() & sensor.arrived())
-        if missed.any():
-            raise RunError(
-                f"sensor at grain {n}: its {' and '.join(np.array(['force', 'velocity'])[missed[:, 0]])} "
-                f"record from t={record[0]:g} to {record[-1]:g} begins or ends at its maximum; the "
-                f"pulse passed outside the window its peak track predicts (PASSAGE_SPAN)"
-            )
-    results = [sensor.result() for sensor in sensors]
-    maxima = pd.concat([m for m, _ in results], ignore_index=True)
-    trace = pd.concat([tr for _, tr in results], ignore_index=True)
-    return maxima, passage(trace, maxima)
