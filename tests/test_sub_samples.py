@@ -119,12 +119,13 @@ def test_sub_samples_never_change_how_the_run_steps():
 
 def test_sub_samples_are_the_fields_of_full_outputs():
     """Growing window, where outputs do not change the run: each sensor's maxima and record
-    against Sensors on full outputs at the same times (to roundoff)."""
-    run, fine = deep_run(3000, window=True)
+    against Sensors on full outputs at the same times (to roundoff); the step, 0.013, puts
+    the samples inside the steps (the interpolant's)."""
+    run, fine = deep_run(3000, window=True, dt=0.013)
     maxima, trace = run.results[1]
     reference = observe(
         HertzColumn(1.5, 3000, 1.0), fine, [Sensors(HertzColumn(1.5, 3000, 1.0), GRAINS, fine, trace=True)],
-        "rkn4", dt=0.02,
+        "rkn4", dt=0.013,
     ).results[0]  # fmt: skip
     ref_max, ref_trace = reference
     for key in ("force_max", "v_max", "t_force", "t_v"):
@@ -161,6 +162,21 @@ def test_the_moving_window_sensors_agree_with_full_outputs_of_a_growing_window()
             np.testing.assert_allclose(run.results[1][0][key], reference[key], rtol=rtol)
 
 
+def test_the_moving_window_keeps_a_sensor_until_its_record_ends():
+    """Records that go on 60 durations past the passage: the protection the sensors declare
+    as they go keeps their grains in the window to the end (without it the cut rule drops
+    grain 100 at t ~ 120, a MovingWindowError)."""
+    column = HertzColumn(1.5, 20_000, 1.0)
+    times = INTERVAL * np.arange(1, 150)
+    track = PeakTrack(times, 4000)
+    sensors = PassageSensors(column, [100, 1000], track, sample_times(times, 500), INTERVAL, span=60.0)
+    run = observe(column, times, [track, sensors], "rkn4", dt=0.02, window="moving")
+    maxima, trace = run.results[1]
+    last = trace.groupby("n")["t"].max()
+    assert (last.to_numpy() > maxima["t_force"].to_numpy() + 100).all()
+    assert run.self_check["window_max"] < 5000  # it cut all the same
+
+
 def test_a_record_that_misses_the_passage_names_the_grain():
     """A record that starts after the pulse passed is a RunError naming the grain: 30 time
     units late it sees the wake (a maximum 0.0044 where the peak had 0.26), 1 late the
@@ -169,7 +185,7 @@ def test_a_record_that_misses_the_passage_names_the_grain():
     times = INTERVAL * np.arange(1, 100)
     fine = sample_times(times, 500)
     track = PeakTrack(times)
-    late = PassageSensors(column, [100], track, fine, -30.0)
+    late = PassageSensors(column, [100], track, fine, -30.0, span=0.0)
     with pytest.raises(RunError, match="grain 100: its velocity maximum .* missed the passage"):
         observe(column, times, [track, late], "rkn4", dt=0.02)
     track = PeakTrack(times)

@@ -6,16 +6,21 @@ At 10^6 grains a record every 0.02 throughout (``Sensors`` on the run's outputs)
 inside the output intervals instead (``solvers.sub_samples``: the steps unchanged, O(grains)
 per sample), and only around each passage. Before each interval a sensor predicts from the
 run's own peak track (a :class:`~.observers.PeakTrack` observed before it) when the velocity
-peak passes its grain: the last peak depth and the speed over the last TRACK_ROWS outputs;
-before the track has two rows, the linear front. Its duration is the pulse's length over
+peak passes its grain: from the last peak depth on the linear front's law of motion, at the
+pulse's speed over the last TRACK_ROWS outputs relative to the front's there; before the
+track has two rows, the linear front. Its duration is the pulse's length over
 that speed. It starts recording once the predicted passage is within ``lead`` (an output
 interval: the track's resolution) + ``span`` durations of the interval's end, on the fixed
 grid ``fine`` (evenly spaced, so its parabola holds), and stops ``span`` durations after the
 later of its force and velocity maxima.
 
 A moving window keeps each sensor's grain while it may still record (:meth:`protected`, read
-again before each interval): until the predicted passage plus twice its record's half-width,
-stretched by PROTECT_SAFETY, or once recording until its end so estimated from its own maxima.
+again before each interval): until its record's predicted end (the passage + lead + span
+durations), and once recording until the end its own maxima set. A protection that grows
+after a cut was made (the prediction was early) is checked as every protection is: an output
+whose protected grain lies inside an earlier cut's cone is a MovingWindowError (the window's
+driver), never a silent change of the record. A longer protection costs a longer window
+(each cut must trail the pulse so that its cone stays above the sensor until then).
 A record that begins at its maximum, or whose velocity maximum lies below MISSED times the
 peak track's at its depth (it started late and saw the wake), or a run that ends before a
 record does, is a RunError naming the grain; a grain dropped behind the window all the same is a
@@ -33,12 +38,16 @@ from granular_column.models import theory
 PASSAGE_SPAN = 4.0
 # The peak track's last rows that give the pulse's speed
 TRACK_ROWS = 4
-# The protection's end over its estimate (the estimate from a track far above is rough)
-PROTECT_SAFETY = 1.25
 WAITING, RECORDING, DONE = 0, 1, 2
 # A record whose velocity maximum lies below MISSED times the peak track's there missed the
 # pulse (it saw the wake behind it)
 MISSED = 0.5
+
+
+def front_speed(z, alpha):
+    """The linear front's speed at depth ``z`` (models.theory.front_position's derivative)."""
+    z = np.asarray(z, dtype=float)
+    return 0.01 * z / (theory.front_arrival_time(1.01 * z, alpha) - theory.front_arrival_time(z, alpha))
 
 
 class PassageSensors:
@@ -59,7 +68,7 @@ class PassageSensors:
         k = len(self.grains)
         self.status = np.full(k, WAITING)
         self.start = np.full(k, np.inf)  # the first time each records
-        self.duration = np.zeros(k)
+        self.duration, self.half, self.passage = np.zeros(k), np.zeros(k), np.zeros(k)
         self.until = np.zeros(k)  # the protection's end
         self.best = np.full((2, k), -np.inf)  # the largest force, v sample so far, and its time
         self.t_best = np.zeros((2, k))
@@ -67,26 +76,29 @@ class PassageSensors:
         self._predict(0.0)
 
     def _predict(self, t_end):
-        """Each waiting sensor's predicted passage and duration; those that start before
-        ``t_end`` (their record's start) begin recording."""
+        """Each waiting sensor's predicted passage and duration (kept once the peak is past
+        its grain); those that start before ``t_end`` (their record's start) begin recording."""
         rows = self.track.recent(TRACK_ROWS)
-        waiting = self.status == WAITING
-        n = self.grains[waiting].astype(float)
-        if len(rows) >= 2:
+        alpha = self.column.alpha
+        if len(rows) >= 2:  # the front's law of motion, at the pulse's own speed now
             t, z = rows[:, 0], np.maximum.accumulate(rows[:, 3])
-            speed = max((z[-1] - z[0]) / (t[-1] - t[0]), 1e-300)
-            passage = t[-1] + (n - z[-1]) / speed
+            ahead = (self.status == WAITING) & (self.grains > z[-1])
+            n = self.grains[ahead].astype(float)
+            ratio = max((z[-1] - z[0]) / (t[-1] - t[0]), 1e-300) / front_speed(z[-1], alpha)
+            arrival = theory.front_arrival_time(n, alpha) - theory.front_arrival_time(z[-1], alpha)
+            passage, speed = t[-1] + arrival / ratio, ratio * front_speed(n, alpha)
         else:  # the linear front
-            passage = theory.front_arrival_time(n, self.column.alpha)
-            speed = 0.01 * n / (theory.front_arrival_time(1.01 * n, self.column.alpha) - passage)
-        duration = theory.pulse_length(n, self.column.alpha) / speed
-        half = self.lead + self.span * duration
-        self.duration[waiting] = duration
-        self.until[waiting] = PROTECT_SAFETY * (passage + 2 * half)
-        starting = passage - half <= t_end
-        index = np.flatnonzero(waiting)[starting]
-        self.status[index] = RECORDING
-        self.start[index] = (passage - half)[starting]
+            ahead = self.status == WAITING
+            n = self.grains[ahead].astype(float)
+            passage, speed = theory.front_arrival_time(n, alpha), front_speed(n, alpha)
+        self.duration[ahead] = theory.pulse_length(n, alpha) / speed
+        self.half[ahead] = self.lead + self.span * self.duration[ahead]
+        self.passage[ahead] = passage
+        waiting = self.status == WAITING
+        self.until[waiting] = self.passage[waiting] + self.half[waiting]
+        starting = np.flatnonzero(waiting & (self.passage - self.half <= t_end))
+        self.status[starting] = RECORDING
+        self.start[starting] = self.passage[starting] - self.half[starting]
 
     def sub_samples(self, t0, t1):
         """The fine times in (t0, t1] of the recording sensors, and their grains n, n + 1."""
@@ -119,7 +131,7 @@ class PassageSensors:
             if values[j] > self.best[field, k]:
                 self.best[field, k], self.t_best[field, k] = values[j], t[j]
         end = self.t_best[:, k].max() + self.span * self.duration[k]
-        self.until[k] = max(self.until[k], end + self.lead)
+        self.until[k] = max(self.until[k], end)
         past = self.best[:, k] > np.array([force[-1], v[-1]])
         if t[-1] >= end and past.all():
             self.status[k] = DONE
