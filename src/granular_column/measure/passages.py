@@ -44,10 +44,11 @@ WAITING, RECORDING, DONE = 0, 1, 2
 MISSED = 0.5
 
 
-def front_speed(z, alpha):
-    """The linear front's speed at depth ``z`` (models.theory.front_position's derivative)."""
-    z = np.asarray(z, dtype=float)
-    return 0.01 * z / (theory.front_arrival_time(1.01 * z, alpha) - theory.front_arrival_time(z, alpha))
+def front_speed(z, t, alpha):
+    """The linear front's speed at depth ``z``, reached at time ``t``: the derivative of
+    ``models.theory.front_position`` (z = c t^p, p = 2 alpha / (alpha + 1), so p z / t)."""
+    power = 2.0 if np.isinf(alpha) else 2 * alpha / (alpha + 1)
+    return power * np.asarray(z, dtype=float) / t
 
 
 class PassageSensors:
@@ -78,23 +79,27 @@ class PassageSensors:
     def _predict(self, t_end):
         """Each waiting sensor's predicted passage and duration (kept once the peak is past
         its grain); those that start before ``t_end`` (their record's start) begin recording."""
+        waiting = self.status == WAITING
+        if not waiting.any():
+            return
         rows = self.track.recent(TRACK_ROWS)
         alpha = self.column.alpha
         if len(rows) >= 2:  # the front's law of motion, at the pulse's own speed now
             t, z = rows[:, 0], np.maximum.accumulate(rows[:, 3])
-            ahead = (self.status == WAITING) & (self.grains > z[-1])
+            ahead = waiting & (self.grains > z[-1])
             n = self.grains[ahead].astype(float)
-            ratio = max((z[-1] - z[0]) / (t[-1] - t[0]), 1e-300) / front_speed(z[-1], alpha)
-            arrival = theory.front_arrival_time(n, alpha) - theory.front_arrival_time(z[-1], alpha)
-            passage, speed = t[-1] + arrival / ratio, ratio * front_speed(n, alpha)
+            arrival = theory.front_arrival_time(np.append(n, z[-1]), alpha)
+            front = front_speed(np.append(n, z[-1]), arrival, alpha)
+            ratio = max((z[-1] - z[0]) / (t[-1] - t[0]), 1e-300) / front[-1]
+            passage, speed = t[-1] + (arrival[:-1] - arrival[-1]) / ratio, ratio * front[:-1]
         else:  # the linear front
-            ahead = self.status == WAITING
+            ahead = waiting
             n = self.grains[ahead].astype(float)
-            passage, speed = theory.front_arrival_time(n, alpha), front_speed(n, alpha)
+            passage = theory.front_arrival_time(n, alpha)
+            speed = front_speed(n, passage, alpha)
         self.duration[ahead] = theory.pulse_length(n, alpha) / speed
         self.half[ahead] = self.lead + self.span * self.duration[ahead]
         self.passage[ahead] = passage
-        waiting = self.status == WAITING
         self.until[waiting] = self.passage[waiting] + self.half[waiting]
         starting = np.flatnonzero(waiting & (self.passage - self.half <= t_end))
         self.status[starting] = RECORDING
