@@ -1,4 +1,4 @@
-"""Samples inside the output intervals (solvers.sub_samples, laws.taps) and the sensors that
+"""Samples inside the output intervals (solvers.sub_samples, solvers.taps) and the sensors that
 decide their records while the run goes (measure.passages): what a run saves never changes
 how it steps, and the samples are the run's own fields there."""
 
@@ -14,7 +14,7 @@ from granular_column.scenes.nonlinear import sample_times
 from granular_column.solvers import METHODS
 from granular_column.solvers.base import observe
 from granular_column.solvers.laws import force_law
-from granular_column.solvers.laws.taps import tap_buffers
+from granular_column.solvers.taps import tap_buffers
 
 INTERVAL, SENSOR_INTERVAL = 10.0, 0.02
 GRAINS = [10, 100, 1000]

@@ -14,7 +14,7 @@ The drivers (``Solver.stream``'s growing window, ``window.driver.WindowRun``) as
 samplers (:class:`Request`), pass the request to the stepper's ``advance`` (``samples=``) and
 hand each observer its own. The stepper (``solvers.dense.DenseStepping``) steps exactly as it
 would without them: its kick-drift kernel records the requested grains at every step end
-(``laws.taps``: the same arithmetic, the same calls) and :class:`Taps` interpolates them at
+(``solvers.taps``: the same arithmetic, the same calls) and :class:`Taps` interpolates them at
 the requested times with the method's own interpolant, O(grains) per sample. Only the
 kick-drift methods (verlet, rkn4) on a positional law sample (:func:`check_support`).
 """
@@ -24,7 +24,7 @@ import math
 import numpy as np
 
 from granular_column.errors import ConfigError, MovingWindowError
-from granular_column.solvers.laws.taps import tap_buffers
+from granular_column.solvers.taps import tap_buffers
 
 
 def samplers(observers):

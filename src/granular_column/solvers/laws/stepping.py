@@ -54,7 +54,7 @@ from numba.extending import register_jitable
 
 from granular_column.errors import ConfigError
 from granular_column.solvers.kernels import CHUNK, COMPUTE_BLOCK_ABOVE, COMPUTE_CHUNK, DEPTH, flush_tiny
-from granular_column.solvers.laws.taps import tap_kernel
+from granular_column.solvers.taps import tap_kernel
 
 # make_kernels' options for a law whose sweep is compute-bound in cache (the Hertz laws)
 COMPUTE_BOUND = {"block_above": COMPUTE_BLOCK_ABOVE, "chunk": COMPUTE_CHUNK}
@@ -67,7 +67,7 @@ class Kernels(NamedTuple):
     kick_drift: Callable  # kick_drift(w, v, law, dt, n_steps, kicks, drifts)
     rk4: Callable  # rk4(w, v, law, dt, n_steps)
     gear5: Callable  # gear5(r, law, dt, n_steps, corrector)
-    kick_drift_taps: Callable  # kick_drift_plain, recording a few grains each step (laws.taps)
+    kick_drift_taps: Callable  # kick_drift_plain, recording a few grains each step (solvers.taps)
 
 
 @register_jitable
@@ -342,7 +342,7 @@ def make_kernels(
     taps_plain = own(tap_kernel(pair, scale, sweep, own))
 
     def kick_drift_taps(w, v, law, dt, n_steps, kicks, drifts, taps, tw, tv, ta):
-        """``kick_drift_plain``'s steps, recording the grains ``taps`` (:mod:`.taps`); False,
+        """``kick_drift_plain``'s steps, recording the grains ``taps`` (``solvers.taps``); False,
         doing nothing, where ``kick_drift`` runs the blocked loop (its flush is another)."""
         if blocked and w.shape[0] > block_above:
             return False
@@ -416,13 +416,13 @@ class ForceLaw:
         self.kernels.kick_drift(w, v, self.arguments(len(w)), dt, n_steps, kicks, drifts)
 
     def kick_drift_taps(self, w, v, dt, n_steps, kicks, drifts, taps, tw, tv, ta):
-        """:meth:`kick_drift`, recording the grains ``taps`` at each step end (``laws.taps``);
+        """:meth:`kick_drift`, recording the grains ``taps`` at each step end (``solvers.taps``);
         ConfigError where the window is one that kick_drift steps by its blocked loop."""
         law = self.arguments(len(w))
         if not self.kernels.kick_drift_taps(w, v, law, dt, n_steps, kicks, drifts, taps, tw, tv, ta):
             raise ConfigError(
                 f"sub-samples: the {self.name!r} law steps {len(w)} grains by its blocked kick-drift loop, "
-                "which the recording loop (laws.taps) does not reproduce bit for bit"
+                "which the recording loop (solvers.taps) does not reproduce bit for bit"
             )
 
     def rk4(self, w, v, dt, n_steps):
