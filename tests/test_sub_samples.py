@@ -20,7 +20,7 @@ INTERVAL, SENSOR_INTERVAL = 10.0, 0.02
 GRAINS = [10, 100, 1000]
 
 
-def deep_run(n_grains, epsilon=1.0, window="moving", dt=0.02, sensors=True, observers=()):
+def deep_run(n_grains, epsilon=1.0, window="moving", dt=0.02, sensors=True, observers=(), method="rkn4"):
     """The deep scene's run in small (rkn4, window_step under the moving window; "moving-plain":
     without it): the peak track to n_grains / 2, and with ``sensors`` the PassageSensors at GRAINS."""
     column = HertzColumn(1.5, n_grains, epsilon)
@@ -31,7 +31,7 @@ def deep_run(n_grains, epsilon=1.0, window="moving", dt=0.02, sensors=True, obse
     opts = {"dt": dt, "window": window, **({"window_step": True} if window == "moving" else {})}
     if window == "moving-plain":  # the moving window without window_step
         opts["window"] = "moving"
-    run = observe(column, times, [track, *extra, *observers], "rkn4", **opts)
+    run = observe(column, times, [track, *extra, *observers], method, **opts)
     return run, fine[fine <= run.times[-1]]
 
 
@@ -117,15 +117,16 @@ def test_sub_samples_never_change_how_the_run_steps():
     assert len(with_samples.results[1][0]) == len(GRAINS)
 
 
-def test_sub_samples_are_the_fields_of_full_outputs():
+@pytest.mark.parametrize("method", ["rkn4", "verlet"])
+def test_sub_samples_are_the_fields_of_full_outputs(method):
     """Growing window, where outputs do not change the run: each sensor's maxima and record
     against Sensors on full outputs at the same times (to roundoff); the step, 0.013, puts
-    the samples inside the steps (the interpolant's)."""
-    run, fine = deep_run(3000, window=True, dt=0.013)
+    the samples inside the steps (the interpolant's: verlet's is its own kick-drift path)."""
+    run, fine = deep_run(3000, window=True, dt=0.013, method=method)
     maxima, trace = run.results[1]
     reference = observe(
         HertzColumn(1.5, 3000, 1.0), fine, [Sensors(HertzColumn(1.5, 3000, 1.0), GRAINS, fine, trace=True)],
-        "rkn4", dt=0.013,
+        method, dt=0.013,
     ).results[0]  # fmt: skip
     ref_max, ref_trace = reference
     for key in ("force_max", "v_max", "t_force", "t_v"):
