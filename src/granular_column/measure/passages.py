@@ -11,12 +11,13 @@ pulse's speed over the last TRACK_ROWS outputs relative to the front's there; be
 track has two rows, the linear front. Its duration is the pulse's length over
 that speed. It starts recording once the predicted passage is within ``lead`` (an output
 interval: the track's resolution) + ``span`` durations of the interval's end, on the fixed
-grid ``fine`` (evenly spaced, so its parabola holds), and stops ``span`` durations after the
-later of its force and velocity maxima.
+grid ``fine`` (evenly spaced, so its parabola holds), and stops ``lead`` + ``span``
+durations after the later of its force and velocity maxima.
 
 A moving window keeps each sensor's grain while it may still record (:meth:`protected`, read
-again before each interval): until its record's predicted end (the passage + lead + span
-durations), and once recording until the end its own maxima set. A protection that grows
+again before each interval): until its record's predicted end (the passage + 2 lead + span
+durations: the passage may come one output interval late), and once recording until the
+end its own maxima set. A protection that grows
 after a cut was made (the prediction was early) is checked as every protection is: an output
 whose protected grain lies inside an earlier cut's cone is a MovingWindowError (the window's
 driver), never a silent change of the record. A longer protection costs a longer window
@@ -100,7 +101,8 @@ class PassageSensors:
         self.duration[ahead] = theory.pulse_length(n, alpha) / speed
         self.half[ahead] = self.lead + self.span * self.duration[ahead]
         self.passage[ahead] = passage
-        self.until[waiting] = self.passage[waiting] + self.half[waiting]
+        # the record's end, the passage within one output interval (the track's resolution)
+        self.until[waiting] = self.passage[waiting] + self.half[waiting] + self.lead
         starting = np.flatnonzero(waiting & (self.passage - self.half <= t_end))
         self.status[starting] = RECORDING
         self.start[starting] = self.passage[starting] - self.half[starting]
@@ -130,12 +132,13 @@ class PassageSensors:
             self._done(k, *chunk)
 
     def _done(self, k, t, force, v):
-        """Keep sensor k's largest samples; it is done ``span`` durations after the later."""
+        """Keep sensor k's largest samples; it is done ``lead`` + ``span`` durations after the
+        later (as long after it as the record began before the predicted passage)."""
         for field, values in enumerate((force, v)):
             j = int(np.argmax(values))
             if values[j] > self.best[field, k]:
                 self.best[field, k], self.t_best[field, k] = values[j], t[j]
-        end = self.t_best[:, k].max() + self.span * self.duration[k]
+        end = self.t_best[:, k].max() + self.lead + self.span * self.duration[k]
         self.until[k] = max(self.until[k], end)
         past = self.best[:, k] > np.array([force[-1], v[-1]])
         if t[-1] >= end and past.all():
