@@ -46,6 +46,10 @@ class PeakTrack:
         self.count += 1
         return self.stop_depth is not None and bool(z_v + first > self.stop_depth)
 
+    def recent(self, k):
+        """The last ``k`` rows seen (fewer at the start), as an array of TRACK_COLUMNS."""
+        return self.rows[max(0, self.count - k) : self.count]
+
     def result(self):
         columns = list(TRACK_COLUMNS) + (list(TIE_COLUMNS) if self.ties else [])
         return pd.DataFrame(self.rows[: self.count], columns=columns)

@@ -6,6 +6,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from granular_column.errors import ConfigError
 from granular_column.solvers.laws.stepping import Kernels
 
 
@@ -68,6 +69,16 @@ class ForceLaw:
 
     def kick_drift(self, w, v, dt, n_steps, kicks, drifts):
         self.kernels.kick_drift(w, v, self.arguments(len(w)), dt, n_steps, kicks, drifts)
+
+    def kick_drift_taps(self, w, v, dt, n_steps, kicks, drifts, taps, tw, tv, ta):
+        """:meth:`kick_drift`, recording the grains ``taps`` at each step end (``solvers.taps``);
+        ConfigError where the window is one that kick_drift steps by its blocked loop."""
+        law = self.arguments(len(w))
+        if not self.kernels.kick_drift_taps(w, v, law, dt, n_steps, kicks, drifts, taps, tw, tv, ta):
+            raise ConfigError(
+                f"sub-samples: the {self.name!r} law steps {len(w)} grains by its blocked kick-drift loop, "
+                "which the recording loop (solvers.taps) does not reproduce bit for bit"
+            )
 
     def rk4(self, w, v, dt, n_steps):
         self.kernels.rk4(w, v, self.arguments(len(w)), dt, n_steps)
