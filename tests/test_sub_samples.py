@@ -211,3 +211,26 @@ def test_sub_samples_refuse_what_cannot_record_inside_its_steps(method, column):
     sensors = PassageSensors(column, [10], track, sample_times(times, 500), INTERVAL)
     with pytest.raises(ConfigError, match=f"method {method!r}.*kick-drift stepper"):
         observe(column, times, [track, sensors], method, dt=0.01)
+
+
+def test_the_step_ends_of_a_grown_window_read_its_new_grains_at_rest():
+    """``resize`` pads the grid alone (solvers.dense): the step ends kept from the last output
+    lie on the window's old grains. A sensor on a grain the window has grown onto reads them
+    as at rest, as the interpolant's padding does (this raised IndexError in the deep scene's
+    run at eps = 2000, the sensor at grain 1000 beyond the 979 grains of the ends)."""
+    from granular_column.solvers.sub_samples import Request, Taps
+
+    class Asks:
+        def sub_samples(self, t0, t1):
+            return [t1], [2, 7]  # 0-based grains: one on the old ends, one beyond them
+
+    ends_grains, window = 5, 10
+    rng = np.random.default_rng(1)
+    ends = (*(rng.normal(size=ends_grains) for _ in range(6)), 0.1)
+    taps = Taps(Request.collect([Asks()], 0.0, 1.0), lo=0, m=window)
+    taps.add_ends(ends, 0.9)
+    t0, h, tw, tv, ta = taps.pieces[-1]
+    assert (t0, h) == (0.9, 0.1)
+    for got, k in ((tw, 0), (tv, 1), (ta, 2)):
+        np.testing.assert_array_equal(got[:, 0], [ends[k][2], ends[k + 3][2]])
+        np.testing.assert_array_equal(got[:, 1], [0.0, 0.0])

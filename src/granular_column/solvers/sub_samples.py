@@ -24,6 +24,7 @@ import math
 import numpy as np
 
 from granular_column.errors import ConfigError, MovingWindowError
+from granular_column.solvers.kernels import padded
 from granular_column.solvers.taps import tap_buffers
 
 
@@ -109,8 +110,12 @@ class Taps:
 
     def add_ends(self, ends, t0):
         """The step [t0, t0 + h] of a run state's ``ends`` (w_a, v_a, a_a, w_b, v_b, a_b, h):
-        the one holding the last output, which the samples after it may fall in."""
-        at = [np.stack([ends[k][self.index], ends[k + 3][self.index]]) for k in range(3)]
+        the one holding the last output, which the samples after it may fall in. The ends
+        may lie on fewer grains than the window (``resize`` pads the grid alone): the grains
+        beyond them are at rest, as the interpolant's padding reads them."""
+        m = int(self.index.max(initial=-1)) + 1
+        read = [(x if len(x) >= m else padded(x, m))[self.index] for x in ends[:6]]
+        at = [np.stack([read[k], read[k + 3]]) for k in range(3)]
         self.pieces.append((t0, ends[6], *at))
 
     def interpolate(self, interpolant, tol):
