@@ -27,7 +27,7 @@ from granular_column.measure.observers import PeakTrack
 from granular_column.measure.passages import PassageSensors
 from granular_column.scenes import nonlinear, nonlinear_deep
 from granular_column.scenes.grid import interval_times
-from granular_column.solvers.base import observe
+from granular_column.solvers.run import observe
 
 
 def scene(n):

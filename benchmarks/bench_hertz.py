@@ -221,7 +221,7 @@ def nesterenko_table(record):
 
 def window_speedup(record, n, epsilon):
     from granular_column.measure.observers import PeakTrack
-    from granular_column.solvers.base import observe
+    from granular_column.solvers.run import observe
 
     column = HertzColumn(1.5, n, epsilon)
     times = np.arange(10.0, float(theory.front_arrival_time(0.9 * n, 1.5)), 10.0)
@@ -284,7 +284,7 @@ def deep_run(record, n, epsilon):
     from granular_column.measure.observers import PeakTrack
     from granular_column.scenes.nonlinear import check_step, scene_step
     from granular_column.scenes.nonlinear_deep import deep_scene, run_options
-    from granular_column.solvers.base import observe
+    from granular_column.solvers.run import observe
 
     config = yaml.safe_load(_common.CONFIG.read_text())
     scene = deep_scene(config)

@@ -62,7 +62,7 @@ def split(record, n=100_000, epsilon=100.0):
     from granular_column.measure.observers import PeakTrack
     from granular_column.scenes.nonlinear import scene_step
     from granular_column.scenes.nonlinear_deep import deep_scene, run_options
-    from granular_column.solvers.base import observe
+    from granular_column.solvers.run import observe
 
     scene = deep_scene(yaml.safe_load(_common.CONFIG.read_text()))
     method, options = scene["method"], run_options(scene, epsilon)

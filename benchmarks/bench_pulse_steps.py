@@ -29,7 +29,7 @@ from granular_column.measure.observers import PeakTrack
 from granular_column.models import theory
 from granular_column.scenes import nonlinear
 from granular_column.scenes.grid import interval_times
-from granular_column.solvers.base import observe
+from granular_column.solvers.run import observe
 
 
 def run(column, times, stop, **options):

@@ -41,7 +41,7 @@ from granular_column.measure.observers import PeakTrack
 from granular_column.measure.peaks import MAX_TIES, depth_error, tie_jumps, track_deviation
 from granular_column.scenes.grid import interval_times
 from granular_column.solvers import step_check
-from granular_column.solvers.base import observe
+from granular_column.solvers.run import observe
 from granular_column.solvers.step_control import refined_options
 
 QUANTITIES = ["z_w", "w_max", "z_v", "v_max"]

@@ -32,7 +32,7 @@ from granular_column import HertzColumn, stable_dt
 from granular_column.errors import MovingWindowError
 from granular_column.measure.observers import PeakTrack
 from granular_column.models import theory
-from granular_column.solvers.base import observe
+from granular_column.solvers.run import observe
 
 
 def run(column, times, stop, **options):

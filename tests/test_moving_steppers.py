@@ -9,7 +9,7 @@ from granular_column.errors import ConfigError, MovingWindowError
 from granular_column.measure.observers import PeakTrack
 from granular_column.measure.sensors import Sensors
 from granular_column.models import theory
-from granular_column.solvers.base import observe
+from granular_column.solvers.run import observe
 
 
 def track(column, times, method, observers=(), **options):

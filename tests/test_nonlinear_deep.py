@@ -27,7 +27,7 @@ from granular_column.scenes.nonlinear_deep import (
     speed_epsilons,
     unlinked_reason,
 )
-from granular_column.solvers.base import observe
+from granular_column.solvers.run import observe
 from granular_column.solvers.window import LATER_OFFSETS
 from granular_column.solvers.window.wake_cone import WakeCone
 

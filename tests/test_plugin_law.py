@@ -11,10 +11,10 @@ from numba import njit
 from granular_column import HertzColumn, stable_dt
 from granular_column.measure.observers import PeakTrack
 from granular_column.models import theory
-from granular_column.solvers.base import observe
 from granular_column.solvers.laws import LAWS, register_law
 from granular_column.solvers.laws.base import ForceLaw
 from granular_column.solvers.laws.stepping import make_kernels
+from granular_column.solvers.run import observe
 
 
 def contact(law, i, upper, lower):

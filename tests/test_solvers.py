@@ -16,8 +16,9 @@ from scipy.linalg import eigh_tridiagonal
 from conftest import STEPPERS, ids, rel_error
 from granular_column import Column, UnstableIntegrationError, simulate, stable_dt
 from granular_column.solvers import METHODS, gear, kernels, steppers
-from granular_column.solvers.base import SimulationResult, observe
+from granular_column.solvers.base import SimulationResult
 from granular_column.solvers.laws import linear
+from granular_column.solvers.run import observe
 
 ALL_METHODS = [("chebyshev", {}), ("modal", {}), ("dop853", {})] + STEPPERS
 
@@ -517,7 +518,7 @@ def test_the_library_observers_are_observers():
     from granular_column.measure.observers import BottomAtRest, MinOverlap, PeakTrack, Snapshots
     from granular_column.measure.sensors import Sensors
     from granular_column.models.hertz import HertzColumn
-    from granular_column.solvers.base import Fields, Observer
+    from granular_column.solvers.run import Fields, Observer
 
     column, times = HertzColumn(1.5, 100, 1.0), np.array([1.0, 2.0, 3.0])
     observers = [

@@ -12,7 +12,7 @@ from granular_column.errors import StepTooCoarseError, UnstableIntegrationError
 from granular_column.measure.observers import PeakTrack, Snapshots
 from granular_column.measure.peaks import track_deviation
 from granular_column.solvers import step_check
-from granular_column.solvers.base import observe
+from granular_column.solvers.run import observe
 from granular_column.solvers.step_control import refined_options
 
 COLUMNS = ["z_w", "w_max", "z_v", "v_max"]

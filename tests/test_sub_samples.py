@@ -12,8 +12,8 @@ from granular_column.measure.passages import PassageSensors
 from granular_column.measure.sensors import Sensors
 from granular_column.scenes.nonlinear import sample_times
 from granular_column.solvers import METHODS
-from granular_column.solvers.base import observe
 from granular_column.solvers.laws import force_law
+from granular_column.solvers.run import observe
 from granular_column.solvers.taps import tap_buffers
 
 INTERVAL, SENSOR_INTERVAL = 10.0, 0.02

@@ -10,9 +10,9 @@ from granular_column.errors import ConfigError, MovingWindowError
 from granular_column.measure.observers import PeakTrack
 from granular_column.models import theory
 from granular_column.scenes.deep import peak_deviation
-from granular_column.solvers.base import observe
 from granular_column.solvers.exact import Chebyshev
 from granular_column.solvers.gear import Gear5
+from granular_column.solvers.run import observe
 from granular_column.solvers.steppers import RKN4
 from granular_column.solvers.window import window_size
 from granular_column.solvers.window.linear_cone import LinearCone

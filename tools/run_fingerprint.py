@@ -19,7 +19,7 @@ import numpy as np
 from granular_column import Column, HertzColumn, stable_dt
 from granular_column.measure.observers import PeakTrack
 from granular_column.models import theory
-from granular_column.solvers.base import observe
+from granular_column.solvers.run import observe
 
 RUNS = {
     "rkn4 moving, pulse_steps, window_step": (

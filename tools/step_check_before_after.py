@@ -24,7 +24,7 @@ from granular_column.measure.observers import PeakTrack
 from granular_column.models import theory
 from granular_column.scenes.nonlinear import check_step, scene_step
 from granular_column.scenes.nonlinear_deep import deep_scene, run_options
-from granular_column.solvers.base import observe
+from granular_column.solvers.run import observe
 
 BEFORE = "ba73120"
 

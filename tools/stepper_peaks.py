@@ -16,7 +16,7 @@ import numpy as np
 from granular_column import HertzColumn, stable_dt
 from granular_column.measure.observers import PeakTrack
 from granular_column.models import theory
-from granular_column.solvers.base import observe
+from granular_column.solvers.run import observe
 from granular_column.solvers.steppers import STEPPER_VARIANTS
 
 EPSILONS = (1.0, 100.0, 1.0e4)

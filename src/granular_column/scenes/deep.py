@@ -20,7 +20,7 @@ from granular_column.measure.observers import PeakTrack, Snapshots
 from granular_column.models.column import Column
 from granular_column.models.peak import TRACK_COLUMNS
 from granular_column.reads import Keys
-from granular_column.solvers import base
+from granular_column.solvers.run import check_times, observe
 
 # What the deep scene's scripts read of its block (granular_column.reads): a run (track_deep)
 # and the fit of its track (fit_deep)
@@ -52,7 +52,7 @@ def track_peaks(
     column: Column, times, *, snapshot_times=(), trail=None, method_options=None, progress=None, log=None
 ):
     """Run ``chebyshev`` from the paper's kick and measure the peaks at every entry of ``times``:
-    one run (``solvers.base.observe``) with the observers ``PeakTrack`` and ``Snapshots``.
+    one run (``solvers.run.observe``) with the observers ``PeakTrack`` and ``Snapshots``.
 
     ``snapshot_times``: a subset of ``times`` at which the computed fields are kept.
     ``trail``: the span behind the k=0 front z0(t) (``theory.front_position``) that each
@@ -64,7 +64,7 @@ def track_peaks(
     called after every output; ``log`` (a ``logging.Logger``) gets the run's summary and
     its self-check. Raises ``MovingWindowError`` when the self-check fails.
     """
-    times = base._check_times(times)
+    times = check_times(times)
     snapshot_times = np.asarray(snapshot_times, dtype=float).reshape(-1)
     missing = snapshot_times[~np.isin(snapshot_times, times)]
     if missing.size:
@@ -76,7 +76,7 @@ def track_peaks(
     elif trail is not None:
         options.pop("trail", None)  # the growing window keeps every grain behind the front
     track, snapshots = PeakTrack(times), Snapshots(snapshot_times)
-    run = base.observe(column, times, [track, snapshots], "chebyshev", progress=progress, **options)
+    run = observe(column, times, [track, snapshots], "chebyshev", progress=progress, **options)
     if log is not None:
         log.info(
             "track_peaks: alpha=%g N=%d, %d outputs to t=%g, window=%r: %.2f s, work %s",

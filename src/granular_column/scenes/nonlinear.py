@@ -40,7 +40,7 @@ from granular_column.reads import Keys
 from granular_column.scenes.grid import interval_times
 from granular_column.scenes.options import check_method_options
 from granular_column.solvers import step_check
-from granular_column.solvers.base import observe, stable_dt
+from granular_column.solvers.run import observe, stable_dt
 
 # What each rule's script reads of the nonlinear block (granular_column.reads): the run of one
 # epsilon and its sensors (nonlinear_simulate), the exact linear run beside it (nonlinear_linear)
@@ -157,7 +157,7 @@ def measure_peaks(
     column, times, method, *, stop_depth=None, samples=1, rest=1e-8, progress=None, peak_tol=None, **options
 ):
     """Simulate ``column`` from the paper's kick and keep only what the scene measures, in
-    one run (``solvers.base.observe``) through ``samples`` evenly spaced sample times per
+    one run (``solvers.run.observe``) through ``samples`` evenly spaced sample times per
     output interval, the last at the output time:
 
     * at each output, the peaks of w and v (``PeakTrack``); the run stops at the first output

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from granular_column.errors import UnstableIntegrationError
-from granular_column.solvers.base import simulate
+from granular_column.solvers.run import simulate
 
 
 @dataclass(frozen=True)
