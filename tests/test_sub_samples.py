@@ -234,3 +234,24 @@ def test_the_step_ends_of_a_grown_window_read_its_new_grains_at_rest():
     for got, k in ((tw, 0), (tv, 1), (ta, 2)):
         np.testing.assert_array_equal(got[:, 0], [ends[k][2], ends[k + 3][2]])
         np.testing.assert_array_equal(got[:, 1], [0.0, 0.0])
+
+
+def test_a_fast_solitary_wave_is_recorded_from_before_its_passage():
+    """At eps = 1e5 the solitary wave outruns what the first outputs predict (the linear front,
+    then the track's speed): the record of grain 100 began after the passage (RunError) until
+    the records also start on the column's speed bound (front_reach). The maxima are those of
+    Sensors on full outputs of a growing-window run at the same step."""
+    from granular_column.scenes.nonlinear import measure_sensors
+    from granular_column.solvers import stable_dt
+
+    column = HertzColumn(1.5, 5000, 1.0e5)
+    dt = 0.9 * stable_dt(column, "rkn4")
+    times = INTERVAL * np.arange(1, 60)
+    track = PeakTrack(times, 2500)
+    sensors = PassageSensors(
+        column, GRAINS, track, sample_times(times, round(INTERVAL / SENSOR_INTERVAL)), INTERVAL
+    )
+    observe(column, times, [track, sensors], "rkn4", dt=dt, window="moving")
+    maxima, _ = sensors.result()
+    reference, _ = measure_sensors(column, GRAINS, INTERVAL, SENSOR_INTERVAL, "rkn4", dt=dt)
+    np.testing.assert_allclose(maxima.to_numpy(), reference.to_numpy(), rtol=1e-9)

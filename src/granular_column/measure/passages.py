@@ -10,9 +10,12 @@ peak passes its grain: from the last peak depth on the linear front's law of mot
 pulse's speed over the last TRACK_ROWS outputs relative to the front's there; before the
 track has two rows, the linear front. Its duration is the pulse's length over
 that speed. It starts recording once the predicted passage is within ``lead`` (an output
-interval: the track's resolution) + ``span`` durations of the interval's end, on the fixed
-grid ``fine`` (evenly spaced, so its parabola holds), and stops ``lead`` + ``span``
-durations after the later of its force and velocity maxima.
+interval: the track's resolution) + ``span`` durations of the interval's end, or once the
+column's speed bound (``front_reach``: no wave outruns the fastest sound speed) could bring
+the pulse's front there by then (a solitary wave at eps >= 3e4 outruns the prediction of the
+first outputs: the record of grain 100 began after the passage), on the fixed grid ``fine``
+(evenly spaced, so its parabola holds), and stops ``lead`` + ``span`` durations after the
+later of its force and velocity maxima.
 
 A moving window keeps each sensor's grain while it may still record (:meth:`protected`, read
 again before each interval): until its record's predicted end (the passage + 2 lead + span
@@ -103,9 +106,24 @@ class PassageSensors:
         self.passage[ahead] = passage
         # the record's end, the passage within one output interval (the track's resolution)
         self.until[waiting] = self.passage[waiting] + self.half[waiting] + self.lead
-        starting = np.flatnonzero(waiting & (self.passage - self.half <= t_end))
+        # the bound: no wave outruns the column's fastest sound speed (front_reach) from the
+        # pulse's front (its peak depth plus its length); before t_now it could not have come
+        # within half a record of the grain, else it would have started then
+        t_now, front = self._front(rows)
+        reach = self.column.front_reach(front, t_end - t_now + self.half)
+        bound = waiting & (reach >= self.grains)
+        predicted = waiting & (self.passage - self.half <= t_end)
+        starting = np.flatnonzero(predicted | bound)
         self.status[starting] = RECORDING
-        self.start[starting] = self.passage[starting] - self.half[starting]
+        self.start[starting] = np.minimum(self.passage - self.half, np.where(bound, t_now, np.inf))[starting]
+
+    def _front(self, rows):
+        """(t, depth) of the pulse's front at the track's last row: its deepest velocity peak
+        so far plus the pulse's length there; (0, grain 1) before any row (the kick)."""
+        if not len(rows):
+            return 0.0, 1.0
+        z = float(rows[:, 3].max())
+        return float(rows[-1, 0]), z + float(theory.pulse_length(z, self.column.alpha))
 
     def sub_samples(self, t0, t1):
         """The fine times in (t0, t1] of the recording sensors, and their grains n, n + 1."""
