@@ -280,7 +280,8 @@ nonlinear_deep:
   # decay law is not monotone in eps (depth 100 at 3, beyond the column at 10 and 30, 959 at
   # 100), so interpolating between grid points cannot answer there.
   speed_runs: [3.0e-3, 1.0e-2, 3.0e-2]
-  # sensors recorded while the pulse passes them, in a second run (scenes.nonlinear_deep)
+  # sensors recorded while the pulse passes them, in the run that measures the peaks
+  # (measure.passages: the records placed from the run's own peak track)
   sensors: [10, 100, 1000, 10000, 100000]
   # the moving window; its step follows the window's own frequency bound (window_step: shallow
   # contacts are softer; 17 % fewer steps at 10^6 grains, every run still checked at dt/2);

@@ -200,9 +200,10 @@ def fresh_digests():
 def test_law_kernels_have_one_cache_key_in_every_process():
     """The cells must pickle to the same bytes in every process, else every job recompiles."""
     from granular_column.solvers.laws import linear
+    from granular_column.solvers.laws.stepping import Kernels
 
     first, second = fresh_digests(), fresh_digests()
-    assert len(first) == 20 and first == second
+    assert len(first) == 5 * len(Kernels._fields) and first == second
     assert first["linear.rk4"] == cell_digest(linear.KERNELS.rk4)  # and in this process too
 
 

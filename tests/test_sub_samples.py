@@ -181,7 +181,10 @@ def test_the_moving_window_keeps_a_sensor_until_its_record_ends():
 def test_a_record_that_misses_the_passage_names_the_grain():
     """A record that starts after the pulse passed is a RunError naming the grain: 30 time
     units late it sees the wake (a maximum 0.0044 where the peak had 0.26), 1 late the
-    pulse's tail (it begins at its maximum); so is a run that stops before a record ends."""
+    pulse's tail (it begins at its maximum); so is a run that stops before a record ends.
+    The records also start on the column's speed bound (front_reach), which no pulse
+    outruns: the sensors of the tail's case read a column without it (a bound that never
+    reaches the grain), so that the record does start late."""
     column = HertzColumn(1.5, 3000, 1.0)
     times = INTERVAL * np.arange(1, 100)
     fine = sample_times(times, 500)
@@ -190,7 +193,13 @@ def test_a_record_that_misses_the_passage_names_the_grain():
     with pytest.raises(RunError, match="grain 100: its velocity maximum .* missed the passage"):
         observe(column, times, [track, late], "rkn4", dt=0.02)
     track = PeakTrack(times)
-    tail = PassageSensors(column, [100], track, fine, -1.0, span=0.0)
+
+    class Unbounded(HertzColumn):
+        def front_reach(self, z, t, energy=0.5):
+            return np.zeros(np.shape(t))
+
+    unbounded = Unbounded(1.5, 3000, 1.0)
+    tail = PassageSensors(unbounded, [100], track, fine, -1.0, span=0.0)
     with pytest.raises(RunError, match="grain 100: its force and velocity record .* begins at its maximum"):
         observe(column, times, [track, tail], "rkn4", dt=0.02)
     track = PeakTrack(times[:5])

@@ -229,7 +229,7 @@ rule plot_fig11:
         alpha=NONLINEAR["alpha"],
         epsilon=[float(e) for e in NONLINEAR["figure_sensors"]],
         # why a trace can end before its passage does (plotting.nonlinear.sensor_traces)
-        record_end="the sensors' run stops (the pulse is past the deepest sensor)",
+        record_end="the sensors' record stops (the pulse is past the deepest sensor)",
     script:
         "../../scripts/plot_fig11.py"
 
