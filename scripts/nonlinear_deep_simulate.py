@@ -57,7 +57,8 @@ def main(params, outputs, log_path):
         "dt": params.dt,
         "t_end": track["t"].iloc[-1],
     }
-    summary.update({key: attrs[key] for key in ("steps", "dt_min", "window_max", "self_check", "step_check")})
+    kept = ("steps", "dt_min", "window_max", "self_check", "step_check", "step_route")
+    summary.update({key: attrs[key] for key in kept})
     write_csv(pd.DataFrame([summary]), outputs.summary)
     write_csv(maxima.assign(epsilon=params.epsilon)[["epsilon", *maxima.columns]], outputs.sensors)
     write_csv(trace, outputs.trace)

@@ -240,7 +240,8 @@ def test_resources_grow_with_the_work(scene):
     big = hertz_cost.scene_job({**scene, "n_grains": 10**6, "stop_depth": 9 * 10**5}, 1.0, 0.3)
     assert small["runtime"] >= 2 and big["mem_mb"] > small["mem_mb"] and big["runtime"] > small["runtime"]
     # the request is the policy's (cost.request) applied to the work model's seconds and arrays:
-    # the run (an output at every sample), its step check (dt / 2, 2 pulse_steps) and the
+    # the run (an output at every sample), its step check (the coarse route: again at dt, and
+    # at dt / 2 and 2 pulse_steps to the first tenth of the outputs, t = 237 of 2370) and the
     # sensors' run; no fields are stored, 26 arrays of N doubles (208 MB at N = 10^6) are held
     k = scene["options"]["pulse_steps"]
 
@@ -249,7 +250,7 @@ def test_resources_grow_with_the_work(scene):
         return hertz_cost.run_cost(1.5, 10_000, t_end, 1.0, "rkn4", **options)[0]
 
     t_sensors = interval_times(10.0, nonlinear.sensor_stop_depth(scene["sensors"], 1.5), 1.5)[-1]
-    work = seconds(2370.0, 0.3, k, 1.0) + seconds(2370.0, 0.15, 2 * k, 1.0)
+    work = 2 * seconds(2370.0, 0.3, k, 1.0) + seconds(237.0, 0.15, 2 * k, 1.0)
     work += seconds(t_sensors, 0.3, k, scene["sensor_interval"])
     assert hertz_cost.scene_job(scene, 1.0, 0.3) == request(work, 26 * 10_000 * 8 / 1e6)
     assert big["mem_mb"] == 600  # 250 MB + 1.5 x 208 MB, rounded up

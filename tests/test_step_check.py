@@ -248,8 +248,10 @@ def test_the_coarse_route_counts_the_jump_of_a_peak_read_at_a_tie():
     assert old.estimates[7, 3] < 0.5 * true[7, 3]  # the smooth estimate misses the jump of v_max
     assert np.all(new.estimates >= true)  # the tie's jump added: every row and column bounded
     assert new.ties == (7,) and new.jumps[7, 3] > 0.5 * true[7, 3]
+    # above the tolerance the run at dt / 2 decides, and it crosses the midpoint: the jump is real
     with pytest.raises(
-        StepTooCoarseError, match=r"(w_max|v_max) at output 7 .* of it is the reading's jump across"
+        StepTooCoarseError,
+        match=r"(w_max|v_max) at output 7 .*doubling check; the coarse estimate .* jump included\) is above",
     ):
         step_check.check_step(run, values, options, 0.5 * new.estimate, COLUMNS, jumps=tie_jumps, **kwargs)
 
@@ -287,27 +289,55 @@ def test_a_measured_track_keeps_its_columns_and_a_check_track_reads_the_ties():
 
 
 @pytest.mark.slow  # three runs of 2000 grains to t = 110, one at a tenth of the step
-def test_the_coarse_route_refuses_a_narrow_pulses_tie_that_no_smaller_step_crosses():
-    """Why the scenes keep step doubling (scenes.nonlinear.STEP_ROUTE): at eps = 1e4 the
-    displacement peak of output 29 lies 5.7e-5 grains from a grain midpoint, within twice the
-    depth error of the outputs beside it, and the coarse route adds the jump between its two
-    readings (above peak_tol), while the run at a tenth of the step reads it on the run's side."""
+def test_a_narrow_pulses_tie_that_no_smaller_step_crosses_is_passed_by_the_run_at_half_the_step():
+    """Why the run at dt / 2 decides above peak_tol (solvers.step_check.check_step): at
+    eps = 1e4 the displacement peak of output 29 lies 5.7e-5 grains from a grain midpoint,
+    within twice the depth error of the outputs beside it, and the coarse route adds the jump
+    between its two readings (above peak_tol), while the run at a tenth of the step reads it on
+    the run's side; the run at dt / 2 does not cross it either, and the scene's check passes."""
     from granular_column.scenes.nonlinear import check_step, measure_peaks
 
     column = HertzColumn(1.5, 2000, 1e4)
     times = np.arange(1.0, 110.001, 1.0)
     dt = 0.9 * stable_dt(column, "rkn4")
-    track, _ = measure_peaks(column, times, "rkn4", dt=dt, pulse_steps=16, peak_tol=1e-4)  # doubling
+    track, _ = measure_peaks(column, times, "rkn4", dt=dt, pulse_steps=16, peak_tol=1e-4)
     coarse = check_step(column, track, "rkn4", 1.0, route="coarse", dt=dt, pulse_steps=16)
     finer, _ = measure_peaks(column, times, "rkn4", dt=dt / 10, pulse_steps=160)
     true = true_error(track, finer, 1.5)
     row = coarse.row
     moved = abs(track["z_w"].iloc[row] - finer["z_w"].iloc[row])
     print(
-        f"coarse {coarse.estimate:.3g} at output {row} (jump {coarse.jumps[row].max():.3g}), doubling "
-        f"{track.attrs['step_check']:.3g}, true {true.max():.3g}; z_w {track['z_w'].iloc[row]:.7f}, "
-        f"moved {moved:.2g} at dt / 10"
+        f"coarse {coarse.estimate:.3g} at output {row} (jump {coarse.jumps[row].max():.3g}), the scene's "
+        f"{track.attrs['step_check']:.3g} ({track.attrs['step_route']}), true {true.max():.3g}; "
+        f"z_w {track['z_w'].iloc[row]:.7f}, moved {moved:.2g} at dt / 10"
     )
     assert max(true.max(), track.attrs["step_check"]) < 1e-4 < coarse.estimate
+    assert track.attrs["step_route"] == "doubling"  # the coarse estimate was above peak_tol
     assert row in coarse.ties and coarse.jumps[row].max() > 1e-4
     assert moved < 0.1 * abs(track["z_w"].iloc[row] % 1 - 0.5)  # far from crossing the midpoint
+
+
+def test_above_the_tolerance_the_run_at_half_the_step_decides():
+    # the exact k dt^4 error, no tie: the coarse route reads SAFETY times it, doubling 15/16
+    seen = []
+    run = tie_run([], tie_row=None)
+
+    def counted(options, count=None):
+        seen.append((options["dt"], count))
+        return run(options, count)
+
+    options = {"dt": 0.1}
+    values = run(options)
+    kwargs = dict(method="rkn4", stable_dt=1.0)
+    coarse = step_check.estimate_step_error(counted, values, options, COLUMNS, **kwargs)
+    double = step_check.estimate_step_error(counted, values, options, COLUMNS, route="doubling", **kwargs)
+    assert double.estimate < 0.5 * coarse.estimate
+    seen.clear()
+    passed = step_check.check_step(counted, values, options, 1.01 * coarse.estimate, COLUMNS, **kwargs)
+    assert passed.route == "coarse" and (0.05, 10) not in seen  # dt / 2 ran the order check alone
+    seen.clear()
+    decided = step_check.check_step(counted, values, options, 0.5 * coarse.estimate, COLUMNS, **kwargs)
+    assert decided.route == "doubling" and decided.estimate == double.estimate and (0.05, 10) in seen
+    assert decided.fallback.startswith(f"the coarse estimate {coarse.estimate:.3g}")
+    with pytest.raises(StepTooCoarseError, match=r"doubling check; the coarse estimate .* is above it"):
+        step_check.check_step(counted, values, options, 0.5 * double.estimate, COLUMNS, **kwargs)

@@ -137,13 +137,14 @@ def test_a_script_run_alone_names_the_wildcards_it_lacks():
 
 def test_a_runs_summary_counts_the_contacts_that_opened():
     track = pd.DataFrame({"t": [10.0, 20.0, 30.0]})
-    track.attrs.update(steps=1200, dt_min=0.01, step_check=2e-5)
+    track.attrs.update(steps=1200, dt_min=0.01, step_check=2e-5, step_route="coarse")
     min_overlap = np.array([-0.1, 0.5, -0.2, 1.0])
     (row,) = nonlinear.run_summary(track, min_overlap, 30.0, "rkn4", 0.02, 1e-4).to_dict("records")
     assert row["opening_depth"] == 3  # the deepest contact that opened, counted from the top
     assert row["opened_contacts"] == 2
     assert row["min_overlap_top"] == -0.1
     assert (row["t_end"], row["steps"], row["step_check"], row["peak_tol"]) == (30.0, 1200, 2e-5, 1e-4)
+    assert row["step_route"] == "coarse"
 
 
 def test_the_deep_table_says_how_deep_the_column_went_and_which_speeds_ran():

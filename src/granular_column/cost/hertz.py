@@ -28,6 +28,7 @@ from granular_column.models import theory
 from granular_column.models.hertz import HertzColumn
 from granular_column.scenes.grid import interval_times
 from granular_column.solvers.base import energy_bound
+from granular_column.solvers.step_check import ORDER_FRACTION, ORDER_OUTPUTS
 from granular_column.solvers.steppers import Stepper
 from granular_column.solvers.window import window_size
 
@@ -103,6 +104,16 @@ def run_cost(
     return work * ns * 1e-9 + n_outputs * OUTPUT_S, arrays_mb
 
 
+def order_check_outputs(times):
+    """The outputs that a step check (``solvers.step_check``, the scenes' coarse route) reruns
+    at dt / 2 (2 K) to read the order: the first ORDER_FRACTION of ``times``. The check also
+    reruns every output at r dt (priced at dt and K: r >= 1, a bound); where its estimate is
+    above peak_tol the run at dt / 2 decides over all outputs, another two runs' work, which
+    the request's SAFETY covers."""
+    times = np.asarray(times, dtype=float)
+    return times[: max(ORDER_OUTPUTS, int(np.ceil(ORDER_FRACTION * len(times))))]
+
+
 def scene_job(scene, epsilon, dt) -> dict:
     """``{"mem_mb", "runtime"}`` of one job of the nonlinear scene at step ``dt`` (the scene's
     :func:`~granular_column.scenes.nonlinear.scene_step`): the windowed run of
@@ -119,9 +130,10 @@ def scene_job(scene, epsilon, dt) -> dict:
     t_end = interval_times(scene["interval"], scene["stop_depth"], scene["alpha"])[-1]
     every = scene["interval"] / scene["samples"]
     seconds, _ = run_cost(*args, t_end, epsilon, method, dt=dt, output_every=every, pulse_steps=k)
-    if scene.get("peak_tol") is not None:  # check_step: the run again at dt / 2 (and 2 K)
-        half = run_cost(*args, t_end, epsilon, method, dt=dt / 2, output_every=every, pulse_steps=2 * k)
-        seconds += half[0]
+    if scene.get("peak_tol") is not None:  # check_step's coarse route (order_check_outputs)
+        t_head = order_check_outputs(np.arange(every, t_end + 0.5 * every, every))[-1]
+        for t, step, steps in ((t_end, dt, k), (t_head, dt / 2, 2 * k)):  # r dt priced at dt; dt / 2
+            seconds += run_cost(*args, t, epsilon, method, dt=step, output_every=every, pulse_steps=steps)[0]
     depth = sensor_stop_depth(scene["sensors"], scene["alpha"])
     t_sensors = interval_times(scene["interval"], depth, scene["alpha"])[-1]
     sensors = np.ceil(t_sensors / scene["sensor_interval"]) * OUTPUT_S
@@ -263,13 +275,14 @@ def deep_job(scene, epsilon, dt) -> dict:
     """``{"mem_mb", "runtime"}`` of one run of the deep nonlinear scene
     (``scenes.nonlinear_deep.deep_scene``): the moving-window run with its shadow, its
     sensors' samples inside the intervals (:func:`passage_samples`, SUB_SAMPLE_S each), and
-    with ``peak_tol`` its step check (the run at dt / 2 and 2 pulse_steps, without a shadow)."""
+    with ``peak_tol`` its step check (:func:`order_check_outputs`, without a shadow)."""
     column = _column(scene["alpha"], scene["n_grains"], float(epsilon))
     times = interval_times(scene["interval"], scene["stop_depth"], scene["alpha"])
     k = scene.get("options", {}).get("pulse_steps", 0)
     work = moving_grain_steps(column, times, 1.0 / dt, k)
-    if scene.get("peak_tol") is not None:
-        work += moving_grain_steps(column, times, 2.0 / dt, 2 * k, shadow=False)
+    if scene.get("peak_tol") is not None:  # check_step's coarse route (order_check_outputs)
+        work += moving_grain_steps(column, times, 1.0 / dt, k, shadow=False)
+        work += moving_grain_steps(column, order_check_outputs(times), 2.0 / dt, 2 * k, shadow=False)
     seconds = work * NS_PER_GRAIN_STEP[scene["method"]] * 1e-9 + 2 * len(times) * OUTPUT_S
     seconds += passage_samples(scene) * SUB_SAMPLE_S
     return request(seconds, STATE_ARRAYS * scene["n_grains"] * 8 / 1e6)

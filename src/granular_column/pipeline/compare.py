@@ -31,10 +31,11 @@ Both trees are walked recursively and files are matched by their path relative t
   round-off residues do not count as differences; ``--scale-tol 1e-9``, the round-off of a
   column's small entries beside its large ones.  COLUMN_ATOL gives a column its own absolute
   tolerance: ``window_max``, a moving window's largest size in grains, moved by a grain there
-  (where a value crosses the rest level), and ``step_check``, the largest deviation of a
-  windowed run from its rerun at half the step, by 2e-10 (3e-5 relative): each of the two runs
-  is within the window's check_tol of 1e-9 of its full column, so their difference is known to
-  that, not better.
+  (where a value crosses the rest level), and ``step_check``, the step error estimated from a
+  windowed run and a rerun (at half the step, or at 1.11 times it, the difference then times
+  SAFETY / (1.11^4 - 1), about 3.8), by 2e-10 (3e-5 relative) when it was doubling's: each of
+  the two runs is within the window's check_tol of 1e-9 of its full column, so their
+  difference is known to that, not better, and the coarse route's to 3.8 times that.
   The worst relative difference ``|new - old| / |old|`` is reported with its column and row
   (0-based data row, header excluded).
 * Every other file (``*.md``, ``*.pdf``, ``*.html``, logs, ...) is ignored: PDFs embed creation dates
@@ -67,9 +68,9 @@ RTOL = 1e-5
 ATOL = 1e-12
 SCALE_TOL = 1e-9
 # columns with their own absolute tolerance (module docstring): a moving window's size in
-# grains, and a run's step-check deviation, the difference of two windowed runs, each within
-# the window's check_tol (1e-9) of its full column
-COLUMN_ATOL = {"window_max": 1.0, "step_check": 1e-9}
+# grains, and a run's step-check estimate, from the difference of two windowed runs, each
+# within the window's check_tol (1e-9) of its full column, times up to 3.8 (the coarse route)
+COLUMN_ATOL = {"window_max": 1.0, "step_check": 4e-9}
 COMPARED = (".png", ".csv")
 
 

@@ -247,8 +247,9 @@ def measure_scene(
 
 def run_summary(track, min_overlap, epsilon, method, dt, peak_tol):
     """The one-row summary of a run of :func:`measure_peaks` at ``epsilon``: its method and
-    step, the steps it took and the shortest, its step check, its end, the deepest contact that
-    opened (``validity.opening_depth``), how many opened, and the top contact's least overlap."""
+    step, the steps it took and the shortest, its step check and the route that decided it,
+    its end, the deepest contact that opened (``validity.opening_depth``), how many opened,
+    and the top contact's least overlap."""
     return pd.DataFrame(
         [
             {
@@ -259,6 +260,7 @@ def run_summary(track, min_overlap, epsilon, method, dt, peak_tol):
                 "dt_min": track.attrs["dt_min"],
                 "peak_tol": peak_tol,
                 "step_check": track.attrs["step_check"],
+                "step_route": track.attrs["step_route"],
                 "t_end": track["t"].iloc[-1],
                 "opening_depth": opening_depth(min_overlap),
                 "opened_contacts": int((np.asarray(min_overlap) <= 0).sum()),
@@ -268,14 +270,12 @@ def run_summary(track, min_overlap, epsilon, method, dt, peak_tol):
     )
 
 
-# The route of the scenes' step checks (solvers.step_check): step doubling. The coarse route
-# (Richardson against 1.11 dt) cannot see a peak's jump where it is read at a grain's midpoint
-# (the parabola through the largest grain and its neighbours changes grain); with the jump
-# added at such ties (measure.peaks.tie_jumps) it bounds what doubling bounds, deep run at
-# eps = 1e-3 included, but it also refuses runs whose peak sits near a midpoint where no
-# smaller step crosses it, and a narrow pulse's jump is above peak_tol (docs/solvers.md
-# "Step check"). So the scenes keep doubling; the coarse route is the caller's choice.
-STEP_ROUTE = "doubling"
+# The route of the scenes' step checks (solvers.step_check): Richardson against 1.11 dt, a
+# peak's jump at a grain-midpoint tie added (measure.peaks.tie_jumps), with the run at dt / 2
+# deciding where that estimate is above peak_tol (solvers.step_check.check_step). Richardson's
+# SAFETY and the ties read most runs above their error; doubling reads 15/16 of it, and
+# alone costs twice a run (docs/solvers.md "Step check").
+STEP_ROUTE = "coarse"
 
 
 def check_step(column, track, method, peak_tol, *, route=STEP_ROUTE, **options):

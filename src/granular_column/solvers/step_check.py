@@ -41,7 +41,7 @@ rows (a fraction; at least one row) may be NaN.
 """
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -180,18 +180,25 @@ def estimate_step_error(
 
 def check_step(run, values, options, tol, quantities, *, method, **kwargs):
     """:func:`estimate_step_error`, and StepTooCoarseError naming the quantity, the values,
-    the estimate, the route and the tolerance if the estimate exceeds ``tol``."""
+    the estimate, the route and the tolerance if the estimate exceeds ``tol``. A coarse
+    estimate above ``tol`` is no verdict: the doubling route decides (its ``fallback`` says
+    so), since the coarse route's SAFETY reads most runs at twice their error or more."""
     quantities = list(quantities)
     check = estimate_step_error(run, values, options, quantities, method=method, **kwargs)
+    if check.estimate > tol and check.route == "coarse":  # what Richardson cannot pass, dt / 2 decides
+        jump = "" if check.row not in check.ties else ", a tie's jump included"
+        above = (
+            f"the coarse estimate {check.estimate:.3g} ({check.quantity} at {check.label}{jump}) is above it"
+        )
+        doubling = estimate_step_error(
+            run, values, options, quantities, method=method, **{**kwargs, "route": "doubling"}
+        )
+        check = replace(doubling, fallback=above)
     if check.estimate > tol:
         why = "" if check.fallback is None else "; " + check.fallback
-        if check.row in check.ties:
-            jump = check.jumps[check.row, list(quantities).index(check.quantity)]
-            why += f"; {jump:.3g} of it is the reading's jump across a grain midpoint"
-        at = "at dt/2" if check.route == "doubling" else f"at {check.ratio:.4g} dt (order {check.order:.3g})"
         raise StepTooCoarseError(
             f"{method} at dt={options['dt']:g}: {check.quantity} at {check.label} is "
-            f"{check.value:.10g}, {check.companion:.10g} {at}: an estimated step error of "
+            f"{check.value:.10g}, {check.companion:.10g} at dt/2: an estimated step error of "
             f"{check.estimate:.3g} (relative, {check.route} check{why}), above "
             f"the tolerance {tol:g}; lower the step (dt_fraction)"
         )
