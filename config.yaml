@@ -177,7 +177,7 @@ nonlinear:
   # 1e-5). Every run checks it: peak_tol. 20, not 16: at 16 the run at eps = 3e4 (the deep
   # scene's opening contacts) moved v_max by 1.2e-4 at dt/2, at 20 by 3.0e-5 (1e4: 2.8e-5).
   options: {pulse_steps: 20}
-  peak_tol: 1.0e-4  # each run's peak track, rerun at dt/2 and 2 x pulse_steps, moves by less (or StepTooCoarseError)
+  peak_tol: 1.0e-4  # each run's peak track's step error stays below (Richardson at 1.11 dt; dt/2 decides above it) or StepTooCoarseError
   linear: {method: chebyshev, options: {}}  # the linear prediction: exact, tol 1e-12
   tolerances: [0.01, 0.1]  # the contours of Fig 10: linear peak velocity within 1 % and 10 %
   axis_material: steel  # the beads of Fig 10's speed axis and of nonlinear_deep.speed_runs (in `materials`)
@@ -284,7 +284,7 @@ nonlinear_deep:
   # (measure.passages: the records placed from the run's own peak track)
   sensors: [10, 100, 1000, 10000, 100000]
   # the moving window; its step follows the window's own frequency bound (window_step: shallow
-  # contacts are softer; 17 % fewer steps at 10^6 grains, every run still checked at dt/2);
+  # contacts are softer; 17 % fewer steps at 10^6 grains, every run still step-checked);
   # 16 steps per solitary wave, not the 10^4 scene's 20: its runs meet peak_tol at 16 (1e4:
   # 1.1e-5, 3e4: 2.2e-5 at dt/2); 128 while the pulse forms in the top grains, where contacts
   # open (solvers.step_control.forming: at eps = 1e5, N = 2e4, the track's error at 32 falls

@@ -26,8 +26,9 @@ estimate)`` gets the run's values, the coarse companion's whole table (its readi
 the tie, ``measure.peaks.tie_jumps``) and the smooth estimate (rows x columns), and returns
 the relative jump to add to each row's and column's estimate (0 where no reading lies within
 its error of a tie). The estimate then covers a reference at any smaller step on either side,
-and refuses some runs whose ties no smaller step crosses; so the scenes take the doubling
-route (``scenes.nonlinear.STEP_ROUTE``; docs/solvers.md "Step check").
+and is above some runs' errors: at ties that no smaller step crosses, and by SAFETY.
+:func:`check_step` therefore takes a coarse estimate above the tolerance for no verdict: the
+doubling route decides there (``scenes.nonlinear.STEP_ROUTE``; docs/solvers.md "Step check").
 
 The coarse route falls back to doubling, never passes silently, when the coarse step would be
 unstable or too close to the run's (r < MIN_RATIO), when the coarse run fails (a RunError:
