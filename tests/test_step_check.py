@@ -153,6 +153,24 @@ def test_the_check_falls_back_to_doubling_outside_the_asymptotic_range():
         step_check.check_step(run, values, {"dt": 0.1}, 0.01, ["q"], method="rkn4", stable_dt=1.0)
 
 
+def test_the_check_falls_back_to_doubling_where_the_coarse_companion_ties_too_often():
+    # a compare that takes deviations above 1e-3 for ties (another lobe): the companion at
+    # 2 dt deviates by 1.5e-3 at every row (more ties than max_ties), the run at dt / 2 by 9.4e-5
+    calls = []
+    run = synthetic(4.0, calls)
+    values = run({"dt": 0.1})
+
+    def compare(values, companion):
+        deviation = step_check.relative_deviation(values, companion)
+        return np.where(deviation > 1e-3, np.nan, deviation)
+
+    kwargs = dict(method="rkn4", stable_dt=1.0, compare=compare, max_ties=0.1)
+    check = step_check.estimate_step_error(run, values, {"dt": 0.1}, ["q"], **kwargs)
+    assert check.route == "doubling" and "not comparable with the run at 2 dt" in check.fallback
+    assert check.estimate == pytest.approx(0.1**4 - 0.05**4, rel=1e-4)
+    assert calls[-1] == 0.05 and 0.2 in calls
+
+
 def test_the_scenes_checks_go_through_the_generic_one(monkeypatch):
     from granular_column.scenes import loss_map
     from granular_column.scenes.nonlinear import STEP_ROUTE, measure_peaks

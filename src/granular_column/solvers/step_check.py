@@ -32,8 +32,9 @@ doubling route decides there (``scenes.nonlinear.STEP_ROUTE``; docs/solvers.md "
 
 The coarse route falls back to doubling, never passes silently, when the coarse step would be
 unstable or too close to the run's (r < MIN_RATIO), when the coarse run fails (a RunError:
-unstable, a window's check), when the order cannot be measured or lies below MIN_ORDER, or
-for a method without a measured order. :class:`StepCheck` records which route decided and why.
+unstable, a window's check), when more rows than ``max_ties`` are not comparable with it,
+when the order cannot be measured or lies below MIN_ORDER, or for a method without a
+measured order. :class:`StepCheck` records which route decided and why.
 
 Which rows compare is the caller's (``compare``: the run's table and the companion's to an
 array of relative deviations, rows x columns, NaN where a row is not comparable, e.g. a peak
@@ -160,13 +161,16 @@ def estimate_step_error(
     if reason is None:
         head = max(ORDER_OUTPUTS, math.ceil(ORDER_FRACTION * count))
         half = _measure(run, refined_options(options, shadow=False), min(head, count), quantities)
-        fine = _deviations(compare, main[: len(half)], half, max_ties, "dt / 2", options, method)
-        near = _deviations(compare, coarse[: len(half)], main[: len(half)], max_ties, "r dt", options, method)
-        p_obs = observed_order(np.nanmax(near), np.nanmax(fine), ratio)
+        try:
+            fine = _deviations(compare, main[: len(half)], half, max_ties, "dt / 2", options, method)
+            deviation = _deviations(compare, coarse, main, max_ties, f"{ratio:.4g} dt", options, method)
+        except StepTooCoarseError as error:  # more ties than max_ties: the companion's, or dt / 2's
+            reason = f"the coarse route's outputs are not comparable ({error})"
+    if reason is None:
+        p_obs = observed_order(np.nanmax(deviation[: len(half)]), np.nanmax(fine), ratio)
         if p_obs is None or p_obs < MIN_ORDER:
             reason = f"the observed order {p_obs} on the first {len(half)} outputs is below {MIN_ORDER:g}"
         else:
-            deviation = _deviations(compare, coarse, main, max_ties, f"{ratio:.4g} dt", options, method)
             estimate = SAFETY * deviation / (ratio ** min(order, p_obs) - 1)
             jump = None
             if jumps is not None:
