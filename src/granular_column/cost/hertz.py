@@ -28,7 +28,7 @@ from granular_column.models import theory
 from granular_column.models.hertz import HertzColumn
 from granular_column.scenes.grid import interval_times
 from granular_column.solvers.base import energy_bound
-from granular_column.solvers.step_check import ORDER_FRACTION, ORDER_OUTPUTS
+from granular_column.solvers.step_check import order_check_count
 from granular_column.solvers.steppers import Stepper
 from granular_column.solvers.window import window_size
 
@@ -106,12 +106,12 @@ def run_cost(
 
 def order_check_outputs(times):
     """The outputs that a step check (``solvers.step_check``, the scenes' coarse route) reruns
-    at dt / 2 (2 K) to read the order: the first ORDER_FRACTION of ``times``. The check also
+    at dt / 2 (2 K) to read the order (``step_check.order_check_count``). The check also
     reruns every output at r dt (priced at dt and K: r >= 1, a bound); where its estimate is
     above peak_tol the run at dt / 2 decides over all outputs, another two runs' work, which
     the request's SAFETY covers."""
     times = np.asarray(times, dtype=float)
-    return times[: max(ORDER_OUTPUTS, int(np.ceil(ORDER_FRACTION * len(times))))]
+    return times[: order_check_count(len(times))]
 
 
 def scene_job(scene, epsilon, dt) -> dict:

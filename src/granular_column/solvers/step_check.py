@@ -159,8 +159,7 @@ def estimate_step_error(
         except (RunError, ConfigError) as error:  # unstable, or refused as above the bound
             reason = f"the coarse run at {ratio:.4g} dt failed ({type(error).__name__}: {error})"
     if reason is None:
-        head = max(ORDER_OUTPUTS, math.ceil(ORDER_FRACTION * count))
-        half = _measure(run, refined_options(options, shadow=False), min(head, count), quantities)
+        half = _measure(run, refined_options(options, shadow=False), order_check_count(count), quantities)
         try:
             fine = _deviations(compare, main[: len(half)], half, max_ties, "dt / 2", options, method)
             deviation = _deviations(compare, coarse, main, max_ties, f"{ratio:.4g} dt", options, method)
@@ -181,6 +180,12 @@ def estimate_step_error(
     half = _measure(run, refined_options(options, shadow=False), count, quantities)
     deviation = _deviations(compare, main, half, max_ties, "dt / 2", options, method)
     return _result("doubling", deviation, quantities, main, half, 0.5, None, reason, label)
+
+
+def order_check_count(count):
+    """How many of a run's ``count`` outputs the coarse route reruns at dt / 2 to read its
+    order: the first ORDER_FRACTION, at least ORDER_OUTPUTS."""
+    return min(count, max(ORDER_OUTPUTS, math.ceil(ORDER_FRACTION * count)))
 
 
 def check_step(run, values, options, tol, quantities, *, method, **kwargs):
