@@ -27,8 +27,9 @@ Pinned to one core; each run appends a record (benchmarks/results/hertz/).
 
 ``deep-run``: one run at the deep nonlinear scene's settings and tolerance (config.yaml's
 nonlinear_deep with the nonlinear block's method, dt_fraction, pulse_steps and peak_tol: the
-moving window with window_step), N = 10^6, epsilon = 100, front to 0.9 N, then its step check
-by both routes of solvers.step_check, one after the other on the same run: ``step_check``
+moving window with window_step, without a shadow: solvers.step_check.checked_options), N = 10^6,
+epsilon = 100, front to 0.9 N, then its step check by both routes of solvers.step_check (their
+companions under the shadow's cut rule), one after the other on the same run: ``step_check``
 the doubling route (the run again at dt / 2 and 2 pulse_steps, the check before issue 30's
 section 5), ``coarse_check`` the scene's (Richardson against 1.11 dt, its order checked at
 dt / 2 on the first tenth of the outputs); prints the wall times.
@@ -285,10 +286,12 @@ def deep_run(record, n, epsilon):
     from granular_column.scenes.nonlinear import check_step, scene_step
     from granular_column.scenes.nonlinear_deep import deep_scene, run_options
     from granular_column.solvers.run import observe
+    from granular_column.solvers.step_check import checked_options
 
     config = yaml.safe_load(_common.CONFIG.read_text())
     scene = deep_scene(config)
-    method, options, peak_tol = scene["method"], run_options(scene, epsilon), scene["peak_tol"]
+    method, peak_tol = scene["method"], scene["peak_tol"]
+    options = checked_options(run_options(scene, epsilon))  # the scene's: its companions check the cuts
     column = HertzColumn(scene["alpha"], n, epsilon)
     dt = scene_step({**scene, "n_grains": n}, epsilon)
     times = np.arange(10.0, float(theory.front_arrival_time(0.9 * n, scene["alpha"])), 10.0)
@@ -307,7 +310,7 @@ def deep_run(record, n, epsilon):
         f"dt={dt:.4g}: "
         f"run {run.wall_time:.1f} s ({work['steps']} steps, the shortest {work['dt_min']:.4g}, "
         f"{work['grain_steps']:.3e} grain-steps, window up to {window['window_max']} grains, "
-        f"self-check {window['check_max_dev']:.2g})",
+        f"{window['check_outputs']} outputs self-checked: the step check's companions check the cuts)",
         flush=True,
     )
     for route, name in (("doubling", "step_check"), ("coarse", "coarse_check")):

@@ -34,7 +34,7 @@ def main(params, outputs, log_path):
     attrs = track.attrs
     log.info(
         "done in %.1f s with its step check: %d peaks to t=%g, deepest z_v=%.1f; %d steps (the shortest "
-        "%.4g), window up to %d grains, self-check %.3g, step check %.3g (peak_tol %s); sensors at %s "
+        "%.4g), window up to %d grains, step check %.3g (peak_tol %s; its companions check the cuts); sensors at %s "
         "every %g:\n%s",
         time.perf_counter() - start,
         len(track),
@@ -43,7 +43,6 @@ def main(params, outputs, log_path):
         attrs["steps"],
         attrs["dt_min"],
         attrs["window_max"],
-        attrs["self_check"],
         attrs["step_check"],
         scene.get("peak_tol"),
         scene["sensors"],
@@ -57,7 +56,7 @@ def main(params, outputs, log_path):
         "dt": params.dt,
         "t_end": track["t"].iloc[-1],
     }
-    kept = ("steps", "dt_min", "window_max", "self_check", "step_check", "step_route")
+    kept = ("steps", "dt_min", "window_max", "step_check", "step_route")  # (no shadow: step_check holds the cuts)
     summary.update({key: attrs[key] for key in kept})
     write_csv(pd.DataFrame([summary]), outputs.summary)
     write_csv(maxima.assign(epsilon=params.epsilon)[["epsilon", *maxima.columns]], outputs.sensors)

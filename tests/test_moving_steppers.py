@@ -212,6 +212,34 @@ def test_a_margin_too_small_trips_the_self_check():
         track(column, times, "rkn4", dt=dt, window="moving", back_margin=1e-3)
 
 
+@pytest.mark.parametrize("margin", [1e-3, 8.0])
+def test_a_step_checked_run_has_no_shadow_and_its_check_bounds_the_cuts_error(margin, monkeypatch):
+    # the margin above, at a step whose error lies far below the cut's: the check's companions
+    # cut as the shadow would, so their difference holds the cut's error; companions that cut
+    # as the run does see a tenth of it (pytest -s prints the three)
+    from granular_column.scenes.nonlinear import measure_peaks
+    from granular_column.solvers import step_check
+
+    column = HertzColumn(1.5, 10_000, 1.0)
+    times = times_to(3000)
+    dt = 0.2 * stable_dt(column, "rkn4")
+    full, _ = track(column, times, "rkn4", dt=dt)
+    options = dict(dt=dt, window="moving", back_margin=margin)
+    peaks, _ = measure_peaks(column, times, "rkn4", peak_tol=1.0, **options)
+    assert peaks.attrs["self_check"] is None  # no shadow ran
+    heights = peaks[["w_max", "v_max"]].to_numpy()  # (the track's columns 1 and 3 of z_w, w_max, z_v, v_max)
+    true = np.abs(heights / full[: len(peaks), [1, 3]] - 1).max()
+    if margin < 1.0:
+        assert peaks.attrs["step_check"] >= 0.9 * true > 1e-3
+        monkeypatch.setattr(step_check, "SHADOW_STRETCH", 1.0)
+        as_run, _ = measure_peaks(column, times, "rkn4", peak_tol=1.0, **options)
+        estimates = peaks.attrs["step_check"], as_run.attrs["step_check"]
+        print(f"cuts' error {true:.3g}; estimated {estimates[0]:.3g}, cutting as the run {estimates[1]:.3g}")
+        assert estimates[1] < 0.2 * true
+    else:
+        assert true < 1e-12 and peaks.attrs["step_check"] < 1e-7
+
+
 def test_the_window_options_are_only_in_a_moving_run():
     column = HertzColumn(1.5, 200, 1.0)
     _, plain = track(column, [10.0, 20.0], "verlet", dt=0.01)

@@ -14,6 +14,7 @@ from granular_column.measure.peaks import track_deviation
 from granular_column.solvers import step_check
 from granular_column.solvers.run import observe
 from granular_column.solvers.step_control import refined_options
+from granular_column.solvers.window.check import SHADOW_STRETCH
 
 COLUMNS = ["z_w", "w_max", "z_v", "v_max"]
 ORDER = {"rkn4": None, "verlet": 2.0}  # verlet's is not in step_check.ORDERS: given here
@@ -359,3 +360,37 @@ def test_above_the_tolerance_the_run_at_half_the_step_decides():
     assert decided.fallback.startswith(f"the coarse estimate {coarse.estimate:.3g}")
     with pytest.raises(StepTooCoarseError, match=r"doubling check; the coarse estimate .* is above it"):
         step_check.check_step(counted, values, options, 0.5 * double.estimate, COLUMNS, **kwargs)
+
+
+def cut_run(seen, cut, k=1e-3):
+    """A run of 10 outputs whose quantities carry the exact step error k dt^4 and, under a cut
+    rule less stretched than the self-check shadow's, a cut error ``cut`` (relative); ``seen``
+    collects the options of every run."""
+    import pandas as pd
+
+    def run(options, count=None):
+        seen.append(options)
+        wrong = cut if options.get("cut_stretch", 1.0) < SHADOW_STRETCH else 0.0
+        q = (1.0 + k * options["dt"] ** 4) * (1.0 + wrong)
+        return pd.DataFrame({c: q * (1.0 + 0.1 * np.arange(10 if count is None else count)) for c in COLUMNS})
+
+    return run
+
+
+@pytest.mark.parametrize("route", ["coarse", "doubling"])
+def test_a_moving_windows_companions_cut_as_its_shadow_and_see_the_cuts_error(route):
+    options = step_check.checked_options({"dt": 0.1, "window": "moving"})
+    assert options["check_fraction"] == 0.0  # the run itself runs no shadow
+    assert step_check.checked_options({**options, "check_fraction": 0.5})["check_fraction"] == 0.5
+    assert "check_fraction" not in step_check.checked_options({"dt": 0.1})
+    kwargs = dict(method="rkn4", stable_dt=1.0, route=route)
+    seen = []
+    run = cut_run(seen, cut=0.0)
+    passed = step_check.check_step(run, run(options), options, 1e-4, COLUMNS, **kwargs)
+    assert passed.route == route and passed.estimate < 1e-6
+    assert all(o["check_fraction"] == 0.0 and o["cut_stretch"] == 2.0 for o in seen[1:])
+    run = cut_run([], cut=1e-3)  # the run's cuts move its peaks by 1e-3: the companions see it
+    with pytest.raises(StepTooCoarseError, match=r"cut the window as its shadow does: the cuts' error"):
+        step_check.check_step(run, run(options), options, 1e-4, COLUMNS, **kwargs)
+    plain = {"dt": 0.1}  # without a moving window no companion changes its cut: nothing to see
+    assert step_check.check_step(run, run(plain), plain, 1e-4, COLUMNS, **kwargs).estimate < 1e-6

@@ -159,4 +159,7 @@ def test_refined_options_halve_every_step_the_run_takes():
     assert refined_options(options, shadow=False)["check_fraction"] == 0.0
     assert refined_options({"dt": 0.2}, factor=4) == {"dt": 0.05}
     assert "check_fraction" not in refined_options({"dt": 0.2, "window": True}, shadow=False)
+    moving = {"dt": 0.2, "window": "moving"}  # a step check's companion: the shadow's cut rule
+    assert refined_options(moving, shadow=False, cut_stretch=2.0)["cut_stretch"] == 2.0
+    assert "cut_stretch" not in refined_options({"dt": 0.2, "window": True}, cut_stretch=2.0)
     assert options["dt"] == 0.2  # the run's own options untouched

@@ -31,6 +31,7 @@ from granular_column.solvers.base import energy_bound
 from granular_column.solvers.step_check import order_check_count
 from granular_column.solvers.steppers import Stepper
 from granular_column.solvers.window import window_size
+from granular_column.solvers.window.check import SHADOW_STRETCH
 
 # The kick's energy (1/2) at the bound that the steppers' default max_energy_growth allows
 KICK_BOUND = energy_bound(0.5, Stepper.defaults["max_energy_growth"])
@@ -218,10 +219,13 @@ GUARD_GRAINS = 64  # the fewest grains a window computes (its guards)
 
 
 def moving_grain_steps(
-    column, times, steps_per_time, pulse_steps=0, back_margin=8.0, lag_safety=1.5, shadow=True
-):
-    """Grain-steps of a run under the steppers' moving window (``solvers.window``, the wake cone) with
-    outputs at ``times``, with its self-check's ``shadow`` (twice the margin): the cut rule
+    column, times, steps_per_time, pulse_steps=0, back_margin=8.0, lag_safety=1.5,
+    stretches=(1.0, SHADOW_STRETCH),
+):  # fmt: skip
+    """Grain-steps of runs under the steppers' moving window (``solvers.window``, the wake cone) with
+    outputs at ``times``, one for each of the cut rule's ``stretches``: by default a run and its
+    self-check's shadow; a step-checked run (1.0,) and each companion (SHADOW_STRETCH,), its
+    cut rule the shadow's (``solvers.step_check``). The cut rule is
     replayed without the dynamics (``WakeCone.back_edge`` at the kick's energy bound, the
     initial lag ratio, no protected observer) behind the growing window's front at the linear
     front; the steps as :func:`window_grain_steps`."""
@@ -240,7 +244,7 @@ def moving_grain_steps(
         steps_per_time = np.maximum(steps_per_time, pulse_steps * speed / width)
     steps = np.ceil(spans * steps_per_time)
     total = 0.0
-    for stretch in (1.0, 2.0) if shadow else (1.0,):
+    for stretch in stretches:
         cone = WakeCone(column, times, energy, back_margin, lag_safety, np.full(len(times), np.inf), stretch)
         cone.wake = Wake(0, np.ones(1), 2.0)  # a wake at rest
         back = np.interp(np.arange(len(times)), sampled, [cone.back_edge(i, starts[i]) for i in sampled])
@@ -273,16 +277,20 @@ def passage_samples(scene) -> float:
 
 def deep_job(scene, epsilon, dt) -> dict:
     """``{"mem_mb", "runtime"}`` of one run of the deep nonlinear scene
-    (``scenes.nonlinear_deep.deep_scene``): the moving-window run with its shadow, its
-    sensors' samples inside the intervals (:func:`passage_samples`, SUB_SAMPLE_S each), and
-    with ``peak_tol`` its step check (:func:`order_check_outputs`, without a shadow)."""
+    (``scenes.nonlinear_deep.deep_scene``): the moving-window run, its sensors' samples inside
+    the intervals (:func:`passage_samples`, SUB_SAMPLE_S each), and with ``peak_tol`` its step
+    check (:func:`order_check_outputs`: companions under the shadow's cut rule, and the run
+    without a shadow), else the run's shadow."""
     column = _column(scene["alpha"], scene["n_grains"], float(epsilon))
     times = interval_times(scene["interval"], scene["stop_depth"], scene["alpha"])
     k = scene.get("options", {}).get("pulse_steps", 0)
-    work = moving_grain_steps(column, times, 1.0 / dt, k)
-    if scene.get("peak_tol") is not None:  # check_step's coarse route (order_check_outputs)
-        work += moving_grain_steps(column, times, 1.0 / dt, k, shadow=False)
-        work += moving_grain_steps(column, order_check_outputs(times), 2.0 / dt, 2 * k, shadow=False)
+    if scene.get("peak_tol") is None:
+        work = moving_grain_steps(column, times, 1.0 / dt, k)
+    else:  # check_step's coarse route (order_check_outputs); its companions check the cuts
+        shadow = (SHADOW_STRETCH,)
+        work = moving_grain_steps(column, times, 1.0 / dt, k, stretches=(1.0,))
+        work += moving_grain_steps(column, times, 1.0 / dt, k, stretches=shadow)
+        work += moving_grain_steps(column, order_check_outputs(times), 2.0 / dt, 2 * k, stretches=shadow)
     seconds = work * NS_PER_GRAIN_STEP[scene["method"]] * 1e-9 + 2 * len(times) * OUTPUT_S
     seconds += passage_samples(scene) * SUB_SAMPLE_S
     return request(seconds, STATE_ARRAYS * scene["n_grains"] * 8 / 1e6)

@@ -181,6 +181,8 @@ def measure_cells(
     columns = [column(scene["alpha"], int(n_grains), float(epsilon), damping=float(t)) for t in taus]
     dt = cell_step(scene, [replace(columns[0], damping=0.0), *columns])
     run_options = {**scene["losses"].get("options", {}), **options}
+    if step_tol is not None:  # the check's companions check a moving window's cuts (no shadow)
+        run_options = step_check.checked_options(run_options)
     args = (scene, epsilon, taus, n_grains, stop_depth, tolerances)
     table = _cells(*args, dt, run_options, progress, law)
     if step_tol is not None:

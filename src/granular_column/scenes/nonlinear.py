@@ -172,10 +172,12 @@ def measure_peaks(
     its shortest step ``dt_min`` (a stepper's), ``step_check``, the step error
     :func:`check_step` estimated (None without ``peak_tol``) and ``step_route``, the route that
     estimated it (``solvers.step_check``), and with a moving window its largest size
-    ``window_max`` and its ``self_check`` deviation.
+    ``window_max`` and its ``self_check`` deviation (None where no shadow ran).
     ``options`` are the method's.
     With ``peak_tol`` (a fixed-step method only), the run also checks its step
-    (:func:`check_step`) and raises ``StepTooCoarseError`` above that tolerance.
+    (:func:`check_step`) and raises ``StepTooCoarseError`` above that tolerance; a moving
+    window then runs no shadow (``solvers.step_check.checked_options``): the check's
+    companions cut as the shadow does, and its estimate holds the cuts' error too.
     """
     track, min_overlap, _ = measure_scene(
         column,
@@ -229,6 +231,8 @@ def measure_scene(
         fine = _sensor_times(column, *sensors)
         observers.append(Sensors(column, sensors[0], fine, trace=True))
         run_times = np.union1d(samples_at, fine)
+    if peak_tol is not None:  # the step check's companions check the window's cuts (no shadow)
+        options = step_check.checked_options(options)
     run = observe(column, run_times, observers, method, progress=progress, **options)
     track, min_overlap = run.results[:2]
     check_advancing(track, lobes=(column.alpha, LOBE_JUMP))
@@ -236,7 +240,8 @@ def measure_scene(
         steps=run.work.get("steps"), dt_min=run.work.get("dt_min"), step_check=None, step_route=None
     )
     window = run.self_check  # empty unless the window moves
-    track.attrs.update(window_max=window.get("window_max"), self_check=window.get("check_max_dev"))
+    shadow = window.get("check_max_dev") if window.get("check_outputs") else None  # (None: no shadow ran)
+    track.attrs.update(window_max=window.get("window_max"), self_check=shadow)
     if peak_tol is not None:
         check = check_step(column, track, method, peak_tol, **options)
         track.attrs.update(step_check=check.estimate, step_route=check.route)

@@ -36,6 +36,12 @@ unstable, a window's check), when more rows than ``max_ties`` are not comparable
 when the order cannot be measured or lies below MIN_ORDER, or for a method without a
 measured order. :class:`StepCheck` records which route decided and why.
 
+A moving window's cuts are checked by the same companions: each runs under the self-check
+shadow's cut rule (:func:`companion_options`: twice the margins, ``window.check``), so that its
+difference from the run holds what the cuts change as well as the step. A run so checked needs
+no shadow of its own (:func:`checked_options`: check_fraction 0), which was more than half of
+its work: the step check's estimate bounds the step's error and the cuts' together.
+
 Which rows compare is the caller's (``compare``: the run's table and the companion's to an
 array of relative deviations, rows x columns, NaN where a row is not comparable, e.g. a peak
 that lies on another lobe; ``measure.peaks.track_deviation``); at most ``max_ties`` of the
@@ -49,6 +55,7 @@ import numpy as np
 
 from granular_column.errors import ConfigError, RunError, StepTooCoarseError
 from granular_column.solvers.step_control import refined_options
+from granular_column.solvers.window.check import SHADOW_STRETCH
 
 # The methods' orders on the peak quantities (z_w, w_max, z_v, v_max) of a conservative run,
 # measured (benchmarks/bench_step_check.py, docs/solvers.md "Step check"): rkn4's 4, the
@@ -153,13 +160,13 @@ def estimate_step_error(
     reason = _coarse_refusal(route, options, stable_dt, order)
     if reason is None:
         ratio = min(2.0, STABLE_MARGIN * stable_dt / options["dt"])
-        coarser = refined_options(options, factor=1 / ratio, shadow=False)
+        coarser = companion_options(options, factor=1 / ratio)
         try:
             coarse, coarse_table = _measure(run, coarser, count, quantities, table=True)
         except (RunError, ConfigError) as error:  # unstable, or refused as above the bound
             reason = f"the coarse run at {ratio:.4g} dt failed ({type(error).__name__}: {error})"
     if reason is None:
-        half = _measure(run, refined_options(options, shadow=False), order_check_count(count), quantities)
+        half = _measure(run, companion_options(options), order_check_count(count), quantities)
         try:
             fine = _deviations(compare, main[: len(half)], half, max_ties, "dt / 2", options, method)
             deviation = _deviations(compare, coarse, main, max_ties, f"{ratio:.4g} dt", options, method)
@@ -177,9 +184,27 @@ def estimate_step_error(
                 jump[:] = np.asarray(jumps(main[: len(estimate)], coarse_table, estimate), dtype=float)
                 estimate = estimate + jump
             return _result("coarse", estimate, quantities, main, coarse, ratio, p_obs, None, label, jump)
-    half = _measure(run, refined_options(options, shadow=False), count, quantities)
+    half = _measure(run, companion_options(options), count, quantities)
     deviation = _deviations(compare, main, half, max_ties, "dt / 2", options, method)
     return _result("doubling", deviation, quantities, main, half, 0.5, None, reason, label)
+
+
+def companion_options(options, factor=2):
+    """The options of a companion of the run under ``options`` at ``factor`` times finer steps
+    (``step_control.refined_options``); with a moving window no shadow, and the shadow's cut
+    rule (SHADOW_STRETCH times the run's ``cut_stretch``): its difference from the run then
+    holds what the cuts change besides the step (module docstring)."""
+    stretch = SHADOW_STRETCH * options.get("cut_stretch", 1.0)
+    return refined_options(options, factor, shadow=False, cut_stretch=stretch)
+
+
+def checked_options(options):
+    """The options of a run that a step check checks: under a moving window, no shadow
+    (check_fraction 0) unless ``options`` give one, since the check's companions run the
+    shadow's cut rule (:func:`companion_options`)."""
+    if options.get("window") == "moving":
+        return {"check_fraction": 0.0, **options}
+    return dict(options)
 
 
 def order_check_count(count):
@@ -206,6 +231,8 @@ def check_step(run, values, options, tol, quantities, *, method, **kwargs):
         check = replace(doubling, fallback=above)
     if check.estimate > tol:
         why = "" if check.fallback is None else "; " + check.fallback
+        if options.get("window") == "moving":
+            why += "; its companions cut the window as its shadow does: the cuts' error included"
         raise StepTooCoarseError(
             f"{method} at dt={options['dt']:g}: {check.quantity} at {check.label} is "
             f"{check.value:.10g}, {check.companion:.10g} at dt/2: an estimated step error of "

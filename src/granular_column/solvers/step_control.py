@@ -140,18 +140,21 @@ class StepController:
             self.window_depth = depth
 
 
-def refined_options(options, factor=2, shadow=True):
+def refined_options(options, factor=2, shadow=True, cut_stretch=None):
     """A stepper's ``options`` for the same run at ``factor`` times finer steps, the step check
     of a run with a tolerance: dt / factor (where given) and the step control's steps per
-    passage (pulse_steps, forming_steps) times factor. ``shadow=False``: a moving window
-    without its shadow (check_fraction 0; the run's own self-check bounds what its cuts
-    change, and the rerun cuts by the same rule, so a cut error would show, not hide)."""
+    passage (pulse_steps, forming_steps) times factor. With a moving window, ``shadow=False``:
+    without its shadow (check_fraction 0), and ``cut_stretch``: its cut rule stretched that
+    much (a step check's companion runs the shadow's rule, solvers.step_check)."""
     refined = dict(options)
     if "dt" in options:
         refined["dt"] = options["dt"] / factor
     for key in ("pulse_steps", "forming_steps"):
         if options.get(key):
             refined[key] = factor * options[key]
-    if not shadow and options.get("window") == "moving":
-        refined["check_fraction"] = 0.0
+    if options.get("window") == "moving":
+        if not shadow:
+            refined["check_fraction"] = 0.0
+        if cut_stretch is not None:
+            refined["cut_stretch"] = cut_stretch
     return refined

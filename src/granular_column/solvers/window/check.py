@@ -10,6 +10,11 @@ import numpy as np
 from granular_column.errors import MovingWindowError
 from granular_column.models.peak import TRACK_COLUMNS, field_peaks
 
+# The shadow's cut rule: the run's stretched this much (its margins, and the wake cone's speed
+# safety, the linear cone's trailing length). A step check's companions run under it too
+# (solvers.step_check: a run checked that way needs no shadow of its own)
+SHADOW_STRETCH = 2.0
+
 
 def fork_output(check_fraction, n_times):
     """The output after which the shadow window forks (``n_times``: none): the last
@@ -26,7 +31,7 @@ def self_check_report(back_bc, options, times, fork):
     return {
         "back_bc": back_bc,
         "back_margin": options["back_margin"],
-        "check_margin": 2 * options["back_margin"],
+        "check_margin": SHADOW_STRETCH * options["cut_stretch"] * options["back_margin"],
         "check_tol": options["check_tol"],
         "check_from_t": float(times[fork]) if fork < len(times) else None,
         "check_outputs": 0,

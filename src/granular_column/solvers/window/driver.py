@@ -32,6 +32,7 @@ from granular_column.errors import ConfigError, MovingWindowError
 from granular_column.solvers import sub_samples
 from granular_column.solvers.window import PEAK_SPAN, WINDOW_GUARD
 from granular_column.solvers.window.check import (
+    SHADOW_STRETCH,
     finish_report,
     fork_output,
     record_deviation,
@@ -132,8 +133,9 @@ class WindowRun:
         # an observer whose protection changes as the run goes (a sampler's ends with its record)
         self.refresh = any(getattr(obs, "protection_moves", False) for obs in observers)
         protect = observer_protection(observers, self.times)
-        self.cone = rule.for_run(solver, self.times, opts, protect)
-        self.shadow_cone = rule.for_run(solver, self.times, opts, protect, stretch=2.0)
+        stretch = opts["cut_stretch"]
+        self.cone = rule.for_run(solver, self.times, opts, protect, stretch=stretch)
+        self.shadow_cone = rule.for_run(solver, self.times, opts, protect, stretch=SHADOW_STRETCH * stretch)
         self.cuts = self.cone.check()
         self.fork = fork_output(opts["check_fraction"], len(self.times))
         self.report = self_check_report(opts.get("back_bc", "free"), opts, self.times, self.fork)

@@ -11,8 +11,10 @@ from granular_column.errors import ConfigError
 
 # The driver's and the self-check's options, the same for every cut rule: the margin K of the
 # cone (grains per cube root of the travel, ``reach``), the safety on the peaks' lag behind the
-# front, and the self-check's tolerance (relative, the shadow window's peaks against the run's)
-WINDOW_OPTIONS = {"back_margin": 8.0, "lag_safety": 1.5, "check_tol": 1e-9}
+# front, the self-check's tolerance (relative, the shadow window's peaks against the run's), and
+# the stretch of the run's own cut rule (1; the shadow's is twice it: check.SHADOW_STRETCH, the
+# rule a step check's companions run, solvers.step_check)
+WINDOW_OPTIONS = {"back_margin": 8.0, "lag_safety": 1.5, "check_tol": 1e-9, "cut_stretch": 1.0}
 
 
 def moving_defaults(cut_rule, window_options) -> dict:
@@ -33,7 +35,7 @@ def positive(options, *keys):
 def check_window_options(options):
     """Validate the driver's options (:data:`WINDOW_OPTIONS`, ``check_fraction`` and, where
     the run has it, ``window_step``); ValueError (ConfigError for window_step) names the option."""
-    positive(options, "back_margin", "lag_safety")
+    positive(options, "back_margin", "lag_safety", "cut_stretch")
     fraction = options["check_fraction"]
     if not (isinstance(fraction, (int, float)) and 0 <= fraction <= 1):
         raise ValueError(f"check_fraction must be in [0, 1], got check_fraction={fraction!r}")
