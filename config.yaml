@@ -300,9 +300,17 @@ nonlinear_deep:
   # python -m benchmarks.bench_hertz --tables deep-run --epsilon 30 --cpu 1
   # eps = 1e5: its solitary wave is 2 grains wide; at 16 steps per passage the step check
   # moves v_max by 1.2e-4 (at t = 6.8e4), at 24 by 2.2e-5 (--tables deep-run --epsilon 1e5)
+  # step_route doubling: the step check at dt / 2 alone, where the coarse route never decided
+  # (every regeneration since it came: at 1e-3 its order check reads p_obs = 0, at the others
+  # its estimate is above peak_tol), so that the run pays for one check, not both
+  # (solvers.step_check; docs/solvers.md "Step check")
   epsilon_options:
+    - {epsilon: 1.0e-3, step_route: doubling}
+    - {epsilon: 10.0, step_route: doubling}
     - {epsilon: 30.0, options: {lag_safety: 3.0}}
-    - {epsilon: 1.0e+5, options: {pulse_steps: 24}}
+    - {epsilon: 5000.0, step_route: doubling}
+    - {epsilon: 3.0e+4, step_route: doubling}
+    - {epsilon: 1.0e+5, options: {pulse_steps: 24}, step_route: doubling}
     - {speed: 3.0e-2, options: {lag_safety: 3.0}}  # eps = 44.4: as eps = 30 (1.5 fails at t = 9.5e4)
 # Bead materials: what handbooks give reliably, E (Pa), nu and rho (kg/m^3), each with its
 # source, and the diameter (m; the project's 10 mm for all, a choice, not a material

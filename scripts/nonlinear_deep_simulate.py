@@ -34,8 +34,8 @@ def main(params, outputs, log_path):
     attrs = track.attrs
     log.info(
         "done in %.1f s with its step check: %d peaks to t=%g, deepest z_v=%.1f; %d steps (the shortest "
-        "%.4g), window up to %d grains, step check %.3g (peak_tol %s; its companions check the cuts); sensors at %s "
-        "every %g:\n%s",
+        "%.4g), window up to %d grains, step check %.3g (peak_tol %s; its companions check the cuts); "
+        "sensors at %s every %g:\n%s",
         time.perf_counter() - start,
         len(track),
         track["t"].iloc[-1],
@@ -56,7 +56,7 @@ def main(params, outputs, log_path):
         "dt": params.dt,
         "t_end": track["t"].iloc[-1],
     }
-    kept = ("steps", "dt_min", "window_max", "step_check", "step_route")  # (no shadow: step_check holds the cuts)
+    kept = ("steps", "dt_min", "window_max", "step_check", "step_route")  # (step_check holds the cuts)
     summary.update({key: attrs[key] for key in kept})
     write_csv(pd.DataFrame([summary]), outputs.summary)
     write_csv(maxima.assign(epsilon=params.epsilon)[["epsilon", *maxima.columns]], outputs.sensors)

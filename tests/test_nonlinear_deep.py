@@ -24,6 +24,7 @@ from granular_column.scenes.nonlinear_deep import (
     linked,
     measure_deep,
     run_options,
+    run_route,
     speed_epsilons,
     unlinked_reason,
 )
@@ -52,14 +53,35 @@ def test_the_shipped_scene_takes_the_nonlinear_scenes_method_and_tolerance(confi
 
 def test_a_run_takes_its_own_options_over_the_scenes(config):
     scene = deep_scene(config)
-    listed = {float(entry["epsilon"]): entry["options"] for entry in scene["epsilon_options"]}
+    listed = {float(entry["epsilon"]): entry.get("options", {}) for entry in scene["epsilon_options"]}
     assert listed  # the shipped scene lists some
     for epsilon in scene["epsilon"]:
         options = run_options(scene, epsilon)
         assert options == {**scene["options"], **listed.get(float(epsilon), {})}
-    epsilon, extra = next(iter(listed.items()))
+    epsilon, extra = next((e, o) for e, o in listed.items() if o)
     assert run_options(scene, epsilon) != scene["options"]
     assert all(run_options(scene, epsilon)[key] == value for key, value in extra.items())
+
+
+def test_a_run_takes_its_own_step_route_and_the_request_prices_it(config, monkeypatch):
+    from granular_column.cost import hertz as hertz_cost
+
+    scene = deep_scene(config)
+    routes = {float(e["epsilon"]): e["step_route"] for e in scene["epsilon_options"] if "step_route" in e}
+    assert set(routes.values()) == {"doubling"}  # the shipped scene names some
+    for epsilon in scene["epsilon"]:
+        assert run_route(scene, epsilon) == routes.get(float(epsilon), nonlinear.STEP_ROUTE)
+    calls = []
+    replay = lambda *args, stretches: calls.append((args[2:], stretches)) or 0.0  # noqa: E731
+    monkeypatch.setattr(hertz_cost, "moving_grain_steps", replay)
+    run = {**scene, "options": {"pulse_steps": 16}}
+    for route in ("coarse", "doubling"):
+        calls.clear()
+        hertz_cost.deep_job({**run, "step_route": route}, 100.0, 0.1)
+        if route == "doubling":  # the run, then its companion at dt / 2 under the shadow's rule
+            assert calls == [((10.0, 16), (1.0,)), ((20.0, 32), (2.0,))]
+        else:  # the run, the companion at r dt (priced at dt) and the order check at dt / 2
+            assert [c[1] for c in calls] == [(1.0,), (2.0,), (2.0,)] and calls[2][0] == (20.0, 32)
 
 
 def test_speed_runs_are_at_the_axis_beads_epsilons_and_the_table_reads_them(config):
@@ -121,7 +143,11 @@ def test_speed_runs_need_the_axis_material(config):
         ),
         (
             lambda c: c["nonlinear_deep"]["epsilon_options"].extend(c["nonlinear_deep"]["epsilon_options"]),
-            r"\['epsilon_options'\]: epsilon=30 must be one of .* \(each listed once\)",
+            r"\['epsilon_options'\]: epsilon=0.001 must be one of .* \(each listed once\)",
+        ),
+        (
+            lambda c: c["nonlinear_deep"]["epsilon_options"].append({"epsilon": 3.0, "step_route": "half"}),
+            r"\['epsilon_options'\]: step_route='half' must be one of \['coarse', 'doubling'\]",
         ),
         (lambda c: c["nonlinear_deep"].update(sensors=[10, 899_000]), r"\['sensors'\]=\[10, 899000\]"),
         (lambda c: c["nonlinear_deep"].update(sensors=[100, 10]), r"\['sensors'\]=\[100, 10\]"),

@@ -213,10 +213,12 @@ def deep_step(epsilon):
 
 
 def deep_run(epsilon):
-    """What the deep run at one epsilon (label) depends on: DEEP_RUN with its options."""
+    """What the deep run at one epsilon (label) depends on: DEEP_RUN with its options and
+    its step check's route."""
     return {
         **DEEP_RUN,
         "options": nonlinear_deep.run_options(NL_DEEP, NL_EPSILON[epsilon]),
+        "step_route": nonlinear_deep.run_route(NL_DEEP, NL_EPSILON[epsilon]),
     }
 
 

@@ -409,12 +409,11 @@ properties:
       epsilon_options:
         type: array
         description: >-
-          options of single runs, over the scene's: each names one epsilon of the scene's, or
-          one speed of speed_runs, listed once
+          options of single runs, over the scene's, and their step check's route: each names
+          one epsilon of the scene's, or one speed of speed_runs, listed once
         items:
           type: object
           additionalProperties: false
-          required: [options]
           oneOf:
             - required: [epsilon]
             - required: [speed]
@@ -422,6 +421,11 @@ properties:
             epsilon: {type: number}
             speed: {type: number, exclusiveMinimum: 0}
             options: {$ref: "#/definitions/options"}
+            step_route:
+              enum: [coarse, doubling]
+              description: >-
+                the route of the run's step check (solvers.step_check; default the scenes'
+                coarse): doubling where the coarse estimate is always above peak_tol
   materials:
     type: object
     description: >-

@@ -279,18 +279,22 @@ def deep_job(scene, epsilon, dt) -> dict:
     """``{"mem_mb", "runtime"}`` of one run of the deep nonlinear scene
     (``scenes.nonlinear_deep.deep_scene``): the moving-window run, its sensors' samples inside
     the intervals (:func:`passage_samples`, SUB_SAMPLE_S each), and with ``peak_tol`` its step
-    check (:func:`order_check_outputs`: companions under the shadow's cut rule, and the run
-    without a shadow), else the run's shadow."""
+    check (:func:`order_check_outputs`, or with ``step_route`` "doubling" the run at dt / 2:
+    companions under the shadow's cut rule, and the run without a shadow), else the run's
+    shadow."""
     column = _column(scene["alpha"], scene["n_grains"], float(epsilon))
     times = interval_times(scene["interval"], scene["stop_depth"], scene["alpha"])
     k = scene.get("options", {}).get("pulse_steps", 0)
     if scene.get("peak_tol") is None:
         work = moving_grain_steps(column, times, 1.0 / dt, k)
-    else:  # check_step's coarse route (order_check_outputs); its companions check the cuts
+    else:  # the step check's companions check the cuts (the shadow's rule)
         shadow = (SHADOW_STRETCH,)
         work = moving_grain_steps(column, times, 1.0 / dt, k, stretches=(1.0,))
-        work += moving_grain_steps(column, times, 1.0 / dt, k, stretches=shadow)
-        work += moving_grain_steps(column, order_check_outputs(times), 2.0 / dt, 2 * k, stretches=shadow)
+        if scene.get("step_route") == "doubling":
+            work += moving_grain_steps(column, times, 2.0 / dt, 2 * k, stretches=shadow)
+        else:  # the coarse route: the companion at r dt (priced at dt) and order_check_outputs
+            work += moving_grain_steps(column, times, 1.0 / dt, k, stretches=shadow)
+            work += moving_grain_steps(column, order_check_outputs(times), 2.0 / dt, 2 * k, stretches=shadow)
     seconds = work * NS_PER_GRAIN_STEP[scene["method"]] * 1e-9 + 2 * len(times) * OUTPUT_S
     seconds += passage_samples(scene) * SUB_SAMPLE_S
     return request(seconds, STATE_ARRAYS * scene["n_grains"] * 8 / 1e6)

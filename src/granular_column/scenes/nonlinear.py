@@ -203,6 +203,7 @@ def measure_scene(
     rest=1e-8,
     progress=None,
     peak_tol=None,
+    step_route=None,
     sensors=None,
     passages=False,
     **options,
@@ -212,7 +213,8 @@ def measure_scene(
     (every sensor_interval until the linear front passes :func:`sensor_stop_depth`; the
     steppers' dense output keeps the steps where they are, solvers.dense), or with
     ``passages`` only around each passage, inside the output intervals
-    (``measure.passages.PassageSensors``: the deep scene's, a kick-drift stepper). Returns
+    (``measure.passages.PassageSensors``: the deep scene's, a kick-drift stepper).
+    ``step_route``: the step check's (None: STEP_ROUTE). Returns
     (track, min_overlap, (maxima, trace) or None), as ``Sensors.result()``; RunError as
     :func:`measure_sensors` (or PassageSensors)."""
     times = np.asarray(times, dtype=float)
@@ -243,7 +245,7 @@ def measure_scene(
     shadow = window.get("check_max_dev") if window.get("check_outputs") else None  # (None: no shadow ran)
     track.attrs.update(window_max=window.get("window_max"), self_check=shadow)
     if peak_tol is not None:
-        check = check_step(column, track, method, peak_tol, **options)
+        check = check_step(column, track, method, peak_tol, route=step_route or STEP_ROUTE, **options)
         track.attrs.update(step_check=check.estimate, step_route=check.route)
     if sensors is None:
         return track, min_overlap, None

@@ -9,7 +9,8 @@ the scene's), each epsilon followed until its velocity peak passes ``stop_depth`
 * :func:`speed_epsilons`: the epsilons of ``speed_runs``, impact speeds (m/s) of the axis
   material's beads run at their own epsilon beside the grid (their cells of the impact-speed
   table read those runs, not an interpolation between the grid's);
-* :func:`run_options`: the options of one epsilon's run (``epsilon_options`` over the scene's);
+* :func:`run_options`, :func:`run_route`: the options of one epsilon's run (``epsilon_options`` over
+  the scene's) and its step check's route;
 * :func:`linked`: whether the deep scene runs its column (else the workflow leaves this scene
   out and says so: a config that shrinks the deep scene, as .test/config.yaml does);
 * :func:`check_deep`: what a schema cannot check (ConfigError naming the key and the value).
@@ -39,6 +40,7 @@ from granular_column.models.beads import elastic_units
 from granular_column.reads import Keys
 from granular_column.scenes.grid import interval_times
 from granular_column.scenes.nonlinear import (
+    STEP_ROUTE,
     max_stop_depth,
     measure_scene,
     sensor_stop_depth,
@@ -114,10 +116,27 @@ def deep_scene(config):
 def run_options(scene, epsilon):
     """The options of the run at ``epsilon``: the scene's, with that epsilon's entry of
     ``epsilon_options`` (if any) over them."""
+    entry = _entry(scene, epsilon)
+    return {**scene["options"], **entry.get("options", {})}
+
+
+# The step check's routes (solvers.step_check) an entry of epsilon_options may name
+STEP_ROUTES = ("coarse", "doubling")
+
+
+def run_route(scene, epsilon):
+    """The route of the step check of the run at ``epsilon``: its entry's ``step_route``, else
+    the scenes' (scenes.nonlinear.STEP_ROUTE). "doubling" where the coarse estimate is always
+    above peak_tol: such a run pays for both checks (config.yaml's nonlinear_deep)."""
+    return _entry(scene, epsilon).get("step_route", STEP_ROUTE)
+
+
+def _entry(scene, epsilon):
+    """The entry of ``epsilon_options`` for ``epsilon`` ({} if none)."""
     for entry in scene["epsilon_options"]:
         if float(entry["epsilon"]) == float(epsilon):
-            return {**scene["options"], **entry["options"]}
-    return dict(scene["options"])
+            return entry
+    return {}
 
 
 def linked(config):
@@ -168,6 +187,11 @@ def check_deep(config):
                 f"{scene['axis_material']} beads, outside [{MIN_EPSILON:g}, {MAX_EPSILON:g}]"
             )
     for entry in scene["epsilon_options"]:
+        if entry.get("step_route", STEP_ROUTE) not in STEP_ROUTES:
+            raise ConfigError(
+                f"{where}['epsilon_options']: step_route={entry['step_route']!r} must be one of "
+                f"{list(STEP_ROUTES)} (solvers.step_check)"
+            )
         if "speed" in entry and float(entry["speed"]) not in map(float, scene["speed_runs"]):
             raise ConfigError(
                 f"{where}['epsilon_options']: speed={entry['speed']:g} must be one of "
@@ -211,7 +235,8 @@ def check_deep(config):
 
 def measure_deep(scene, column, dt, *, progress=None):
     """One run of the deep scene at ``column``'s epsilon, step ``dt``: the peak track to
-    stop_depth with its step check (``peak_tol``; the check reruns the track alone) and, in the
+    stop_depth with its step check (``peak_tol``, by ``step_route``, the epsilon's
+    :func:`run_route`; the check reruns the track alone) and, in the
     same run, the sensors' records around each passage (``scenes.nonlinear.measure_scene``
     with ``passages``: ``measure.passages.PassageSensors``, sampled inside the output
     intervals). Returns (track, maxima, trace): the track as ``measure_peaks`` gives it, the
@@ -224,6 +249,7 @@ def measure_deep(scene, column, dt, *, progress=None):
         stop_depth=scene["stop_depth"],
         progress=progress,
         peak_tol=scene.get("peak_tol"),
+        step_route=scene.get("step_route", STEP_ROUTE),
         sensors=(scene["sensors"], scene["interval"], scene["sensor_interval"]),
         passages=True,
         dt=dt,
