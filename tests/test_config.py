@@ -256,6 +256,7 @@ def test_largest_front_depth_keeps_the_front_and_its_span_inside():
         {"epsilon": 30.0, "speed": 0.03, "options": {}},
         {"options": {"lag_safety": 3.0}},
         {"speed": -0.1, "options": {}},
+        {"epsilon": 10.0, "step_route": "half"},
     ],
 )
 def test_schema_takes_a_deep_runs_options_by_its_epsilon_or_its_speed(config, entry):

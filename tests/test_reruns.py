@@ -335,16 +335,27 @@ DEEP_CHAIN = {
 }
 
 
+def deep_entry(c, epsilon):
+    """The epsilon_options entry of ``epsilon`` in config ``c``."""
+    return next(e for e in c["nonlinear_deep"]["epsilon_options"] if e.get("epsilon") == epsilon)
+
+
 def lag_safety(c):
-    c["nonlinear_deep"]["epsilon_options"][0]["options"]["lag_safety"] = 4.0
+    deep_entry(c, 30.0)["options"]["lag_safety"] = 4.0
+
+
+def step_route(c):
+    deep_entry(c, 30.0)["step_route"] = "doubling"
 
 
 DEEP_OPTIONS = case("deep_options", change=lag_safety)
+DEEP_ROUTE = case("deep_route", change=step_route)
 
 
-@uses(DEEP_OPTIONS)
-def test_a_deep_runs_own_options_rerun_its_chain_alone(plans):
+@uses(DEEP_OPTIONS, DEEP_ROUTE)
+def test_a_deep_runs_own_options_and_step_route_rerun_its_chain_alone(plans):
     assert planned(plans, DEEP_OPTIONS) == DEEP_CHAIN
+    assert planned(plans, DEEP_ROUTE) == DEEP_CHAIN
 
 
 DEEP_EPSILON = case("deep_epsilon", change=lambda c: c["nonlinear_deep"]["epsilon"].append(150.0))
