@@ -2,10 +2,11 @@
 what the per-interval state operations cost.
 
 - ``split``: one run of the deep nonlinear scene (as ``bench_hertz --tables deep-run``: config.yaml's
-  ``nonlinear_deep``, rkn4, the moving window with its shadow and window_step, the front to 0.9 N)
-  with the time spent in the kernels (``ForceLaw.kick_drift``), in the cone check's carry of the
-  fronts (``cone_tables.Tables.carry``) and in the cut rule (``Tables.back_edge``), each summed
-  over its calls (and the live fronts the carry takes), and the rest (the run less those three:
+  ``nonlinear_deep``, rkn4, the moving window with window_step and, as the scene runs it, no shadow:
+  ``step_check.checked_options``; the front to 0.9 N) with the time spent in the kernels
+  (``ForceLaw.kick_drift``), in the cone check's carry of the fronts (``cone_tables.Tables.carry``)
+  and in the cut rule (``Tables.back_edge``), each summed over its calls (and the live groups of
+  cuts the carry takes, ``wake_cone.WakeCheck``), and the rest (the run less those three:
   the Python of the driver, the dense output, the step control and the checks). The timers
   wrap the three methods for this run only.
 - ``state``: a stepper's ``resize`` (before each interval) and ``drop`` (at each cut) of a run
@@ -63,9 +64,10 @@ def split(record, n=100_000, epsilon=100.0):
     from granular_column.scenes.nonlinear import scene_step
     from granular_column.scenes.nonlinear_deep import deep_scene, run_options
     from granular_column.solvers.run import observe
+    from granular_column.solvers.step_check import checked_options
 
     scene = deep_scene(yaml.safe_load(_common.CONFIG.read_text()))
-    method, options = scene["method"], run_options(scene, epsilon)
+    method, options = scene["method"], checked_options(run_options(scene, epsilon))
     column = HertzColumn(scene["alpha"], n, epsilon)
     dt = scene_step({**scene, "n_grains": n}, epsilon)
     times = np.arange(10.0, float(theory.front_arrival_time(0.9 * n, scene["alpha"])), 10.0)
@@ -87,14 +89,15 @@ def split(record, n=100_000, epsilon=100.0):
         record.value(f"split/{key}_s", value)
     record.value("split/grain_steps", grain_steps)
     record.value("split/outputs", len(times))
-    record.value("split/carried_fronts", int(np.sum(fronts)))
-    record.value("split/live_fronts_max", int(np.max(fronts)))
+    record.value("split/carried_groups", int(np.sum(fronts)))
+    record.value("split/live_groups_max", int(np.max(fronts)))
     print(
         f"deep run N={n}, eps={epsilon:g}: {wall:.2f} s, {len(times)} outputs, "
         f"{grain_steps:.3e} grain-steps; kernels {spent['kick_drift']:.2f} s "
         f"({spent['kick_drift'] / grain_steps * 1e9:.2f} ns a grain-step), "
-        f"carry {spent['carry']:.2f} s ({len(fronts)} calls, {np.mean(fronts):.0f} live fronts on average, "
-        f"{np.max(fronts)} at most, {spent['carry'] / np.sum(fronts) * 1e9:.0f} ns a front), "
+        f"carry {spent['carry']:.2f} s ({len(fronts)} calls, {np.mean(fronts):.0f} live groups of cuts "
+        f"on average, "
+        f"{np.max(fronts)} at most, {spent['carry'] / np.sum(fronts) * 1e9:.0f} ns a group), "
         f"back_edge {spent['back_edge']:.2f} s, rest {rest:.2f} s "
         f"({rest / len(times) * 1e6:.0f} us an output)",
         flush=True,

@@ -102,6 +102,58 @@ def test_the_cone_check_carries_a_front_through_the_measured_wake():
     assert gap > 0 and check.fronts.size == 0  # its reach lies behind grain 5000: retired
 
 
+def test_the_check_carries_cuts_in_groups_that_bound_each_cuts_own_reach():
+    """wake_cone.WakeCheck carries the cuts whose fronts lie within MERGE_WIDTH as one group:
+    against every cut carried on its own (here, through wakes whose ratios vary from front to
+    front and from output to output), each live cut's front lies inside a group, and the
+    farthest reach is never nearer than the cuts' own, and no farther than MERGE_WIDTH plus
+    the margin's cube root of it; the groups are far fewer than the cuts. The numpy path
+    (no travel tables) carries the same groups bit for bit."""
+    from granular_column.solvers.window.wake_cone import MERGE_WIDTH, Wake, WakeCheck, WakeCone
+
+    column = HertzColumn(1.5, 20_000, 1e4)  # its energy bound is 1.8 times the static speed
+    times = np.arange(10.0, 600.0, 10.0)
+    margin, span = 8.0, 10.0
+    cone = WakeCone(column, times, 0.525, margin, 1.5, np.full(len(times), np.inf))
+    rng = np.random.default_rng(11)
+    checks = [
+        WakeCheck(cone),
+        WakeCheck(WakeCone(column, times, 0.525, margin, 1.5, np.full(len(times), np.inf))),
+    ]
+    checks[1].cone.tables = None  # the numpy path
+    own_z, own_f = np.empty(0), np.empty(0)
+    previous = None
+    for j in range(len(times)):
+        first = 1000.0 + 25.0 * j
+        for _ in range(4):  # four cuts an output, a fraction of a grain apart
+            z_b = first + rng.uniform(0.0, 1.5)
+            own_z, own_f = np.append(own_z, z_b), np.append(own_f, z_b)
+            for check in checks:
+                check.cut(z_b)
+        # a ratio that falls by 0.5 within a grain or two somewhere among the cuts' fronts: the
+        # fronts behind it move faster, and a cut may overtake another
+        depth = 801.0 + np.arange(6000)
+        drop = rng.uniform(own_f.min(), own_f.max()) - cone.lookback(span)
+        ratio = np.where(depth < drop, 1.5, 1.0) + rng.uniform(0.0, 1e-3, depth.size)
+        wake = Wake(800, ratio, 6700.0)
+        gaps = [check.step(j, span, first, 0.0, wake) for check in checks]
+        rho = wake.ratio(own_f - cone.lookback(span))
+        rho = rho if previous is None else np.maximum(rho, previous.ratio(own_f - cone.lookback(span)))
+        own_f = cone.front(own_f, span, rho)
+        reach = cone.reach(own_z, own_f)
+        farthest, live = reach.max(), reach >= first
+        own_z, own_f, previous = own_z[live], own_f[live], wake
+        grouped = checks[0]
+        assert farthest <= -gaps[0] <= farthest + MERGE_WIDTH + margin * np.cbrt(MERGE_WIDTH)
+        inside = (grouped.backs[:, None] <= own_f) & (own_f <= grouped.fronts[:, None])
+        assert inside.any(axis=0).all()
+        assert gaps[0] == gaps[1] and all(
+            np.array_equal(getattr(grouped, name), getattr(checks[1], name))
+            for name in ("backs", "fronts", "origins")
+        )
+    assert 2 * grouped.fronts.size < own_f.size
+
+
 @pytest.mark.parametrize("epsilon", [1e-3, 100.0, 1e4])
 def test_below_the_speed_floor_the_wakes_flow_alone_gives_the_same_fronts_and_edges(epsilon):
     """cone_tables skips the energy bound's lookup where the wake's ratio lies below the least
@@ -127,7 +179,9 @@ def test_below_the_speed_floor_the_wakes_flow_alone_gives_the_same_fronts_and_ed
         carried, edges = [], []
         for speed_floor in (floor, 0.0):  # 0: both flows everywhere
             tables.speed_floor = speed_floor
-            carried.append(tables.carry(fronts, origins, 10.0, 50.0, wake, wake, 8.0, 0.0))  # all live
+            carried.append(
+                tables.carry(fronts, fronts, origins, 10.0, 50.0, wake, wake, 8.0, 0.0, 0.0)
+            )  # all live
             starts = [
                 _back(z, t, rho, tables.tables, np.zeros(2, np.int64), speed_floor)
                 for z, t in zip(target, tau, strict=True)

@@ -40,16 +40,19 @@ class Tables:
         ratio = np.diff(travel_0) / np.diff(travel)
         self.speed_floor = float(ratio.min()) / (1 + FLOOR_MARGIN)
 
-    def carry(self, fronts, origins, span, lookback, wake, previous, margin, first):
-        """WakeCheck.step's carry: each front after ``span``, at the larger ratio of ``wake``
-        and ``previous`` (wake_cone.Wake; None: the energy bound alone, or no previous output)
-        from ``lookback`` behind it on. Returns the fronts and origins of the cuts whose reach
-        is ``first`` or deeper (the live ones), the farthest reach of all (NaN propagates) and
-        the largest ratio used (1.0 without a wake)."""
+    def carry(self, backs, fronts, origins, span, lookback, wake, previous, margin, first, width):
+        """WakeCheck.step's carry of its groups of cuts (nearest front ``backs``, farthest
+        ``fronts``, shallowest ``origins``) after ``span``, at the larger ratio of ``wake`` and
+        ``previous`` (wake_cone.Wake; None: the energy bound alone, or no previous output) from
+        ``lookback`` behind each front on. Returns the groups whose reach is ``first`` or deeper
+        (the live ones; merged where their fronts span no more than ``width``,
+        :func:`merge_groups`), the farthest reach of all (NaN propagates) and the largest ratio
+        used (1.0 without a wake)."""
         now, prev = (_suffix(x) for x in (wake, previous))
         return _carry(
-            fronts, origins, span, lookback, *now, *prev, margin, first, self.tables, self.speed_floor
-        )
+            backs, fronts, origins, span, lookback, *now, *prev, margin, first, width, self.tables,
+            self.speed_floor,
+        )  # fmt: skip
 
     def back_edge(self, i, t_c, offsets, span_ends, protected, edge):
         """WakeCone.back_edge in one call. ``protected``: (z0, length, protect, times, seen,
@@ -175,27 +178,66 @@ def _back_edge(
 
 
 @njit(cache=True)
-def _carry(fronts, origins, span, lookback, now, lo, prev, prev_lo, margin, first, tables, floor):
-    travel, grains, travel_0, grains_0 = tables
-    new = np.empty_like(fronts)
+def _carry(
+    backs, fronts, origins, span, lookback, now, lo, prev, prev_lo, margin, first, width, tables, floor
+):
+    new_backs, new_fronts = np.empty_like(backs), np.empty_like(fronts)
     kept = np.empty_like(origins)
     rho_max, farthest = 1.0, -np.inf
-    j, j_0, live = 0, 0, 0
+    j, j_0, live = 0, 0, 0  # the brackets of the two tables' last lookups (travel.reach)
     for k in range(fronts.shape[0]):
-        if now.shape[0]:
-            rho = wake_ratio(now, lo, fronts[k] - lookback)
-            if prev.shape[0]:
-                rho = max(rho, wake_ratio(prev, prev_lo, fronts[k] - lookback))
-            rho_max = max(rho_max, rho)
-            front, j_0 = reach(fronts[k], rho * span, travel_0, grains_0, j_0)
-            if not rho < floor:  # else the wake's flow is the nearer: the energy bound's is skipped
-                energy, j = reach(fronts[k], span, travel, grains, j)
-                front = np.minimum(energy, front)
-        else:
-            front, j = reach(fronts[k], span, travel, grains, j)
+        # the farthest front at the largest ratio any member meets (from the nearest on), the
+        # nearest at the smallest (from the farthest on): one flow where they coincide
+        front, rho, j, j_0 = _carried(
+            fronts[k], backs[k], span, lookback, now, lo, prev, prev_lo, tables, floor, j, j_0
+        )
+        rho_max = max(rho_max, rho)
+        back = front
+        if backs[k] != fronts[k]:
+            back, _, j, j_0 = _carried(
+                backs[k], fronts[k], span, lookback, now, lo, prev, prev_lo, tables, floor, j, j_0
+            )
         reached = front + margin * np.cbrt(np.maximum(front - origins[k], 0.0)) + 2 * margin
         farthest = np.maximum(farthest, reached)
         if reached >= first:
-            new[live], kept[live] = front, origins[k]
+            new_backs[live], new_fronts[live], kept[live] = back, front, origins[k]
             live += 1
-    return new[:live], kept[:live], farthest, rho_max
+    backs, fronts, origins = merge_groups(new_backs[:live], new_fronts[:live], kept[:live], width)
+    return backs, fronts, origins, farthest, rho_max
+
+
+@njit(cache=True, inline="always")
+def _carried(front, at, span, lookback, now, lo, prev, prev_lo, tables, floor, j, j_0):
+    """A front after ``span``, at the larger ratio of the two wakes (``now``, ``prev``: their
+    suffixes; empty: the energy bound alone, or no previous output) from ``lookback`` behind
+    depth ``at`` on, and that ratio (1.0 without a wake); ``j``, ``j_0``: the brackets of the
+    two tables (travel.reach), returned updated."""
+    travel, grains, travel_0, grains_0 = tables
+    if not now.shape[0]:
+        reached, j = reach(front, span, travel, grains, j)
+        return reached, 1.0, j, j_0
+    rho = wake_ratio(now, lo, at - lookback)
+    if prev.shape[0]:
+        rho = max(rho, wake_ratio(prev, prev_lo, at - lookback))
+    reached, j_0 = reach(front, rho * span, travel_0, grains_0, j_0)
+    if not rho < floor:  # else the wake's flow is the nearer: the energy bound's is skipped
+        energy, j = reach(front, span, travel, grains, j)
+        reached = np.minimum(energy, reached)
+    return reached, rho, j, j_0
+
+
+@njit(cache=True)
+def merge_groups(backs, fronts, origins, width):
+    """Neighbouring groups of cuts (in the order given) whose fronts together span no more than
+    ``width`` grains, merged: the nearest front, the farthest and the shallowest origin of each
+    merged group (wake_cone.WakeCheck). Returns (backs, fronts, origins)."""
+    count = 0
+    for k in range(fronts.shape[0]):
+        if count and max(fronts[k], fronts[count - 1]) - min(backs[k], backs[count - 1]) <= width:
+            backs[count - 1] = min(backs[k], backs[count - 1])
+            fronts[count - 1] = max(fronts[k], fronts[count - 1])
+            origins[count - 1] = min(origins[k], origins[count - 1])
+        else:
+            backs[count], fronts[count], origins[count] = backs[k], fronts[k], origins[k]
+            count += 1
+    return backs[:count], fronts[:count], origins[:count]

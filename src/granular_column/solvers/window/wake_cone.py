@@ -68,6 +68,7 @@ from granular_column.solvers.window.cone_tables import (
     EDGE_TRIES,
     Tables,
     later_outputs,
+    merge_groups,
     suffix_max,
     wake_ratio,
 )
@@ -96,6 +97,11 @@ ENERGY_BOUND_LEAD = 0.0
 # a few more grains kept a few outputs longer, which is safe (the cone check tests the cuts
 # made) and at most doubles the sum of both costs.
 RULE_COST = 1e5
+# The check carries cuts whose fronts lie within this many grains of each other as one group
+# (WakeCheck): its reach bounds each member's, by at most this width plus the margin times its
+# cube root. The live cuts of a deep run lie a fraction of a grain apart, and carrying each on
+# its own was most of the check's cost (docs/benchmarks.md, "The carry in groups").
+MERGE_WIDTH = 1.0
 
 
 class Wake:
@@ -310,17 +316,26 @@ class WakeCone:
 
 class WakeCheck:
     """The check of every cut (module docstring): the fronts of the live cuts, carried from
-    output to output through the measured wake."""
+    output to output through the measured wake, in groups. Cuts whose fronts together span no
+    more than MERGE_WIDTH grains are carried as one group: its nearest front (``backs``), its
+    farthest (``fronts``) and its shallowest origin (``origins``). The farthest moves at the
+    largest ratio any member meets (from the nearest front on: the ratios' suffix maximum
+    falls with depth), the nearest at the smallest, so every member's front stays between
+    them, and the group's reach, from the farthest front and the shallowest origin, bounds
+    every member's. The check is then as strict as cut by cut or stricter: the reach of a
+    group lies beyond its members' by at most MERGE_WIDTH plus the margin times its cube root
+    (the youngest cuts'; less as they age; a single cut's is its own)."""
 
     def __init__(self, cone):
         self.cone = cone
-        self.origins, self.fronts = np.empty(0), np.empty(0)
+        self.origins, self.fronts, self.backs = np.empty(0), np.empty(0), np.empty(0)
         self.wake = None  # the previous output's
         self.worst_gap, self.rho_max = None, 1.0
 
     def cut(self, z_b, t_c=None):
         self.origins = np.append(self.origins, z_b)
         self.fronts = np.append(self.fronts, z_b)
+        self.backs = np.append(self.backs, z_b)
 
     def report(self):
         return {"cone_worst_gap": self.worst_gap, "wake_ratio_max": self.rho_max}
@@ -330,27 +345,39 @@ class WakeCheck:
         whose wake is ``wake`` (None: the energy bound alone); return the gap between what is
         measured from depth ``needed`` on and the farthest reach (None: no live cut). Retires
         the cuts reaching no further than the window's ``first`` grain (1-based)."""
-        cone, fronts = self.cone, self.fronts
+        cone = self.cone
         previous, self.wake = self.wake, wake
-        if not fronts.size:
+        if not self.fronts.size:
             return None
         if cone.tables is not None:
-            self.fronts, self.origins, farthest, rho_max = cone.tables.carry(
-                fronts, self.origins, span, cone.lookback(span), wake, previous, cone.margin, first
-            )
-            self.rho_max = max(self.rho_max, rho_max)
+            carried = cone.tables.carry(
+                self.backs, self.fronts, self.origins, span, cone.lookback(span), wake, previous, cone.margin,
+                first, MERGE_WIDTH,
+            )  # fmt: skip
+            self.backs, self.fronts, self.origins, farthest, rho_max = carried
         else:
-            rho = None
-            if wake is not None:
-                depth = fronts - cone.lookback(span)
-                rho = wake.ratio(depth)
-                if previous is not None:
-                    rho = np.maximum(rho, previous.ratio(depth))
-                self.rho_max = max(self.rho_max, float(rho.max()))
-            fronts = cone.front(fronts, span, rho)
+            backs, fronts, rho_max = self.backs, self.fronts, 1.0
+            fastest = slowest = None
+            if (
+                wake is not None
+            ):  # the largest ratio from the nearest front on, the smallest from the farthest
+                fastest, slowest = (
+                    self.ratio(wake, previous, z - cone.lookback(span)) for z in (backs, fronts)
+                )
+                rho_max = float(fastest.max())
+            fronts, backs = cone.front(fronts, span, fastest), cone.front(backs, span, slowest)
             reach = cone.reach(self.origins, fronts)
             farthest, live = reach.max(), reach >= first
-            self.origins, self.fronts = self.origins[live], fronts[live]
+            self.backs, self.fronts, self.origins = merge_groups(
+                backs[live], fronts[live], self.origins[live], MERGE_WIDTH
+            )
+        self.rho_max = max(self.rho_max, rho_max)
         gap = float(needed - farthest)
         self.worst_gap = gap if self.worst_gap is None else min(self.worst_gap, gap)
         return gap
+
+    @staticmethod
+    def ratio(wake, previous, depth):
+        """The larger ratio of this output's wake and the previous one's (None: none) from ``depth`` on."""
+        rho = wake.ratio(depth)
+        return rho if previous is None else np.maximum(rho, previous.ratio(depth))
