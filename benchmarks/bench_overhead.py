@@ -7,8 +7,10 @@ what the per-interval state operations cost.
   (``ForceLaw.kick_drift``), in the cone check's carry of the fronts (``cone_tables.Tables.carry``)
   and in the cut rule (``Tables.back_edge``), each summed over its calls (and the live groups of
   cuts the carry takes, ``wake_cone.WakeCheck``), and the rest (the run less those three:
-  the Python of the driver, the dense output, the step control and the checks). The timers
-  wrap the three methods for this run only.
+  the Python of the driver, the dense output, the step control and the checks). Then the same
+  for its step check's coarse companion (``step_check.companion_options`` at r dt, r = min(2,
+  STABLE_MARGIN stable_dt / dt): the shadow's cut rule) over the run's outputs. The timers wrap
+  the three methods for these runs only.
 - ``state``: a stepper's ``resize`` (before each interval) and ``drop`` (at each cut) of a run
   state on 1500 grains (the deep run's window at 10^6 grains), microseconds a call.
 
@@ -60,18 +62,39 @@ def summed_time(spent, owner, name, sizes=None):
 def split(record, n=100_000, epsilon=100.0):
     import yaml
 
-    from granular_column.measure.observers import PeakTrack
     from granular_column.scenes.nonlinear import scene_step
     from granular_column.scenes.nonlinear_deep import deep_scene, run_options
-    from granular_column.solvers.run import observe
-    from granular_column.solvers.step_check import checked_options
+    from granular_column.solvers.run import stable_dt
+    from granular_column.solvers.step_check import STABLE_MARGIN, checked_options, companion_options
 
     scene = deep_scene(yaml.safe_load(_common.CONFIG.read_text()))
     method, options = scene["method"], checked_options(run_options(scene, epsilon))
     column = HertzColumn(scene["alpha"], n, epsilon)
-    dt = scene_step({**scene, "n_grains": n}, epsilon)
+    options = {**options, "dt": scene_step({**scene, "n_grains": n}, epsilon)}
     times = np.arange(10.0, float(theory.front_arrival_time(0.9 * n, scene["alpha"])), 10.0)
-    observe(column, times[:2], [PeakTrack(times[:2])], method, dt=dt, **options)  # warm-up
+    track = timed_run(record, "split", column, times, method, options, f"deep run N={n}, eps={epsilon:g}")
+    # the step check's coarse companion (solvers.step_check: at r dt under the shadow's cut rule)
+    ratio = min(2.0, STABLE_MARGIN * stable_dt(column, method, **options) / options["dt"])
+    companion = companion_options(options, factor=1 / ratio)
+    timed_run(
+        record,
+        "split/companion",
+        column,
+        track["t"].to_numpy(),
+        method,
+        companion,
+        f"  its companion at {ratio:.3g} dt",
+    )
+
+
+def timed_run(record, key, column, times, method, options, label):
+    """One run through ``times`` (its peak track to depth 0.9 N), timed with its kernels, carry
+    and cut rule summed apart; recorded under ``key``, printed after ``label``. Returns the
+    peak track."""
+    from granular_column.measure.observers import PeakTrack
+    from granular_column.solvers.run import observe
+
+    observe(column, times[:2], [PeakTrack(times[:2])], method, **options)  # warm-up
     spent, fronts = {}, []
     with (
         summed_time(spent, ForceLaw, "kick_drift"),
@@ -79,29 +102,29 @@ def split(record, n=100_000, epsilon=100.0):
         summed_time(spent, Tables, "back_edge"),
     ):
         start = time.perf_counter()
-        run = observe(column, times, [PeakTrack(times, 0.9 * n)], method, dt=dt, **options)
+        run = observe(column, times, [PeakTrack(times, 0.9 * column.n_grains)], method, **options)
         wall = time.perf_counter() - start
     rest = wall - sum(spent.values())
     track = np.ascontiguousarray(run.results[0].to_numpy())  # as tools/run_fingerprint.py hashes it
     print(f"peak track sha256 {hashlib.sha256(track.tobytes()).hexdigest()[:16]}")
     grain_steps = run.work["grain_steps"]
-    for key, value in (("run", wall), *spent.items(), ("rest", rest)):
-        record.value(f"split/{key}_s", value)
-    record.value("split/grain_steps", grain_steps)
-    record.value("split/outputs", len(times))
-    record.value("split/carried_groups", int(np.sum(fronts)))
-    record.value("split/live_groups_max", int(np.max(fronts)))
+    for name, value in (("run", wall), *spent.items(), ("rest", rest)):
+        record.value(f"{key}/{name}_s", value)
+    record.value(f"{key}/grain_steps", grain_steps)
+    record.value(f"{key}/outputs", len(times))
+    record.value(f"{key}/carried_groups", int(np.sum(fronts)))
+    record.value(f"{key}/live_groups_max", int(np.max(fronts)))
     print(
-        f"deep run N={n}, eps={epsilon:g}: {wall:.2f} s, {len(times)} outputs, "
-        f"{grain_steps:.3e} grain-steps; kernels {spent['kick_drift']:.2f} s "
+        f"{label}: {wall:.2f} s, {len(times)} outputs, {grain_steps:.3e} grain-steps, window up to "
+        f"{run.self_check['window_max']} grains; kernels {spent['kick_drift']:.2f} s "
         f"({spent['kick_drift'] / grain_steps * 1e9:.2f} ns a grain-step), "
         f"carry {spent['carry']:.2f} s ({len(fronts)} calls, {np.mean(fronts):.0f} live groups of cuts "
-        f"on average, "
-        f"{np.max(fronts)} at most, {spent['carry'] / np.sum(fronts) * 1e9:.0f} ns a group), "
+        f"on average, {np.max(fronts)} at most, {spent['carry'] / np.sum(fronts) * 1e9:.0f} ns a group), "
         f"back_edge {spent['back_edge']:.2f} s, rest {rest:.2f} s "
         f"({rest / len(times) * 1e6:.0f} us an output)",
         flush=True,
     )
+    return run.results[0]
 
 
 def state(record):
