@@ -357,13 +357,11 @@ class WakeCheck:
             self.backs, self.fronts, self.origins, farthest, rho_max = carried
         else:
             backs, fronts, rho_max = self.backs, self.fronts, 1.0
+            # the largest ratio from the nearest front on, the smallest from the farthest
             fastest = slowest = None
-            if (
-                wake is not None
-            ):  # the largest ratio from the nearest front on, the smallest from the farthest
-                fastest, slowest = (
-                    self.ratio(wake, previous, z - cone.lookback(span)) for z in (backs, fronts)
-                )
+            if wake is not None:
+                back = cone.lookback(span)
+                fastest, slowest = (self.ratio(wake, previous, z - back) for z in (backs, fronts))
                 rho_max = float(fastest.max())
             fronts, backs = cone.front(fronts, span, fastest), cone.front(backs, span, slowest)
             reach = cone.reach(self.origins, fronts)
