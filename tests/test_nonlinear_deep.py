@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 
 from granular_column import Column, HertzColumn, stable_dt
-from granular_column.cost.hertz import moving_grain_steps
+from granular_column.cost.hertz import KICK_BOUND, ReplayColumn, moving_grain_steps
 from granular_column.errors import ConfigError
 from granular_column.measure.observers import PeakTrack
 from granular_column.models.beads import bead_units
@@ -182,6 +182,17 @@ def test_the_request_replays_the_window_from_above(epsilon):
     ratio = moving_grain_steps(column, times, 1.0 / dt) / run.work["grain_steps"]
     assert 1.0 <= ratio <= 1.5, ratio  # measured 1.16, 1.10, 1.21
     assert np.isfinite(ratio)
+
+
+@pytest.mark.parametrize("epsilon", [1e-3, 1.0, 100.0, 1e5])
+def test_the_replay_column_interpolates_the_energy_bound_within_1e_6(epsilon):
+    exact, replay = HertzColumn(1.5, 100_000, epsilon), ReplayColumn(1.5, 100_000, epsilon)
+    bound = exact.max_overlap(KICK_BOUND)
+    assert np.max(np.abs(replay.max_overlap(KICK_BOUND) / bound - 1)) < 1e-6
+    assert np.array_equal(replay.max_overlap(0.0), exact.max_overlap(0.0))
+    times = interval_times(10.0, 90_000, 1.5)
+    steps = [moving_grain_steps(column, times, 10.0, 16) for column in (exact, replay)]
+    assert abs(steps[1] / steps[0] - 1) < 1e-6, steps
 
 
 @pytest.mark.slow

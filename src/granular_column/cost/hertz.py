@@ -25,6 +25,7 @@ from granular_column.cost.constants import section
 from granular_column.cost.request import request
 from granular_column.errors import ConfigError
 from granular_column.models import theory
+from granular_column.models.bregman import excursion_bound
 from granular_column.models.hertz import HertzColumn
 from granular_column.scenes.grid import interval_times
 from granular_column.solvers.base import energy_bound
@@ -96,7 +97,7 @@ def run_cost(
         if dt is None or not (np.isfinite(dt) and dt > 0):
             raise ConfigError(f"dt must be a finite number > 0 for method={method!r}, got dt={dt!r}")
         steps_per_time = 1.0 / dt
-    column = HertzColumn(alpha, n_grains, epsilon, gravity=gravity)
+    column = _column(alpha, n_grains, float(epsilon), bool(gravity))
     work = window_grain_steps(column, t_end, output_every, steps_per_time, pulse_steps)
     ns = NS_PER_GRAIN_STEP[method] * (1.0 if column.three_halves else ALPHA_PENALTY)
     n_outputs = int(np.ceil(t_end / output_every)) + 1
@@ -216,6 +217,8 @@ MOVING_LEAD = 1.75
 # (wake_cone.ENERGY_BOUND_LEAD)
 REPLAY_AIRY = 2.0
 GUARD_GRAINS = 64  # the fewest grains a window computes (its guards)
+# The depths at which a replay's column solves for its energy bound (ReplayColumn)
+REPLAY_GRAINS = 2000
 
 
 def moving_grain_steps(
@@ -253,12 +256,38 @@ def moving_grain_steps(
     return total
 
 
+class ReplayColumn(HertzColumn):
+    """A Hertz column for the window replay of a request: its energy bound
+    (:meth:`HertzColumn.max_overlap`) from the excursion at REPLAY_GRAINS depths spaced evenly in
+    log depth, interpolated linearly in log-log between them (below the top's few grains, all
+    of them taken, the excursion is a power of the depth). A request's estimate, not a run's
+    bound: within 1e-6 of the exact one (tests/test_nonlinear_deep.py), without a root for each
+    of 10^6 grains at every deep run of every Snakemake invocation (docs/benchmarks.md)."""
+
+    def max_overlap(self, energy: float) -> np.ndarray:
+        cache = self.__dict__.setdefault("_replay_overlap", {})  # (frozen: the instance's own dict)
+        energy = float(energy)
+        if not energy >= 0:
+            raise ValueError(f"energy must be a number >= 0, got energy={energy!r}")
+        if energy not in cache:
+            static = self.static_overlap
+            cache[energy] = static
+            if energy > 0:
+                depths = np.unique(np.rint(np.geomspace(1, self.n_grains, REPLAY_GRAINS))).astype(int)
+                target = self.alpha * self.epsilon**2 * energy
+                excursion = excursion_bound(static[depths - 1], target, self.alpha)
+                every = np.log(np.arange(1, self.n_grains + 1))
+                cache[energy] = static + np.exp(np.interp(every, np.log(depths), np.log(excursion)))
+        return cache[energy]
+
+
 @lru_cache(maxsize=4)
-def _column(alpha, n_grains, epsilon) -> HertzColumn:
-    """One column per (alpha, N, epsilon) across the requests of a workflow, so that the
-    energy bound its window replay needs (``max_overlap``) is computed once for a deep run
-    and its step check."""
-    return HertzColumn(alpha, n_grains, epsilon)
+def _column(alpha, n_grains, epsilon, gravity=True) -> HertzColumn:
+    """One column per (alpha, N, epsilon) across the requests of a workflow (a ReplayColumn
+    under gravity), so that its energy bound is computed once for a run and its step check."""
+    if gravity:
+        return ReplayColumn(alpha, n_grains, epsilon)
+    return HertzColumn(alpha, n_grains, epsilon, gravity=False)
 
 
 def passage_samples(scene) -> float:

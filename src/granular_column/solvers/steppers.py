@@ -75,6 +75,9 @@ STEP_GROWTH = 1e-6
 # MU_CHECKED (tests/test_damping.py); beyond it the least of MU_POINTS values is taken.
 MU_CHECKED = 1.0
 MU_POINTS = 17
+# The grid points of h whose damped step matrices one stack takes (_stability_interval): the
+# blocks after the first unstable point are skipped (it lies at 2 of 3 for verlet, 2.83 of 9 for rk4)
+SCAN_BLOCK = 512
 
 # Blanes & Moan, J. Comput. Appl. Math. 142, 313 (2002), Table 3, SRKN_6^b (order 4):
 # kick b1, drift a1, kick b2, drift a2, kick b3, drift a3, kick b4, then the mirror image.
@@ -245,7 +248,8 @@ class Stepper(dense.DenseStepping, Solver):
 @cache
 def _stability_interval(cls, options, spacing=1e-3):
     """First h = omega*dt where the one-step spectral radius exceeds 1 + STEP_GROWTH (the
-    damped step matrices take the whole grid of h at once, as a stack: one batch of eigvals)."""
+    damped step matrices take the grid of h in blocks of SCAN_BLOCK, each a stack: one batch of
+    eigvals, the same values as the whole grid's)."""
     options = dict(options)
     if options.get("damping", 0.0) < 0:
         raise ConfigError(f"damping must be >= 0 (mu = omega tau), got damping={options['damping']!r}")
@@ -254,11 +258,14 @@ def _stability_interval(cls, options, spacing=1e-3):
         return cls.spectral_radius(h, **options) - 1 - STEP_GROWTH
 
     n_grid = int(round((2 * cls.matvecs_per_step + 1) / spacing))
-    if "damping" in options:  # the damped step matrices take the whole grid at once
-        grid = spacing * np.arange(1, n_grid + 1)
-        radii = np.abs(np.linalg.eigvals(cls.step_matrix(grid, **options))).max(axis=-1)
-        unstable = np.flatnonzero(radii > 1 + STEP_GROWTH) + 1
-        first = [int(unstable[0])] if unstable.size else []
+    if "damping" in options:  # the damped step matrices take the grid a block at a time
+        grid, first = spacing * np.arange(1, n_grid + 1), []
+        for lo in range(0, n_grid, SCAN_BLOCK):  # up to the first unstable block
+            radii = np.abs(np.linalg.eigvals(cls.step_matrix(grid[lo : lo + SCAN_BLOCK], **options)))
+            unstable = np.flatnonzero(radii.max(axis=-1) > 1 + STEP_GROWTH)
+            if unstable.size:
+                first = [lo + int(unstable[0]) + 1]
+                break
     else:
         first = (i for i in range(1, n_grid + 1) if excess(i * spacing) > 0)
     for i in first:
