@@ -179,6 +179,27 @@ def test_stability_intervals():
     assert stable_dt(column, "verlet") == pytest.approx(2.0 / column.omega_max, rel=1e-9)
 
 
+@pytest.mark.parametrize("damping", [0.0, 0.5, 4.0])
+@pytest.mark.parametrize("method, options", STEPPERS, ids=ids(STEPPERS))
+def test_the_interval_scan_in_stacks_finds_the_one_by_one_scans_root(method, options, damping):
+    """The interval's scan takes the grid of h as stacks of step matrices (blocks); a stack has
+    its matrices' own radii, and the root is the one a scan of one matrix at a time brackets."""
+    from scipy.optimize import brentq
+
+    cls, shape = METHODS[method], {**options, **({"damping": damping} if damping else {})}
+    spacing, hs = 1e-3, np.linspace(0.01, 2.5, 50)
+    stacked = np.abs(np.linalg.eigvals(cls.step_matrix(hs, **shape))).max(axis=-1)
+    assert stacked == pytest.approx([cls.spectral_radius(h, **shape) for h in hs], rel=1e-12)
+
+    def excess(h):
+        return cls.spectral_radius(h, **shape) - 1 - steppers.STEP_GROWTH
+
+    first = next(i for i in range(1, 100_000) if excess(i * spacing) > 0)
+    one_by_one = brentq(excess, (first - 1) * spacing, first * spacing, xtol=1e-13) if first > 1 else 0.0
+    steppers._stability_interval.cache_clear()
+    assert cls.stability_interval(**shape) == one_by_one  # bit for bit
+
+
 @pytest.mark.parametrize("method, options", STEPPERS, ids=ids(STEPPERS))
 def test_stable_just_below_the_bound(method, options):
     column = Column(2.0, 200)

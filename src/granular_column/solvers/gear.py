@@ -85,7 +85,7 @@ class Gear5(Stepper):
             dtype=float,
         )
         # mismatch = (h^2/2)(-r0) - r2 on the predicted values; damped: (h^2/2)(-r0 - mu r1/h) - r2
-        if damping:  # h may be an array: a stack of matrices
+        if damping or np.ndim(h):  # h may be an array: a stack of matrices
             h = np.asarray(h, dtype=float)
             mismatch = np.zeros(h.shape + (6,))
             mismatch[..., 0], mismatch[..., 1], mismatch[..., 2] = -0.5 * h * h, -0.5 * h * damping, -1.0

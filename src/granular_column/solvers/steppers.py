@@ -75,8 +75,8 @@ STEP_GROWTH = 1e-6
 # MU_CHECKED (tests/test_damping.py); beyond it the least of MU_POINTS values is taken.
 MU_CHECKED = 1.0
 MU_POINTS = 17
-# The grid points of h whose damped step matrices one stack takes (_stability_interval): the
-# blocks after the first unstable point are skipped (it lies at 2 of 3 for verlet, 2.83 of 9 for rk4)
+# The grid points of h whose step matrices one stack takes (_stability_interval): the blocks
+# after the first unstable point are skipped (it lies at 2 of 3 for verlet, 2.83 of 9 for rk4)
 SCAN_BLOCK = 512
 
 # Blanes & Moan, J. Comput. Appl. Math. 142, 313 (2002), Table 3, SRKN_6^b (order 4):
@@ -247,9 +247,9 @@ class Stepper(dense.DenseStepping, Solver):
 
 @cache
 def _stability_interval(cls, options, spacing=1e-3):
-    """First h = omega*dt where the one-step spectral radius exceeds 1 + STEP_GROWTH (the
-    damped step matrices take the grid of h in blocks of SCAN_BLOCK, each a stack: one batch of
-    eigvals, the same values as the whole grid's)."""
+    """First h = omega*dt where the one-step spectral radius exceeds 1 + STEP_GROWTH: the grid
+    of h in blocks of SCAN_BLOCK, each a stack of step matrices (one batch of eigvals), brackets
+    the first unstable point, and brentq finds it from the single matrix's radius."""
     options = dict(options)
     if options.get("damping", 0.0) < 0:
         raise ConfigError(f"damping must be >= 0 (mu = omega tau), got damping={options['damping']!r}")
@@ -258,16 +258,13 @@ def _stability_interval(cls, options, spacing=1e-3):
         return cls.spectral_radius(h, **options) - 1 - STEP_GROWTH
 
     n_grid = int(round((2 * cls.matvecs_per_step + 1) / spacing))
-    if "damping" in options:  # the damped step matrices take the grid a block at a time
-        grid, first = spacing * np.arange(1, n_grid + 1), []
-        for lo in range(0, n_grid, SCAN_BLOCK):  # up to the first unstable block
-            radii = np.abs(np.linalg.eigvals(cls.step_matrix(grid[lo : lo + SCAN_BLOCK], **options)))
-            unstable = np.flatnonzero(radii.max(axis=-1) > 1 + STEP_GROWTH)
-            if unstable.size:
-                first = [lo + int(unstable[0]) + 1]
-                break
-    else:
-        first = (i for i in range(1, n_grid + 1) if excess(i * spacing) > 0)
+    grid, first = spacing * np.arange(1, n_grid + 1), []
+    for lo in range(0, n_grid, SCAN_BLOCK):  # the step matrices a block at a time, as a stack
+        radii = np.abs(np.linalg.eigvals(cls.step_matrix(grid[lo : lo + SCAN_BLOCK], **options)))
+        unstable = np.flatnonzero(radii.max(axis=-1) > 1 + STEP_GROWTH)
+        if unstable.size:  # (the blocks after the first unstable one are not needed)
+            first = [lo + int(unstable[0]) + 1]
+            break
     for i in first:
         if i == 1:
             return 0.0
@@ -305,7 +302,7 @@ class _KickDrift(Stepper):
         kick merged with the next step's opening one as the kernels merge them; the matrix is
         the cycle drift(d0) kick(k1) ... drift(d_last) kick(k_last + k0), whose powers are the
         run (an undamped kick is exact, and this cycle is the step above, conjugated)."""
-        if damping:  # h may be an array: a stack of matrices
+        if damping or np.ndim(h):  # h may be an array: a stack of matrices
             kicks = [*cls.kicks[1:-1], cls.kicks[-1] + cls.kicks[0]]
             matrix = np.eye(2)
             for drift, kick in zip(cls.drifts, kicks, strict=True):
@@ -354,7 +351,7 @@ class RK4(Stepper):
 
     @staticmethod
     def step_matrix(h, damping=0.0):
-        if damping:  # w'' = -w - mu v; h may be an array: a stack of matrices
+        if damping or np.ndim(h):  # w'' = -w - mu v; h may be an array: a stack of matrices
             z = _two_by_two(0, h, -np.asarray(h), -damping * np.asarray(h))
         else:
             z = np.array([[0, 1], [-1, 0]]) * h
