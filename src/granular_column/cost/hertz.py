@@ -262,7 +262,8 @@ class ReplayColumn(HertzColumn):
     log depth, interpolated linearly in log-log between them (below the top's few grains, all
     of them taken, the excursion is a power of the depth). A request's estimate, not a run's
     bound: within 1e-6 of the exact one (tests/test_nonlinear_deep.py), without a root for each
-    of 10^6 grains at every deep run of every Snakemake invocation (docs/benchmarks.md)."""
+    of 10^6 grains at every deep run of every Snakemake invocation (docs/solvers.md, "The energy
+    bound's cost")."""
 
     def max_overlap(self, energy: float) -> np.ndarray:
         cache = self.__dict__.setdefault("_replay_overlap", {})  # (frozen: the instance's own dict)
