@@ -23,7 +23,6 @@ from benchmarks import _common  # noqa: I001  (first: it sets the thread counts)
 
 import subprocess
 import sys
-import time
 
 import numpy as np
 
@@ -34,23 +33,19 @@ from granular_column.solvers import steppers
 EPSILONS = (1e-3, 1.0, 100.0, 1e5)
 
 
-def wall(call):
-    start = time.perf_counter()
-    result = call()
-    return result, time.perf_counter() - start
-
-
 def replay_table(record, n=1_000_000):
     print(f"## The replay's energy bound against the exact one (N = {n})\n")
     print("| epsilon | largest relative difference | exact (s) | replay (s) |\n|---:|---:|---:|---:|")
     for epsilon in EPSILONS:
-        exact, exact_s = wall(lambda: HertzColumn(1.5, n, epsilon).max_overlap(KICK_BOUND))  # noqa: B023
-        replay, replay_s = wall(lambda: ReplayColumn(1.5, n, epsilon).max_overlap(KICK_BOUND))  # noqa: B023
-        difference = float(np.max(np.abs(replay / exact - 1)))
+        exact, replay = (
+            _common.time_calls(lambda kind=kind: kind(1.5, n, epsilon).max_overlap(KICK_BOUND), 1)  # noqa: B023
+            for kind in (HertzColumn, ReplayColumn)
+        )
+        difference = float(np.max(np.abs(replay.result / exact.result - 1)))
         record.value(f"replay/eps={epsilon:g}/difference", difference)
-        record.time(f"replay/eps={epsilon:g}/exact", [exact_s])
-        record.time(f"replay/eps={epsilon:g}/replay", [replay_s])
-        print(f"| {epsilon:g} | {difference:.2g} | {exact_s:.3f} | {replay_s:.3f} |", flush=True)
+        record.time(f"replay/eps={epsilon:g}/exact", exact.walls)
+        record.time(f"replay/eps={epsilon:g}/replay", replay.walls)
+        print(f"| {epsilon:g} | {difference:.2g} | {exact.median:.3f} | {replay.median:.3f} |", flush=True)
     print()
 
 
@@ -59,25 +54,25 @@ def intervals_table(record):
     print("| method | damping | interval | s |\n|---|---:|---:|---:|")
     for cls, damping in ((steppers.RKN4, 0.0), (steppers.RK4, 0.0), (steppers.RK4, 4.0)):
         shape = (("damping", damping),) if damping else ()
-        walls = []
-        for _ in range(5):
+
+        def interval(cls=cls, shape=shape):
             steppers._stability_interval.cache_clear()
-            interval, seconds = wall(lambda: steppers._stability_interval(cls, shape))  # noqa: B023
-            walls.append(seconds)
-        record.time(f"intervals/{cls.name}/mu={damping:g}", walls)
-        print(f"| {cls.name} | {damping:g} | {interval:.6g} | {np.median(walls):.4f} |", flush=True)
+            return steppers._stability_interval(cls, shape)
+
+        timing = _common.time_calls(interval, 5)
+        record.time(f"intervals/{cls.name}/mu={damping:g}", timing.walls)
+        print(f"| {cls.name} | {damping:g} | {timing.result:.6g} | {timing.median:.4f} |", flush=True)
     print()
 
 
 def dry_run_table(record):
     command = [sys.executable, "-m", "snakemake", "-n", "all", "--forceall", "--cores", "1"]
-    walls = []
-    for _ in range(3):
-        _, seconds = wall(lambda: subprocess.run(command, cwd=_common.ROOT, capture_output=True, check=True))
-        walls.append(seconds)
-    record.time("dry-run/forced", walls)
-    each = ", ".join(f"{s:.1f}" for s in walls)
-    print(f"## Forced dry run of all: {each} s (median {np.median(walls):.1f})")
+    timing = _common.time_calls(
+        lambda: subprocess.run(command, cwd=_common.ROOT, capture_output=True, check=True), 3
+    )
+    record.time("dry-run/forced", timing.walls)
+    each = ", ".join(f"{s:.1f}" for s in timing.walls)
+    print(f"## Forced dry run of all: {each} s (median {timing.median:.1f})")
 
 
 TABLES = {
