@@ -277,14 +277,15 @@ def deep_run(record, n, epsilon):
     completed from ``nonlinear``, scenes.nonlinear_deep.deep_scene: method, dt_fraction,
     options with the moving window and window_step, that epsilon's own options from
     epsilon_options, peak_tol), the front to 0.9 N, and its step check by both routes of
-    solvers.step_check (scenes.nonlinear.check_step): "coarse" (Richardson against 1.11 dt,
+    solvers.step_check (scenes.track_check.check_step): "coarse" (Richardson against 1.11 dt,
     the scene's) and "doubling" (the run again at dt / 2, the check before it), timed one
     after the other on the same run."""
     import yaml
 
     from granular_column.measure.observers import PeakTrack
-    from granular_column.scenes.nonlinear import check_step, scene_step
+    from granular_column.scenes.nonlinear import scene_step
     from granular_column.scenes.nonlinear_deep import deep_scene, run_options
+    from granular_column.scenes.track_check import check_step
     from granular_column.solvers.run import observe
     from granular_column.solvers.step_check import checked_options
 

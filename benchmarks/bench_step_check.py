@@ -158,7 +158,7 @@ def deep_table(record, n=100_000):
     """The deep scene's runs (config.yaml ``nonlinear_deep``: the moving window, window_step,
     pulse_steps 16, forming_steps 128) at N = 10^5, the front to 0.9 N: the estimate of each
     route against the true error (dt / 8), and where the true error is largest (row, depth)."""
-    from granular_column.scenes.nonlinear import check_step
+    from granular_column.scenes.track_check import check_step
 
     deep = deep_config()
     print(f"\n## The deep scene's runs, N={n}, front to 0.9 N\n")
@@ -217,7 +217,7 @@ def deep_checks_table(record, n=1_000_000):
     """The deep scene's runs at N (its 10^6) by both routes, against the scene's peak_tol:
     each route's estimate, the coarse route's tie rows and their largest jump (no reference:
     at dt / 8 it would cost 8 runs)."""
-    from granular_column.scenes.nonlinear import check_step
+    from granular_column.scenes.track_check import check_step
 
     deep = deep_config()
     print(f"\n## The deep scene's step checks, N={n}, front to 0.9 N, peak_tol {deep['peak_tol']:g}\n")

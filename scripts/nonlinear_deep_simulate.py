@@ -12,7 +12,9 @@ from granular_column.scenes.grid import interval_times
 from granular_column.scenes.nonlinear_deep import measure_deep
 
 
-def main(params, outputs, log_path):
+def main(params, outputs, log_path, workers=1):
+    """``workers``: the job's threads (2 or more: the step check's first companion runs beside
+    the run, scenes.nonlinear.measure_scene; the same tables)."""
     log = logger_to(log_path)
     scene = params.scene
     column = HertzColumn(scene["alpha"], scene["n_grains"], params.epsilon)
@@ -30,7 +32,9 @@ def main(params, outputs, log_path):
         times[-1],
     )
     start = time.perf_counter()
-    track, maxima, trace = measure_deep(scene, column, params.dt, progress=progress_logger(log, every_s=10.0))
+    track, maxima, trace = measure_deep(
+        scene, column, params.dt, progress=progress_logger(log, every_s=10.0), workers=workers
+    )
     attrs = track.attrs
     log.info(
         "done in %.1f s with its step check: %d peaks to t=%g, deepest z_v=%.1f; %d steps (the shortest "
@@ -68,4 +72,4 @@ if __name__ == "__main__":
         from granular_column.pipeline.mock import mock_snakemake
 
         snakemake = mock_snakemake("nonlinear_deep_simulate", epsilon="1")
-    main(snakemake.params, snakemake.output, snakemake.log[0])
+    main(snakemake.params, snakemake.output, snakemake.log[0], snakemake.threads)

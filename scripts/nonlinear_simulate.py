@@ -12,9 +12,11 @@ from granular_column.scenes import nonlinear
 from granular_column.scenes.grid import interval_times
 
 
-def main(scene, epsilon, dt, outputs, log_path):
+def main(scene, epsilon, dt, outputs, log_path, workers=1):
     """``scene``: what the run reads of the nonlinear block (scenes.nonlinear.RUN); ``dt``:
-    scenes.nonlinear.scene_step at ``epsilon``, computed once for the run and its request."""
+    scenes.nonlinear.scene_step at ``epsilon``, computed once for the run and its request;
+    ``workers``: the job's threads (2 or more: the step check's first companion runs beside
+    the run, scenes.nonlinear.measure_scene; the same tables)."""
     log = logger_to(log_path)
     column = HertzColumn(scene["alpha"], scene["n_grains"], epsilon)
     times = interval_times(scene["interval"], scene["stop_depth"], scene["alpha"])
@@ -40,6 +42,7 @@ def main(scene, epsilon, dt, outputs, log_path):
         progress=progress_logger(log, every_s=2.0),
         peak_tol=scene["peak_tol"],
         sensors=(scene["sensors"], scene["interval"], scene["sensor_interval"]),
+        workers=workers,
         dt=dt,
         **scene["options"],
     )
@@ -79,4 +82,4 @@ if __name__ == "__main__":
 
         snakemake = mock_snakemake("nonlinear_simulate", epsilon="1")
     p = snakemake.params
-    main(p.scene, p.epsilon, p.dt, snakemake.output, snakemake.log[0])
+    main(p.scene, p.epsilon, p.dt, snakemake.output, snakemake.log[0], snakemake.threads)

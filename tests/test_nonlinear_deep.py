@@ -16,7 +16,7 @@ from granular_column.measure.observers import PeakTrack
 from granular_column.models.beads import bead_units
 from granular_column.pipeline.config import check_config
 from granular_column.report.impact_speeds import ON_GRID, speed_table
-from granular_column.scenes import nonlinear
+from granular_column.scenes import nonlinear, track_check
 from granular_column.scenes.deep import track_peaks
 from granular_column.scenes.grid import interval_times
 from granular_column.scenes.nonlinear_deep import (
@@ -70,7 +70,7 @@ def test_a_run_takes_its_own_step_route_and_the_request_prices_it(config, monkey
     routes = {float(e["epsilon"]): e["step_route"] for e in scene["epsilon_options"] if "step_route" in e}
     assert set(routes.values()) == {"doubling"}  # the shipped scene names some
     for epsilon in scene["epsilon"]:
-        assert run_route(scene, epsilon) == routes.get(float(epsilon), nonlinear.STEP_ROUTE)
+        assert run_route(scene, epsilon) == routes.get(float(epsilon), track_check.STEP_ROUTE)
     calls = []
     replay = lambda *args, stretches: calls.append((args[2:], stretches)) or 0.0  # noqa: E731
     monkeypatch.setattr(hertz_cost, "moving_grain_steps", replay)

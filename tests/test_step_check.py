@@ -113,7 +113,7 @@ def test_the_coarse_route_on_an_exact_power_law_is_safety_times_the_true_error(o
     assert check.route == "coarse" and check.order == pytest.approx(order, rel=0.02)
     true = 0.1**order / (1 + 0.1**order)  # relative to the exact 1
     assert check.estimate == pytest.approx(step_check.SAFETY * true, rel=0.05)
-    assert calls[1:] == [0.2, 0.05]  # the coarse companion, then the order check at dt / 2
+    assert calls[1:] == [0.05, 0.2]  # the order check at dt / 2, then the coarse companion
 
 
 def test_the_check_falls_back_to_doubling_when_2_dt_is_unstable():
@@ -130,7 +130,7 @@ def test_the_check_falls_back_to_doubling_when_2_dt_is_unstable():
     run = synthetic(4.0, calls, fail_above=0.15)
     check = step_check.estimate_step_error(run, values, {"dt": 0.1}, ["q"], method="rkn4", stable_dt=1.0)
     assert check.route == "doubling" and "UnstableIntegrationError" in check.fallback
-    assert calls == [0.2, 0.05]
+    assert calls == [0.05, 0.2, 0.05]  # the order check's first tenth, the coarse run, the run at dt / 2
     # and a real column: rkn4 at 0.99 of its bound has no stable coarser step
     column = HertzColumn(1.5, 800, 100.0)
     times = np.arange(10.0, 60.0, 10.0)
@@ -174,7 +174,8 @@ def test_the_check_falls_back_to_doubling_where_the_coarse_companion_ties_too_of
 
 def test_the_scenes_checks_go_through_the_generic_one(monkeypatch):
     from granular_column.scenes import loss_map
-    from granular_column.scenes.nonlinear import STEP_ROUTE, measure_peaks
+    from granular_column.scenes.nonlinear import measure_peaks
+    from granular_column.scenes.track_check import STEP_ROUTE
     from test_loss_map import small
 
     def refuse(*args, **kwargs):
@@ -314,7 +315,8 @@ def test_a_narrow_pulses_tie_that_no_smaller_step_crosses_is_passed_by_the_run_a
     within twice the depth error of the outputs beside it, and the coarse route adds the jump
     between its two readings (above peak_tol), while the run at a tenth of the step reads it on
     the run's side; the run at dt / 2 does not cross it either, and the scene's check passes."""
-    from granular_column.scenes.nonlinear import check_step, measure_peaks
+    from granular_column.scenes.nonlinear import measure_peaks
+    from granular_column.scenes.track_check import check_step
 
     column = HertzColumn(1.5, 2000, 1e4)
     times = np.arange(1.0, 110.001, 1.0)
@@ -353,10 +355,10 @@ def test_above_the_tolerance_the_run_at_half_the_step_decides():
     assert double.estimate < 0.5 * coarse.estimate
     seen.clear()
     passed = step_check.check_step(counted, values, options, 1.01 * coarse.estimate, COLUMNS, **kwargs)
-    assert passed.route == "coarse" and (0.05, 10) not in seen  # dt / 2 ran the order check alone
+    assert passed.route == "coarse" and (0.05, None) not in seen  # dt / 2 ran the order check alone
     seen.clear()
     decided = step_check.check_step(counted, values, options, 0.5 * coarse.estimate, COLUMNS, **kwargs)
-    assert decided.route == "doubling" and decided.estimate == double.estimate and (0.05, 10) in seen
+    assert decided.route == "doubling" and decided.estimate == double.estimate and (0.05, None) in seen
     assert decided.fallback.startswith(f"the coarse estimate {coarse.estimate:.3g}")
     with pytest.raises(StepTooCoarseError, match=r"doubling check; the coarse estimate .* is above it"):
         step_check.check_step(counted, values, options, 0.5 * double.estimate, COLUMNS, **kwargs)
@@ -394,3 +396,56 @@ def test_a_moving_windows_companions_cut_as_its_shadow_and_see_the_cuts_error(ro
         step_check.check_step(run, run(options), options, 1e-4, COLUMNS, **kwargs)
     plain = {"dt": 0.1}  # without a moving window no companion changes its cut: nothing to see
     assert step_check.check_step(run, run(plain), plain, 1e-4, COLUMNS, **kwargs).estimate < 1e-6
+
+
+def test_a_companion_started_beside_the_run_is_taken_and_one_left_over_is_stopped():
+    import threading
+    import time
+
+    import pandas as pd
+
+    from granular_column.errors import ConfigError
+
+    calls, stop = [], threading.Event()
+
+    def run(options, count=None):  # a run that watches stop, as the scenes' companion_run
+        calls.append((options["dt"], count, threading.current_thread().name))
+        for _ in range(200 if options["dt"] > 1 else 1):
+            if stop.is_set():
+                raise step_check.CompanionStopped("stopped")
+            time.sleep(0.01)
+        return pd.DataFrame({"q": [options["dt"]] * 3})
+
+    with step_check.Companions(run, workers=2, stop=stop) as companions:
+        companions.start({"dt": 0.5})
+        companions.start({"dt": 2.0})  # never taken: stopped on leaving
+        assert companions({"dt": 0.5}).equals(run({"dt": 0.5}))
+        assert companions({"dt": 0.5}, 2)["q"].tolist() == [0.5] * 3  # a part: run again
+    assert stop.is_set() and not [t for t in threading.enumerate() if t.name == "step-check companion"]
+    ahead = [dt for dt, count, name in calls if name == "step-check companion"]
+    assert sorted(ahead) == [0.5, 2.0] and [c[0] for c in calls].count(2.0) == 1  # 2.0 ran once, ahead
+    assert [c[:2] for c in calls].count((0.5, None)) == 2  # the started one, and the test's own
+    # one worker: nothing starts ahead, every call runs where it is made
+    calls.clear()
+    stop.clear()
+    serial = step_check.Companions(run, workers=1)
+    serial.start({"dt": 0.5})
+    assert not calls and serial({"dt": 0.5})["q"].tolist() == [0.5] * 3
+    with pytest.raises(ConfigError, match="workers=0"):
+        step_check.Companions(run, workers=0)
+
+
+@pytest.mark.parametrize("route", ["coarse", "doubling"])
+def test_the_check_with_its_companion_beside_the_run_is_the_check_after_it(route):
+    # the deep scene's options on a short column: the same track and estimate, bit for bit
+    from granular_column.scenes.nonlinear import measure_scene
+
+    column = HertzColumn(1.5, 6000, 100.0)
+    times = np.arange(10.0, 3000.0, 10.0)
+    options = dict(window="moving", window_step=True, pulse_steps=16, forming_steps=128, control_every=10)
+    dt = 0.9 * stable_dt(column, "rkn4", **options)
+    kwargs = dict(stop_depth=2500, peak_tol=1e-4, step_route=route, dt=dt, **options)
+    alone, _, _ = measure_scene(column, times, "rkn4", workers=1, **kwargs)
+    beside, _, _ = measure_scene(column, times, "rkn4", workers=2, **kwargs)
+    assert alone.attrs["step_route"] == route and 0 < alone.attrs["step_check"] < 1e-4
+    assert beside.equals(alone) and beside.attrs == alone.attrs

@@ -127,7 +127,7 @@ def test_the_step_check_takes_a_lobe_tie_for_a_tie_not_a_step_error():
     # pick different ones (the depth jumps by a lobe, the value does not move)
     from granular_column.measure.peaks import LOBE_TIE
     from granular_column.models import theory
-    from granular_column.scenes.nonlinear import check_step
+    from granular_column.scenes.track_check import check_step
 
     column = HertzColumn(1.5, 1500, 100.0)
     times = np.arange(10.0, 150.0, 10.0)

@@ -5,7 +5,7 @@ At large epsilon the deep scene's steps are the pulse's passage over pulse_steps
 the stable step; the coarse route's ratio comes from the stable step alone (1.11 at 0.9 of
 it). This reruns the deep scene's run (config.yaml ``nonlinear_deep``, its options at
 epsilon, the front to 0.9 N) and checks it twice with ``solvers.step_check.estimate_step_error``
-as ``scenes.nonlinear.check_step`` does (the ties' jumps, MAX_TIES): by today's coarse route,
+as ``scenes.track_check.check_step`` does (the ties' jumps, MAX_TIES): by today's coarse route,
 by the same at its ratio rounded down to whole passage levels of the step control
 (``step_control.PASSAGE_LEVELS``: a passage step over K / r is then r times the run's), and by
 a companion with half the steps per passage (pulse_steps and forming_steps over 2) and its

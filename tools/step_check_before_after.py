@@ -2,7 +2,7 @@
 
 The check before is scenes.nonlinear.check_step as of commit ba73120 (read with git show and
 run in a namespace of its own, on this tree's library). It is timed against this tree's
-scenes.nonlinear.check_step by the doubling route (the scenes' route) and by the coarse
+scenes.track_check.check_step by the doubling route (the scenes' route) and by the coarse
 route. The run: the deep scene's settings (config.yaml nonlinear_deep) at eps = 100, N grains,
 the front to 0.9 N; 3 rounds of the three checks, the medians. The old check and the doubling
 route must agree bit for bit (their estimates are printed with repr).
@@ -22,7 +22,8 @@ import yaml
 from granular_column import HertzColumn
 from granular_column.measure.observers import PeakTrack
 from granular_column.models import theory
-from granular_column.scenes.nonlinear import check_step, scene_step
+from granular_column.scenes.nonlinear import scene_step
+from granular_column.scenes.track_check import check_step
 from granular_column.scenes.nonlinear_deep import deep_scene, run_options
 from granular_column.solvers.run import observe
 

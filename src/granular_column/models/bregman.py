@@ -68,7 +68,7 @@ def _bregman_scalar(x, s, s_power, alpha, series):
     return s_power * b
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def _excursion_newton(s, target, alpha, start, series):
     """excursion_bound's Newton iteration, one pass over the contacts per step: numpy's
     arithmetic (the same bounds, steps and stopping), without its temporaries."""

@@ -301,7 +301,7 @@ def _contact_speed_ratio(w, s, eps, exponent, three_halves, i):
     return np.sqrt(np.sqrt(r)) if three_halves else r**exponent
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def _speed_ratio(w, s, eps, exponent, three_halves):
     """HertzColumn.sound_speed_ratio of every contact of ``w``."""
     out = np.empty(w.shape[0])
@@ -310,7 +310,7 @@ def _speed_ratio(w, s, eps, exponent, three_halves):
     return out
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def _speed_suffix(w, s, eps, exponent, three_halves, count):
     """HertzColumn.sound_speed_suffix: wake_cone's suffix_max of the ratios, in the same pass."""
     if count == 0:

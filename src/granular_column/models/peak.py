@@ -33,7 +33,7 @@ def peaks(fields):
     return i + 1 + shift, value
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def peak(field):
     """:func:`peaks` of one row (a 1-D ``field``) as floats (z, value): the same arithmetic on
     scalars, in numba, for the run loops, which take a few peaks per output (numpy's
@@ -41,7 +41,7 @@ def peak(field):
     return peak_at(field, np.argmax(field))
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def peak_at(field, i):
     """The reading (z, value) of :func:`peak` were grain ``i`` (0-based) the largest: the
     parabola through it and its neighbours, or the sample itself at an end of the field or
@@ -55,7 +55,7 @@ def peak_at(field, i):
     return i + 1.0, field[i]
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def tie_peak(field):
     """The other reading of :func:`peak` at a tie: :func:`peak_at` the runner-up grain next to
     the vertex (the neighbour on the vertex's side of the largest grain), which is the largest
@@ -75,7 +75,7 @@ def tie_peak(field):
 LOBE_JUMP = 2.0
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def field_peaks(w, v):
     """(z_w, w_max, z_v, v_max): :func:`peak` of ``w`` and of ``v`` in one call (a run loop
     takes both at every output)."""
@@ -84,7 +84,7 @@ def field_peaks(w, v):
     return z_w, w_max, z_v, v_max
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def field_tie_peaks(w, v):
     """(z_w, w_max, z_v, v_max) as :func:`tie_peak` reads them: the readings across the
     nearest grain midpoint (``measure.peaks.tie_jumps``)."""

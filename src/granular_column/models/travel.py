@@ -13,7 +13,7 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def travel_reach(z, t, travel, grains):
     """:func:`reach` of each z and t, elementwise (a single z or t broadcast)."""
     size = max(z.shape[0], t.shape[0])
@@ -24,7 +24,7 @@ def travel_reach(z, t, travel, grains):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def reach(x, dt, travel, grains, j):
     """np.interp(np.interp(x, grains, travel) + dt, travel, grains) for one depth ``x`` and
     time ``dt``: the same arithmetic (the grains are unit-spaced up to n, so the first lookup
@@ -56,7 +56,7 @@ def reach(x, dt, travel, grains, j):
     return (grains[j + 1] - grains[j]) / (travel[j + 1] - travel[j]) * (tau - travel[j]) + grains[j], j
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _bracket(x, value, j):
     """The j with x[j] <= value < x[j + 1] (x increasing, x[0] <= value < x[-1]), searched from
     the guess ``j`` outwards (doubling the stride) and then by bisection."""

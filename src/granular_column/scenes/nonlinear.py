@@ -24,13 +24,15 @@ Units: w is in units of V T and w' in units of V, so v_max is the peak velocity 
 impact speed, directly comparable with the linear model's (the same for every epsilon).
 """
 
+import threading
+
 import numpy as np
 import pandas as pd
 
 from granular_column.errors import ConfigError, RunError
 from granular_column.measure.observers import BOTTOM_GUARD, BottomAtRest, MinOverlap, PeakTrack
 from granular_column.measure.passages import PassageSensors
-from granular_column.measure.peaks import MAX_TIES, PULSE_MARGIN, check_advancing, tie_jumps, track_deviation
+from granular_column.measure.peaks import PULSE_MARGIN, check_advancing
 from granular_column.measure.sensors import Sensors, check_grains
 from granular_column.measure.validity import opening_depth
 from granular_column.models import theory
@@ -39,6 +41,7 @@ from granular_column.models.peak import LOBE_JUMP
 from granular_column.reads import Keys
 from granular_column.scenes.grid import interval_times
 from granular_column.scenes.options import check_method_options
+from granular_column.scenes.track_check import STEP_ROUTE, check_step, companion_run
 from granular_column.solvers import step_check
 from granular_column.solvers.run import observe, stable_dt
 
@@ -206,6 +209,7 @@ def measure_scene(
     step_route=None,
     sensors=None,
     passages=False,
+    workers=1,
     **options,
 ):
     """:func:`measure_peaks`, and in the same run what the sensors record: ``sensors`` = None
@@ -214,7 +218,9 @@ def measure_scene(
     steppers' dense output keeps the steps where they are, solvers.dense), or with
     ``passages`` only around each passage, inside the output intervals
     (``measure.passages.PassageSensors``: the deep scene's, a kick-drift stepper).
-    ``step_route``: the step check's (None: STEP_ROUTE). Returns
+    ``step_route``: the step check's (None: STEP_ROUTE). With ``workers`` 2 or more the check's
+    first companion runs beside the run, in a thread (``solvers.step_check.Companions``): the
+    same tables, in less wall time. Returns
     (track, min_overlap, (maxima, trace) or None), as ``Sensors.result()``; RunError as
     :func:`measure_sensors` (or PassageSensors)."""
     times = np.asarray(times, dtype=float)
@@ -233,23 +239,37 @@ def measure_scene(
         fine = _sensor_times(column, *sensors)
         observers.append(Sensors(column, sensors[0], fine, trace=True))
         run_times = np.union1d(samples_at, fine)
-    if peak_tol is not None:  # the step check's companions check the window's cuts (no shadow)
-        options = step_check.checked_options(options)
-    run = observe(column, run_times, observers, method, progress=progress, **options)
-    track, min_overlap = run.results[:2]
-    check_advancing(track, lobes=(column.alpha, LOBE_JUMP))
+    route, stable, stop = step_route or STEP_ROUTE, None, threading.Event()
+    companions = step_check.Companions(companion_run(column, times, method, stop_depth, stop), workers, stop)
+    with companions:
+        if peak_tol is not None:  # the step check's companions check the window's cuts (no shadow)
+            options = step_check.checked_options(options)
+            stable = stable_dt(column, method, **options) if route == "coarse" else None
+            companions.start(
+                step_check.first_companion(options, method=method, route=route, stable_dt=stable)
+            )
+        run = observe(column, run_times, observers, method, progress=progress, **options)
+        track, min_overlap = run.results[:2]
+        _note_run(track, run, column.alpha)
+        if peak_tol is not None:
+            check = check_step(
+                column, track, method, peak_tol, route=route, run=companions, stable=stable, **options
+            )
+            track.attrs.update(step_check=check.estimate, step_route=check.route)
+    if sensors is None:
+        return track, min_overlap, None
+    return track, min_overlap, run.results[3] if passages else _passed(observers[3])
+
+
+def _note_run(track, run, alpha):
+    """The track's checks and the run's record in its ``attrs`` (measure_peaks)."""
+    check_advancing(track, lobes=(alpha, LOBE_JUMP))
     track.attrs.update(
         steps=run.work.get("steps"), dt_min=run.work.get("dt_min"), step_check=None, step_route=None
     )
     window = run.self_check  # empty unless the window moves
     shadow = window.get("check_max_dev") if window.get("check_outputs") else None  # (None: no shadow ran)
     track.attrs.update(window_max=window.get("window_max"), self_check=shadow)
-    if peak_tol is not None:
-        check = check_step(column, track, method, peak_tol, route=step_route or STEP_ROUTE, **options)
-        track.attrs.update(step_check=check.estimate, step_route=check.route)
-    if sensors is None:
-        return track, min_overlap, None
-    return track, min_overlap, run.results[3] if passages else _passed(observers[3])
 
 
 def run_summary(track, min_overlap, epsilon, method, dt, peak_tol):
@@ -274,52 +294,6 @@ def run_summary(track, min_overlap, epsilon, method, dt, peak_tol):
                 "min_overlap_top": min_overlap[0],
             }
         ]
-    )
-
-
-# The route of the scenes' step checks (solvers.step_check): Richardson against 1.11 dt, a
-# peak's jump at a grain-midpoint tie added (measure.peaks.tie_jumps), with the run at dt / 2
-# deciding where that estimate is above peak_tol (solvers.step_check.check_step). Richardson's
-# SAFETY and the ties read most runs above their error; doubling reads 15/16 of it, and
-# alone costs twice a run (docs/solvers.md "Step check").
-STEP_ROUTE = "coarse"
-
-
-def check_step(column, track, method, peak_tol, *, route=STEP_ROUTE, **options):
-    """The step check of a fixed-step run's peak ``track`` (``solvers.step_check``): its
-    columns z_w, w_max, z_v, v_max, rerun over the track's times (from the kick, no shadow
-    window) by ``route``, compared row by row (``measure.peaks.track_deviation``: a peak on
-    another lobe is a tie, at most MAX_TIES of the outputs; the coarse route adds the jump
-    of a peak read within its error of a grain midpoint, ``measure.peaks.tie_jumps``);
-    StepTooCoarseError above
-    ``peak_tol`` (relative). Returns the ``solvers.step_check.StepCheck``.
-
-    The whole run is checked: two stretches of 10 % (from t = 0, and restarted at the last
-    10 %) were measured too weak (rkn4, N = 2000, alpha = 3/2, t <= 110, against dt/40): at
-    0.225 stable_dt they passed 1e-4 while the track was off by 2.1e-4 (eps = 1e3) and 4.1e-4
-    (eps = 1e4), the error being global (built up over the whole run, largest late) and of
-    low order where contacts open.
-    """
-    if "dt" not in options:
-        raise ConfigError(f"peak_tol needs a fixed-step method with a dt option, got method={method!r}")
-    times = track["t"].to_numpy()
-
-    def run(opts, count):
-        head = times if count is None else times[:count]
-        return observe(column, head, [PeakTrack(head, ties=True)], method, **opts).results[0]
-
-    return step_check.check_step(
-        run,
-        track,
-        options,
-        peak_tol,
-        list(track.columns[1:]),
-        method=method,
-        stable_dt=stable_dt(column, method, **options) if route == "coarse" else None,
-        compare=track_deviation(column.alpha),
-        max_ties=MAX_TIES,
-        route=route,
-        jumps=tie_jumps,
     )
 
 

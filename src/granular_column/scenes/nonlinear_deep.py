@@ -39,13 +39,9 @@ from granular_column.measure.sensors import check_grains, passage
 from granular_column.models.beads import elastic_units
 from granular_column.reads import Keys
 from granular_column.scenes.grid import interval_times
-from granular_column.scenes.nonlinear import (
-    STEP_ROUTE,
-    max_stop_depth,
-    measure_scene,
-    sensor_stop_depth,
-)
+from granular_column.scenes.nonlinear import max_stop_depth, measure_scene, sensor_stop_depth
 from granular_column.scenes.options import check_method_options
+from granular_column.scenes.track_check import STEP_ROUTE
 
 # What the deep scene's script reads of it (granular_column.reads), its options those of the
 # epsilon (run_options): the run with its sensors (nonlinear_deep_simulate; another epsilon,
@@ -126,7 +122,7 @@ STEP_ROUTES = ("coarse", "doubling")
 
 def run_route(scene, epsilon):
     """The route of the step check of the run at ``epsilon``: its entry's ``step_route``, else
-    the scenes' (scenes.nonlinear.STEP_ROUTE). "doubling" where the coarse estimate is always
+    the scenes' (scenes.track_check.STEP_ROUTE). "doubling" where the coarse estimate is always
     above peak_tol: such a run pays for both checks (config.yaml's nonlinear_deep)."""
     return _entry(scene, epsilon).get("step_route", STEP_ROUTE)
 
@@ -233,14 +229,15 @@ def check_deep(config):
         )
 
 
-def measure_deep(scene, column, dt, *, progress=None):
+def measure_deep(scene, column, dt, *, progress=None, workers=1):
     """One run of the deep scene at ``column``'s epsilon, step ``dt``: the peak track to
     stop_depth with its step check (``peak_tol``, by ``step_route``, the epsilon's
     :func:`run_route`; the check reruns the track alone) and, in the
     same run, the sensors' records around each passage (``scenes.nonlinear.measure_scene``
     with ``passages``: ``measure.passages.PassageSensors``, sampled inside the output
     intervals). Returns (track, maxima, trace): the track as ``measure_peaks`` gives it, the
-    sensors' maxima, and their trace thinned to each passage (``measure.sensors.passage``)."""
+    sensors' maxima, and their trace thinned to each passage (``measure.sensors.passage``).
+    ``workers`` 2 or more: the check's first companion runs beside the run (measure_scene)."""
     times = interval_times(scene["interval"], scene["stop_depth"], scene["alpha"])
     track, _, (maxima, trace) = measure_scene(
         column,
@@ -252,6 +249,7 @@ def measure_deep(scene, column, dt, *, progress=None):
         step_route=scene.get("step_route", STEP_ROUTE),
         sensors=(scene["sensors"], scene["interval"], scene["sensor_interval"]),
         passages=True,
+        workers=workers,
         dt=dt,
         **scene["options"],
     )

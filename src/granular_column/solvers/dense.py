@@ -104,7 +104,7 @@ def combine(ends, to_w, to_v):
     return _combine(*ends[:6], np.array(to_w), np.array(to_v))
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _combine(w_a, v_a, a_a, w_b, v_b, a_b, to_w, to_v):
     w = np.empty(w_a.shape[0])
     v = np.empty(w_a.shape[0])

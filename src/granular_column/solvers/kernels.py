@@ -41,7 +41,7 @@ def flush_tiny(x):
 flush = njit(cache=True)(flush_tiny)  # the same, compiled once (the exact methods' kernels)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def moving_extent(w, v, rest):
     """The number of leading grains that hold every |w| or |v| above ``rest`` (at least 1)."""
     for i in range(w.shape[0] - 1, -1, -1):
@@ -50,7 +50,7 @@ def moving_extent(w, v, rest):
     return 1
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def padded(x, m):
     """A copy of the first ``m`` entries of ``x``, padded with zeros if it has fewer (a
     window's fields before each interval: numba's one call costs less than numpy's two)."""
@@ -60,13 +60,13 @@ def padded(x, m):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def padded_pair(w, v, m):
     """(padded(w, m), padded(v, m)): a plain state's resize in one call."""
     return padded(w, m), padded(v, m)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def at_rest(w, v, start, rest):
     """Whether every |w| and |v| from grain ``start`` on is at most ``rest`` (not for nan)."""
     for i in range(start, w.shape[0]):
@@ -75,7 +75,7 @@ def at_rest(w, v, start, rest):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def chebyshev(w, v, diag, off, lam_max, c_cos, c_sinc, c_sin):
     """Exact propagator from Chebyshev series in B = 2A/lam_max - 1.
 
@@ -124,7 +124,7 @@ def chebyshev(w, v, diag, off, lam_max, c_cos, c_sinc, c_sin):
     return new_w, new_v
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def chebyshev_top(diag, off, lam_max, a, b, m):
     """(sum_k a_k T_k(B) e_0, sum_k b_k T_k(B) e_0) on the first ``m`` grains, B = 2A/lam_max - 1
     and e_0 the top grain: series in A applied to a force on the top grain alone. T_k(B) e_0
@@ -161,7 +161,7 @@ def chebyshev_top(diag, off, lam_max, a, b, m):
     return out_a, out_b
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def bessel_sequence(a, n):
     """J_0(a) .. J_(n-1)(a) by Miller's backward recurrence J_(k-1) = (2k/a) J_k - J_(k+1),
     started far above both n and a and normalised by J_0 + 2 sum_k J_2k = 1. Values below

@@ -28,7 +28,7 @@ the relative jump to add to each row's and column's estimate (0 where no reading
 its error of a tie). The estimate then covers a reference at any smaller step on either side,
 and is above some runs' errors: at ties that no smaller step crosses, and by SAFETY.
 :func:`check_step` therefore takes a coarse estimate above the tolerance for no verdict: the
-doubling route decides there (``scenes.nonlinear.STEP_ROUTE``; docs/solvers.md "Step check").
+doubling route decides there (``scenes.track_check.STEP_ROUTE``; docs/solvers.md "Step check").
 
 The coarse route falls back to doubling, never passes silently, when the coarse step would be
 unstable or too close to the run's (r < MIN_RATIO), when the coarse run fails (a RunError:
@@ -42,6 +42,12 @@ difference from the run holds what the cuts change as well as the step. A run so
 no shadow of its own (:func:`checked_options`: check_fraction 0), which was more than half of
 its work: the step check's estimate bounds the step's error and the cuts' together.
 
+The companions need only the run's options, so the first (the coarse one, or dt / 2 for the
+doubling route) may run beside the run, in a thread: :class:`Companions` wraps ``run``, starts
+it and hands its table to the check (the kernels release the GIL). The tables are the same
+with one worker or more, as long as ``run(options, None)`` is the whole run as planned, not
+cut to the run's table (``scenes.track_check.companion_run``).
+
 Which rows compare is the caller's (``compare``: the run's table and the companion's to an
 array of relative deviations, rows x columns, NaN where a row is not comparable, e.g. a peak
 that lies on another lobe; ``measure.peaks.track_deviation``); at most ``max_ties`` of the
@@ -49,6 +55,7 @@ rows (a fraction; at least one row) may be NaN.
 """
 
 import math
+import threading
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -159,14 +166,16 @@ def estimate_step_error(
     order = ORDERS.get(method) if order is None else order
     reason = _coarse_refusal(route, options, stable_dt, order)
     if reason is None:
-        ratio = min(2.0, STABLE_MARGIN * stable_dt / options["dt"])
-        coarser = companion_options(options, factor=1 / ratio)
+        ratio = coarse_ratio(options, stable_dt)
+        # the order check first: a coarse companion started ahead (Companions) may still run
+        half = _measure(run, companion_options(options), order_check_count(count), quantities)
         try:
-            coarse, coarse_table = _measure(run, coarser, count, quantities, table=True)
+            coarse, coarse_table = _measure(
+                run, companion_options(options, 1 / ratio), count, quantities, True, True
+            )
         except (RunError, ConfigError) as error:  # unstable, or refused as above the bound
             reason = f"the coarse run at {ratio:.4g} dt failed ({type(error).__name__}: {error})"
     if reason is None:
-        half = _measure(run, companion_options(options), order_check_count(count), quantities)
         try:
             fine = _deviations(compare, main[: len(half)], half, max_ties, "dt / 2", options, method)
             deviation = _deviations(compare, coarse, main, max_ties, f"{ratio:.4g} dt", options, method)
@@ -184,7 +193,7 @@ def estimate_step_error(
                 jump[:] = np.asarray(jumps(main[: len(estimate)], coarse_table, estimate), dtype=float)
                 estimate = estimate + jump
             return _result("coarse", estimate, quantities, main, coarse, ratio, p_obs, None, label, jump)
-    half = _measure(run, companion_options(options), count, quantities)
+    half = _measure(run, companion_options(options), count, quantities, whole=True)
     deviation = _deviations(compare, main, half, max_ties, "dt / 2", options, method)
     return _result("doubling", deviation, quantities, main, half, 0.5, None, reason, label)
 
@@ -205,6 +214,85 @@ def checked_options(options):
     if options.get("window") == "moving":
         return {"check_fraction": 0.0, **options}
     return dict(options)
+
+
+def coarse_ratio(options, stable_dt):
+    """The coarse companion's step over the run's: r = min(2, STABLE_MARGIN stable_dt / dt)."""
+    return min(2.0, STABLE_MARGIN * stable_dt / options["dt"])
+
+
+def first_companion(options, *, method, route="coarse", stable_dt=None, order=None):
+    """The options of the whole-run companion that the check by ``route`` runs first: the
+    coarse one at r dt, or the run at dt / 2 where the coarse route cannot be taken. They
+    depend on the run's options alone, so the companion may run beside the run
+    (:class:`Companions`)."""
+    order = ORDERS.get(method) if order is None else order
+    if _coarse_refusal(route, options, stable_dt, order) is None:
+        return companion_options(options, factor=1 / coarse_ratio(options, stable_dt))
+    return companion_options(options)
+
+
+class CompanionStopped(Exception):
+    """A companion run stopped because the run it checks ended without it (Companions)."""
+
+
+class Companions:
+    """A step check's ``run(options, count)`` whose whole-run companions may start before the
+    run itself ends: :meth:`start` runs ``run(options, None)`` in a thread of its own (with
+    ``workers`` of 2 or more; with 1 it does nothing), and a later call with the same options
+    for the whole run takes that table. Every table is the one ``run`` gives, whichever thread
+    ran it, so the check is the same with any ``workers`` (the kernels release the GIL).
+
+    ``stop``: an event that ``run`` watches (it raises at its next output once it is set, e.g.
+    through ``observe``'s ``progress``). Leaving the ``with`` block sets it, so that a
+    companion whose run failed or that no check took does not run on."""
+
+    def __init__(self, run, workers=1, stop=None):
+        workers = int(workers)
+        if workers < 1:
+            raise ConfigError(f"workers must be an integer >= 1, got workers={workers!r}")
+        self.run, self.workers = run, workers
+        self.stop = threading.Event() if stop is None else stop
+        self._started = {}  # options' key -> [thread, table or None, error or None]
+
+    def start(self, options):
+        """Start the whole run under ``options`` beside the caller (with ``workers`` >= 2)."""
+        if self.workers < 2 or _key(options) in self._started:
+            return
+        slot = [None, None, None]
+
+        def work():
+            try:
+                slot[1] = self.run(options, None)
+            except BaseException as error:  # noqa: BLE001  (raised where the table is taken)
+                slot[2] = error
+
+        slot[0] = threading.Thread(target=work, name="step-check companion", daemon=True)
+        self._started[_key(options)] = slot
+        slot[0].start()
+
+    def __call__(self, options, count=None):
+        slot = self._started.pop(_key(options), None) if count is None else None
+        if slot is None:
+            return self.run(options, count)
+        slot[0].join()
+        if slot[2] is not None:
+            raise slot[2]
+        return slot[1]
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.stop.set()
+        for thread, _, _ in self._started.values():
+            thread.join()
+        self._started.clear()
+        return False
+
+
+def _key(options):
+    return repr(sorted(options.items()))
 
 
 def order_check_count(count):
@@ -255,10 +343,10 @@ def _coarse_refusal(route, options, stable_dt, order):
     return None
 
 
-def _measure(run, options, count, quantities, table=False):
-    """The first ``count`` rows of ``quantities`` of ``run(options, count)`` (and, with
-    ``table``, the table itself, cut to them)."""
-    values = run(options, count)
+def _measure(run, options, count, quantities, table=False, whole=False):
+    """The first ``count`` rows of ``quantities`` of ``run(options, count)``; with ``whole``,
+    of the whole run, ``run(options, None)``. With ``table``, also the table, cut to them."""
+    values = run(options, None if whole else count)
     measured = np.asarray(values[quantities], dtype=float)[:count]
     return (measured, values.iloc[: len(measured)]) if table else measured
 

@@ -23,7 +23,7 @@ While the velocity peak lies within the top FORMING_DEPTH grains, where the puls
 contacts open (the force is not smooth at an opening contact, and the steppers lose their
 order), ``forming_steps`` (if larger) takes K's place (:func:`forming`). Nothing here makes
 the step right: a run with a tolerance checks it at :func:`refined_options` (dt / 2 with 2 K
-and twice forming_steps; ``scenes.nonlinear.check_step``, ``scenes.loss_map``).
+and twice forming_steps; ``scenes.track_check.check_step``, ``scenes.loss_map``).
 
 :class:`StepController` holds all of it for one run, as diffrax's step-size controllers do:
 the cap ``dt``, the pulse's passage, and a moving window's own stable step (``window_step``).
@@ -49,7 +49,7 @@ def pulse_width(v):
     return _pulse_width(np.asarray(v, dtype=float), int(np.argmax(v)))
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _pulse_width(v, i):
     """pulse_width of the lobe around v[i] (the largest): one pass out from i each way."""
     half = HALF * v[i]

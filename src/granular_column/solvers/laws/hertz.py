@@ -54,7 +54,7 @@ THREE_HALVES = make_kernels("hertz_three_halves", contact_three_halves, scale, *
 POW = make_kernels("hertz_pow", contact_pow, scale, **COMPUTE_BOUND)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def static_force(s, alpha, three_halves):
     """s^alpha, evaluated exactly as the sweeps evaluate a closed contact (so that
     G = 0 exactly at rest)."""
@@ -64,7 +64,7 @@ def static_force(s, alpha, three_halves):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def energy(w, v, s, sp, eps, alpha, three_halves, series):
     """The conserved energy (granular_column.models.hertz), as HertzColumn.energy computes it:
     sum v^2/2 + sum_n B(s_n + x_n, s_n) / (alpha eps^2), B from its Taylor ``series`` in

@@ -44,7 +44,7 @@ THREE_HALVES = make_kernels(
 POW = make_kernels("hertz_damped_pow", contact_pow, scale, **COMPUTE_BOUND, velocity=True)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def static_force(s, alpha, three_halves):
     """f at rest, s^(alpha-1) s (s >= 0), evaluated exactly as the contacts evaluate it."""
     out = np.empty_like(s)

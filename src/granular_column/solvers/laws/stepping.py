@@ -351,4 +351,4 @@ def make_kernels(
     kernels["kick_drift_taps"] = kick_drift_taps
     for kernel in kernels.values():
         kernel.__qualname__ = f"{name}.{kernel.__name__}"  # its own cache files
-    return Kernels(**{key: njit(cache=True)(kernel) for key, kernel in kernels.items()})
+    return Kernels(**{key: njit(cache=True, nogil=True)(kernel) for key, kernel in kernels.items()})

@@ -73,13 +73,13 @@ def _suffix(wake):
     return (np.empty(0), 0) if wake is None else (wake.suffix, wake.lo)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def wake_ratio(suffix, lo, depth):
     """wake_cone.Wake.ratio of one depth (a wake's ``suffix`` and ``lo``; also +-inf)."""
     return suffix[int(min(max(np.floor(depth) - 1 - lo, 0.0), suffix.shape[0] - 1))]
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def suffix_max(ratio, count):
     """wake_cone.Wake's suffix: the largest of max(ratio, 1) from each of the first ``count``
     contacts on (NaN propagates, as in numpy); [1.0] if count is 0."""
@@ -92,7 +92,7 @@ def suffix_max(ratio, count):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def later_outputs(i, n_out, offsets, span_ends):
     """The outputs the rule protects from output i on (WakeCone.back_edge): i + offsets below
     n_out, then, if any protected span ends from i on or the last output is not among them, the
@@ -109,7 +109,7 @@ def later_outputs(i, n_out, offsets, span_ends):
     return idx
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _protected(idx, z0, length, protect, times, seen, peak, t_peak, stretch, lag_safety, lag_ratio, tables):
     travel_0, grains_0 = tables[2], tables[3]
     out = np.empty(idx.shape[0])
@@ -125,7 +125,7 @@ def _protected(idx, z0, length, protect, times, seen, peak, t_peak, stretch, lag
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _back(z, tau, rho, tables, guess, floor):
     """WakeCone.back of one depth (rho < 0: the energy bound alone); ``guess`` holds the
     brackets of the last query in each table (see travel.reach), updated. Below ``floor``
@@ -142,7 +142,7 @@ def _back(z, tau, rho, tables, guess, floor):
     return start if start > 1.0 else 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _edge(target, tau, rho, margin, tables, floor):
     free, cut = np.zeros(2, np.int64), np.zeros(2, np.int64)  # the brackets of the two flows
     z_b = np.inf
@@ -154,7 +154,7 @@ def _edge(target, tau, rho, margin, tables, floor):
     return z_b
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _back_edge(
     i, t_c, offsets, span_ends, z0, length, protect, times, seen, peak, t_peak, stretch, lag_safety,
     lag_ratio, margin, suffix, lo, speed_safety, fastest, tables, floor,
@@ -177,7 +177,7 @@ def _back_edge(
     return _edge(target, tau, largest, margin, tables, floor)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _carry(
     backs, fronts, origins, span, lookback, now, lo, prev, prev_lo, margin, first, width, tables, floor
 ):
@@ -206,7 +206,7 @@ def _carry(
     return backs, fronts, origins, farthest, rho_max
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, nogil=True, inline="always")
 def _carried(front, at, span, lookback, now, lo, prev, prev_lo, tables, floor, j, j_0):
     """A front after ``span``, at the larger ratio of the two wakes (``now``, ``prev``: their
     suffixes; empty: the energy bound alone, or no previous output) from ``lookback`` behind
@@ -226,7 +226,7 @@ def _carried(front, at, span, lookback, now, lo, prev, prev_lo, tables, floor, j
     return reached, rho, j, j_0
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def merge_groups(backs, fronts, origins, width):
     """Neighbouring groups of cuts (in the order given) whose fronts together span no more than
     ``width`` grains, merged: the nearest front, the farthest and the shallowest origin of each
