@@ -12,17 +12,21 @@ N grains (default 10^6; the stop depth and the sensors at the scene's fractions 
 It prints and records each way's wall time and CPU time (the process's, both threads), and
 asserts that the two give the same track, summary and sensors bit for bit. Then, as a
 workflow runs its jobs on two cores, two such jobs at once with one worker each, in two
-processes (``pair``: the wall time until both are done, ``--rounds`` times). The process runs
-on every core it may (``--cpu`` is not taken: the second worker needs the second core).
+processes (``pair``: the wall time until both are done, ``--rounds`` times), and the peak RSS
+of one job each way, each in a fresh process. The process runs on every core it may (``--cpu``
+is not taken: the second worker needs the second core).
 
     python -m benchmarks.bench_companion [--epsilon E] [--n-grains N] [--rounds R]
 """
 
 from benchmarks import _common  # noqa: I001  (first: it sets the thread counts)
 
+import multiprocessing
 import os
+import resource
 import time
 from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
 
 import yaml
 
@@ -40,10 +44,22 @@ def job(scene, column, dt, workers):
     return result, time.perf_counter() - wall, time.process_time() - cpu
 
 
-def job_alone(scene, epsilon, dt):
-    """One job in a process of its own, one worker: its wall time."""
+def job_alone(scene, epsilon, dt, workers=1):
+    """One job in a process of its own: its wall time and the process's peak RSS (MB)."""
     column = HertzColumn(scene["alpha"], scene["n_grains"], epsilon)
-    return job(scene, column, dt, 1)[1]
+    wall = job(scene, column, dt, workers)[1]
+    return wall, peak_rss_mb()
+
+
+def peak_rss_mb():
+    """This process's peak RSS (MB): /proc's VmHWM, which starts afresh in a spawned process
+    (getrusage's ru_maxrss is kept across exec, so it holds the parent's peak)."""
+    status = Path("/proc/self/status")
+    if status.exists():
+        for line in status.read_text().splitlines():
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1]) / 1024
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 
 def main():
@@ -56,6 +72,7 @@ def main():
     record = _common.start("companion", args)
     if allowed is not None:
         os.sched_setaffinity(0, allowed)  # every core: start() pinned one
+        record.data["machine"]["affinity"] = sorted(allowed)
     base = deep_scene(yaml.safe_load(_common.CONFIG.read_text()))
     share = args.n_grains / base["n_grains"]
     scene = {
@@ -95,10 +112,15 @@ def main():
     with ProcessPoolExecutor(2) as pool:
         for _ in range(args.rounds):
             start = time.perf_counter()
-            each = list(pool.map(job_alone, [scene] * 2, [args.epsilon] * 2, [dt] * 2))
+            each = [wall for wall, _ in pool.map(job_alone, [scene] * 2, [args.epsilon] * 2, [dt] * 2)]
             pairs.append(time.perf_counter() - start)
             print(f"two jobs at once, one worker each: {pairs[-1]:.1f} s (each {each[0]:.1f}, {each[1]:.1f})")
     record.time("deep-job/pair/wall", pairs)
+    for workers in WORKERS:  # a fresh interpreter each (spawned, not forked): its own peak
+        with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as pool:
+            rss = pool.submit(job_alone, scene, args.epsilon, dt, workers).result()[1]
+        record.memory(f"deep-job/workers={workers}/max_rss", [rss])
+        print(f"peak RSS of a job with workers={workers}: {rss:.0f} MB")
     _common.finish(record, args)
 
 

@@ -132,7 +132,7 @@ class WindowRun:
             sub_samples.check_support(solver)
         # an observer whose protection changes as the run goes (a sampler's ends with its record)
         self.refresh = any(getattr(obs, "protection_moves", False) for obs in observers)
-        protect = observer_protection(observers, self.times)
+        protect = self.protect = observer_protection(observers, self.times)
         stretch = opts["cut_stretch"]
         self.cone = rule.for_run(solver, self.times, opts, protect, stretch=stretch)
         self.shadow_cone = rule.for_run(solver, self.times, opts, protect, stretch=SHADOW_STRETCH * stretch)
@@ -165,8 +165,12 @@ class WindowRun:
     def reprotect(self):
         """The observers' protection read again before each interval, where one declares
         ``protection_moves`` (a sampler's ends with its record, which the run decides as it
-        goes): both rules protect it from now on."""
+        goes): both rules protect it from now on. Most intervals move no output's protection
+        (a record's predicted end moves within an interval): the rules keep theirs then."""
         protect = observer_protection(self.observers, self.times)
+        if np.array_equal(protect, self.protect):
+            return
+        self.protect = protect
         self.cone.reprotect(protect)
         self.shadow_cone.reprotect(protect)
 
