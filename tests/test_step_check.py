@@ -449,3 +449,19 @@ def test_the_check_with_its_companion_beside_the_run_is_the_check_after_it(route
     beside, _, _ = measure_scene(column, times, "rkn4", workers=2, **kwargs)
     assert alone.attrs["step_route"] == route and 0 < alone.attrs["step_check"] < 1e-4
     assert beside.equals(alone) and beside.attrs == alone.attrs
+
+
+def test_a_scene_companion_stops_at_its_next_output_once_told():
+    import threading
+
+    from granular_column.scenes.track_check import companion_run
+
+    column = HertzColumn(1.5, 300, 1.0)
+    times = np.arange(10.0, 60.0, 10.0)
+    stop = threading.Event()
+    run = companion_run(column, times, "rkn4", stop=stop)
+    options = {"dt": 0.5 * stable_dt(column, "rkn4")}
+    assert len(run(options, None)) == len(times)
+    stop.set()
+    with pytest.raises(step_check.CompanionStopped, match="t=10"):
+        run(options, None)
