@@ -6,6 +6,11 @@ import sys
 
 from snakemake.utils import min_version
 
+from granular_column.pipeline.numpy_dispatch import hold_below_avx512
+
+# every job's numpy takes its AVX2 code, on any CPU: the same bits (pipeline/numpy_dispatch.py)
+hold_below_avx512()
+
 from granular_column.errors import ConfigError
 from granular_column.pipeline.config import validate_config
 

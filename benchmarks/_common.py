@@ -56,19 +56,25 @@ def _cpu_model() -> str:
 
 
 def machine() -> dict:
-    """The machine a benchmark runs on: ``id`` (the CPU model and count, or $BENCH_MACHINE: the
-    name of its records' file), the CPU model and count, the cores this process may use, the
+    """The machine a benchmark runs on: ``id`` (the CPU model, ``-avx512`` where the CPU has
+    AVX-512, and the count, or $BENCH_MACHINE: the name of its records' file), the CPU model and
+    count, whether it has AVX-512, the cores this process may use, the
     load average now (1, 5, 15 min), the Python, numpy and numba versions."""
     import numba
     import numpy
+    from numpy._core._multiarray_umath import __cpu_features__  # what the CPU has (not numpy's hold)
 
     model, count = _cpu_model(), os.cpu_count()
     slug = re.sub(r"[^a-z0-9]+", "-", model.lower()).strip("-") or "unknown"
+    # a CPU with AVX-512 runs other numpy code and kernels than one of the same model name without
+    avx512 = bool(__cpu_features__.get("AVX512F"))
+    slug += "-avx512" if avx512 else ""
     affinity = sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else None
     return {
         "id": os.environ.get("BENCH_MACHINE") or f"{slug}-{count}cpu",
         "cpu_model": model,
         "cpu_count": count,
+        "avx512": avx512,
         "affinity": affinity,
         "load_average": list(os.getloadavg()) if hasattr(os, "getloadavg") else None,
         "python": platform.python_version(),

@@ -84,11 +84,16 @@ class Record:
 
         self.data["load_average_end"] = list(os.getloadavg()) if hasattr(os, "getloadavg") else None
         path = Path(results) / self.data["benchmark"] / f"{self.data['machine']['id']}.json"
-        runs = load(path)
-        runs.append(self.data)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps(runs, indent=1, allow_nan=True) + "\n")
+        append(path, self.data)
         return path
+
+
+def append(path: Path, run: dict) -> None:
+    """Append ``run`` to the record file ``path`` (made if missing)."""
+    runs = load(path)
+    runs.append(run)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(runs, indent=1, allow_nan=True) + "\n")
 
 
 def load(path: Path) -> list:

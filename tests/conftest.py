@@ -13,9 +13,25 @@ import functools
 import os
 from pathlib import Path
 
+from granular_column.pipeline.numpy_dispatch import VARIABLE, hold_below_avx512  # (no numpy)
+
+_NUMPY_DISPATCH_OF_THE_SHELL = os.environ.get(VARIABLE)  # the user's, before the tests hold it
+
 # Small dense problems only: threaded BLAS gains nothing and, on a loaded machine, loses 100x.
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
+# numpy's AVX2 code on any CPU, as the workflow's jobs: the baselines' bits (before numpy loads)
+NUMPY_HELD = hold_below_avx512()
+
+
+def shell_env() -> dict:
+    """The environment with numpy's dispatch as the user's shell had it: the pipeline tests start
+    Snakemake with it, so that the Snakefile's own hold (not the tests') is what its jobs get."""
+    env = {k: v for k, v in os.environ.items() if k != VARIABLE}
+    if _NUMPY_DISPATCH_OF_THE_SHELL is not None:
+        env[VARIABLE] = _NUMPY_DISPATCH_OF_THE_SHELL
+    return env
+
 
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402

@@ -123,3 +123,31 @@ def test_a_memory_is_noisy_and_no_slowdown():
     assert verdicts(with_rss([200.0]), with_rss([400.0]))["rss"] == "larger"
     _, slower = records.report(with_rss([200.0]), with_rss([400.0]))
     assert slower == 0
+
+
+@pytest.fixture
+def against(monkeypatch):
+    """benchmarks/against.py (it imports benchmarks.records: the root on the path)."""
+    monkeypatch.syspath_prepend(str(ROOT))
+    return importlib.import_module("benchmarks.against")
+
+
+def test_against_finds_the_runs_a_benchmark_appended(tmp_path, against):
+    run([1.0], results=tmp_path)
+    before = against.record_lengths(tmp_path)
+    latest = run([2.0], results=tmp_path)
+    assert against.new_runs(tmp_path, before) == [(Path("toy") / "test-machine-2cpu.json", latest)]
+    assert against.new_runs(tmp_path, against.record_lengths(tmp_path)) == []
+
+
+def test_against_quotes_the_median_of_the_rounds_ratios(against):
+    rounds = [(run([1.0, 1.0]), run([2.0, 2.0])), (run([1.0]), run([0.5])), (run([2.0]), run([3.0]))]
+    text = against.summary(rounds)
+    row = next(line for line in text.splitlines() if line.startswith("| solve/wall"))
+    assert row == "| solve/wall | 1 | 2 | 1.500 |"  # ratios 2, 0.5, 1.5: median 1.5
+    assert "grain_steps" not in text  # values are not times
+
+
+def test_against_refuses_a_run_without_records(against):
+    with pytest.raises(ValueError, match="--no-record"):
+        against.main("HEAD", "bench_solvers", ["--quick", "--no-record"])

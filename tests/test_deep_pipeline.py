@@ -26,7 +26,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, shell_env
 from granular_column.pipeline.compare import compare_dirs
 from granular_column.plotting.style import STYLE
 
@@ -45,7 +45,7 @@ def run_deep(results: Path):
     studies = [str(results / path) for path in STUDY_OUTPUTS]  # targets beside `deep`
     command = [*SNAKEMAKE_DEEP[:4], *studies, *SNAKEMAKE_DEEP[4:], "--cores", "2"]
     command += ["--config", f"results_dir={results}"]
-    run = subprocess.run(command, cwd=ROOT, capture_output=True, text=True)
+    run = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, env=shell_env())
     if run.returncode != 0:
         raise AssertionError(f"snakemake deep failed:\n{run.stdout[-3000:]}\n{run.stderr[-3000:]}")
     return results

@@ -15,7 +15,7 @@ import sys
 
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, shell_env
 from granular_column.pipeline.compare import compare_dirs
 
 pytestmark = [pytest.mark.pipeline, pytest.mark.slow]
@@ -75,6 +75,7 @@ def test_small_nonlinear_scene_reproduces_its_baseline(tmp_path):
         cwd=ROOT,
         capture_output=True,
         text=True,
+        env=shell_env(),  # numpy's dispatch as the shell has it: the Snakefile holds it for the jobs
     )
     assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-3000:]
     differences = compare_dirs(BASELINE, results, diff_dir=tmp_path / "diff", ignore=TIMING_OUTPUTS)

@@ -15,7 +15,7 @@ import time
 import pytest
 import yaml
 
-from conftest import ROOT
+from conftest import ROOT, shell_env
 from granular_column.pipeline import io
 from granular_column.pipeline.compare import compare_dirs
 
@@ -53,6 +53,7 @@ NONLINEAR_OUTPUTS = (
 
 
 def snakemake(*args, check=True, **kwargs):
+    kwargs.setdefault("env", shell_env())  # numpy's dispatch as the shell has it: the Snakefile holds it
     run = subprocess.run([*SNAKEMAKE, *args], cwd=ROOT, capture_output=True, text=True, **kwargs)
     if check and run.returncode != 0:
         raise AssertionError(
