@@ -41,10 +41,10 @@ def new_runs(results: Path, before: dict) -> list:
     ]
 
 
-def run_in(tree: Path, bench: str, args: list, machine_id: str) -> list:
+def run_in(tree: Path, bench: str, args: list, machine_id: str) -> tuple:
     """``python -m benchmarks.<bench> args`` in ``tree`` (its library first on the path), its
     records under ``machine_id`` ($BENCH_MACHINE: an older revision may name machines
-    otherwise); the records it wrote: [(file relative to its results, run)]."""
+    otherwise); the record it wrote: (its file relative to the results folder, the run)."""
     results = tree / "benchmarks" / "results"
     before = record_lengths(results)
     path = os.pathsep.join([str(tree / "src"), str(tree)])
@@ -53,7 +53,7 @@ def run_in(tree: Path, bench: str, args: list, machine_id: str) -> list:
     runs = new_runs(results, before)
     if len(runs) != 1:
         raise RuntimeError(f"benchmarks.{bench} wrote {len(runs)} records, not one (did it get --no-record?)")
-    return runs
+    return runs[0]
 
 
 def summary(rounds: list) -> str:
@@ -87,9 +87,9 @@ def main(rev: str, bench: str, args: list, rounds: int = 3) -> str:
         subprocess.run(["git", "worktree", "add", "--detach", str(tree), rev], cwd=ROOT, check=True)
         try:
             for _ in range(rounds):
-                ((name, old),) = run_in(tree, bench, args, machine_id)
+                name, old = run_in(tree, bench, args, machine_id)
                 append(RESULTS / name, old)
-                ((_, new),) = run_in(ROOT, bench, args, machine_id)
+                _, new = run_in(ROOT, bench, args, machine_id)
                 rounds_run.append((old, new))
                 print(report(old, new)[0], flush=True)
         finally:
